@@ -1,0 +1,139 @@
+"""The ``fwmav`` command line: ``simulate``, ``reproduce`` and ``list``.
+
+Errors in input (unknown scenario or vehicle, malformed TOML, a non-positive-definite
+inertia, a negative gain, …) end with one message on stderr and exit code 2.
+"""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from tqdm import tqdm
+
+from .errors import ConfigError
+
+EXIT_INPUT_ERROR = 2
+EXIT_RUN_FAILED = 1
+
+
+def _progress(desc, total):
+    return tqdm(total=total, desc=desc, unit="s sim", leave=False, file=sys.stderr,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated "
+                           "[{elapsed}<{remaining}]")
+
+
+def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
+    from .simulation import simulate
+    from .scenarios.model import load_scenario
+    sc = load_scenario(scenario)
+    horizon = sc.duration if duration is None else duration
+    with _progress(sc.name, horizon) as bar:
+        def tick(t):
+            bar.n = t
+            bar.refresh()
+        return simulate(sc, vehicle, rtol=rtol, duration=duration, callback=tick)
+
+
+def cmd_simulate(args):
+    from .analysis.metrics import metrics_table, write_metrics
+    from .vehicle.model import load_vehicle
+    vehicle = load_vehicle(args.vehicle)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    result = _simulate_with_progress(args.scenario, vehicle, args.rtol, args.duration)
+    result.to_csv(out / "timeseries.csv")
+    write_metrics(metrics_table([result], t_end=result.t[-1]), out / "metrics.csv")
+    print(f"{result.scenario} on {result.vehicle}: {result.message} "
+          f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'} and "
+          f"{out / 'metrics.csv'}")
+    return 0 if result.succeeded else EXIT_RUN_FAILED
+
+
+def cmd_reproduce(args):
+    from .analysis.figures import comparison_figure, scenario_figures
+    from .analysis.metrics import metrics_table, write_metrics
+    from .scenarios.model import PAPER_SCENARIOS
+    from .vehicle.model import load_vehicle
+    vehicle = load_vehicle(args.vehicle)
+    out = Path(args.out)
+    figdir = out / "figures"
+    figdir.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    results = []
+    for name in PAPER_SCENARIOS:
+        result = _simulate_with_progress(name, vehicle, args.rtol, args.duration)
+        results.append(result)
+        print(f"{name}: {result.message}", file=sys.stderr)
+    paths = []
+    for result in tqdm(results, desc="figures", leave=False, file=sys.stderr):
+        paths += scenario_figures(result, figdir)
+    paths.append(comparison_figure(results, figdir))
+    window_end = min(20.0, results[0].t[-1])
+    write_metrics(metrics_table(results, t_end=window_end), out / "metrics.csv")
+    print(f"wrote {len(paths)} figures to {figdir} and {out / 'metrics.csv'} "
+          f"({time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
+def cmd_list(args):
+    from .scenarios.model import shipped_scenarios
+    from .vehicle.model import shipped_vehicles
+    print("scenarios:", ", ".join(shipped_scenarios()))
+    print("vehicles: ", ", ".join(shipped_vehicles()))
+    return 0
+
+
+def _positive_float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be positive: {text!r}")
+    return value
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="fwmav", description="Simulate and control flapping-wing micro aerial vehicles "
+                                  "(He et al., IEEE Trans. Cybernetics 47(10), 2017).")
+    sub = parser.add_subparsers(dest="command", required=True)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--vehicle", default="hummingbird-robot",
+                        help="shipped vehicle name or path to a vehicle TOML file "
+                             "(default: hummingbird-robot)")
+    common.add_argument("--rtol", type=_positive_float, default=None,
+                        help="relative tolerance of the integrator (default: the scenario's)")
+    common.add_argument("--duration", type=_positive_float, default=None,
+                        help="override the scenario horizon, s")
+    p = sub.add_parser("simulate", parents=[common], help="run one scenario")
+    p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
+    p.add_argument("--out", default="out", help="output directory (default: out)")
+    p.set_defaults(func=cmd_simulate)
+    p = sub.add_parser("reproduce", parents=[common],
+                       help="run the paper's four scenarios; write Figures 4-27 and metrics")
+    p.add_argument("--out", default="out", help="output directory (default: out)")
+    p.set_defaults(func=cmd_reproduce)
+    p = sub.add_parser("list", help="list shipped scenarios and vehicles")
+    p.set_defaults(func=cmd_list)
+    return parser
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"fwmav: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT_ERROR
+    except OSError as exc:
+        print(f"fwmav: error: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    except KeyboardInterrupt:
+        print("fwmav: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

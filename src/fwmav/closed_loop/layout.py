@@ -1,0 +1,111 @@
+"""The flat parameter vector ``p`` and the closed-loop state vector ``x``.
+
+Compiled code receives every constant of a run in one float64 vector ``p`` (so
+that the integrator and the right-hand sides can be cached by numba) and
+integrates one state vector ``x``. This module is the single place where both
+layouts are defined.
+
+State vector (the states the paper integrates are all here, none hidden):
+
+====================  ======  ==========================================================
+slice                 size    meaning
+====================  ======  ==========================================================
+``Q``                 3       Euler angles ``x_r1 = q_r`` (rad)
+``DQ``                3       Euler-angle rates ``x_r2`` (rad/s)
+``QT``                3       position ``x_t1 = q_t`` (m)
+``DQT``               3       velocity ``x_t2`` (m/s)
+``OBS_T``             3       position disturbance observer ``ê_t3`` (69)
+``OBS_R``             3       attitude disturbance observer ``ê_r3`` (12)/(29)/(50);
+                              absent for PD
+``HGO``               6       high-gain observer ``(π_1, x̂_r2)`` (42)–(43); output feedback only
+``W``                 3·N     RBF weights ``Ŵ`` (N, 3) row-major, (26)/(47); NN only
+====================  ======  ==========================================================
+"""
+import numpy as np
+from numba import njit
+
+# attitude controller kinds
+PD, MODEL_BASED, NN_FULL_STATE, NN_OUTPUT_FEEDBACK = 0, 1, 2, 3
+KIND_NAMES = ("pd", "model-based", "nn-full-state", "nn-output-feedback")
+
+# state offsets
+Q, DQ, QT, DQT, OBS_T, OBS_R = 0, 3, 6, 9, 12, 15
+PLANT_SIZE = 12
+HGO_FULL_STATE_W = 18   # where W starts for the full-state NN controller
+HGO = 18                # output feedback: (π_1, x̂_r2) at 18:24, W from 24
+
+# parameter offsets (3x3 matrices are stored row-major in 9 slots)
+P_INERTIA = 0          # true I_p
+P_INERTIA0 = 9         # nominal I_0 of M_0, C_0 (NN controllers)
+P_MASS = 18            # true m
+P_GRAVITY = 19
+P_MASS0 = 20           # position controller's model of m
+P_K1 = 21              # attitude K_1 (PD: K_p)
+P_K2 = 30              # attitude K_2 (PD: K_d)
+P_KOBS_R = 39          # attitude observer gain K
+P_K3 = 48              # position K_3
+P_K4 = 57              # position K_4
+P_KOBS_T = 66          # position observer gain K_d
+P_GAMMA = 75           # 3 adaptation gains γ_i (Γ_i = γ_i I)
+P_SIGMA = 78           # 3 σ_i
+P_EPSILON = 81         # high-gain observer ε (s)
+P_LAMBDA = 82          # high-gain observer λ̄_1
+P_PITCH_LIMIT = 83     # |pitch| (rad) beyond which the run is stopped (T singular at π/2)
+P_STATE_LIMIT = 84     # max |x_i| of the plant state before the run is called diverged
+P_REFERENCE = 85       # (4, 6): amplitude, frequency, phase, offset of (78)-(79)
+P_DISTURBANCE = 109    # (4, 6) of (80)
+P_NODES = 133          # N, number of RBF nodes
+P_WIDTH = 134          # RBF width b
+P_CENTRES = 135        # (N, 12) RBF centres
+P_FIXED_SIZE = 135
+
+
+@njit(cache=True)
+def weights_offset(kind):
+    """Index of the first RBF weight in the state vector of ``kind``."""
+    return HGO + 6 if kind == NN_OUTPUT_FEEDBACK else HGO_FULL_STATE_W
+
+
+def state_size(kind, nodes):
+    """Length of the closed-loop state vector for an attitude controller kind."""
+    if kind == PD:
+        return OBS_R
+    if kind == MODEL_BASED:
+        return OBS_R + 3
+    return weights_offset(kind) + 3 * nodes
+
+
+def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r, k3, k4,
+                     k_obs_t, gamma, sigma, epsilon, lam, pitch_limit, state_limit,
+                     reference, disturbance, centres, width):
+    """Pack the constants of one run into the flat vector ``p`` (see the offsets above)."""
+    centres = np.asarray(centres, dtype=float).reshape(-1, 12)
+    p = np.zeros(P_FIXED_SIZE + centres.size)
+
+    def put(offset, value):
+        value = np.asarray(value, dtype=float).ravel()
+        p[offset:offset + value.size] = value
+
+    put(P_INERTIA, inertia)
+    put(P_INERTIA0, inertia0)
+    put(P_MASS, mass)
+    put(P_GRAVITY, gravity)
+    put(P_MASS0, mass0)
+    put(P_K1, k1)
+    put(P_K2, k2)
+    put(P_KOBS_R, k_obs_r)
+    put(P_K3, k3)
+    put(P_K4, k4)
+    put(P_KOBS_T, k_obs_t)
+    put(P_GAMMA, np.broadcast_to(gamma, (3,)))
+    put(P_SIGMA, np.broadcast_to(sigma, (3,)))
+    put(P_EPSILON, epsilon)
+    put(P_LAMBDA, lam)
+    put(P_PITCH_LIMIT, pitch_limit)
+    put(P_STATE_LIMIT, state_limit)
+    put(P_REFERENCE, np.asarray(reference, dtype=float).reshape(4, 6))
+    put(P_DISTURBANCE, np.asarray(disturbance, dtype=float).reshape(4, 6))
+    put(P_NODES, centres.shape[0])
+    put(P_WIDTH, width)
+    put(P_CENTRES, centres)
+    return p

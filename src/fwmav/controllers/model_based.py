@@ -1,0 +1,47 @@
+"""Model-based attitude control with the nonlinear disturbance observer, eqs. (10)–(18).
+
+    u_r0 = −e_r1 − K_2 e_r2 − D̂_r + C_r(x_r1, x_r2) x_r2 + M_r(x_r1) α̇_r1      (18)
+
+with the true ``M_r``, ``C_r`` of the vehicle (eq. 1) and the observer (12)–(13).
+"""
+from numba import njit
+
+from ..observers.disturbance import disturbance_estimate, disturbance_observer_rate
+from ..vehicle.attitude import coriolis_matrix, inertia_matrix
+from .backstepping import tracking_errors
+from ..linalg3 import inv3, mv
+
+
+@njit(cache=True)
+def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs):
+    """Torque (18) and observer rate (12).
+
+    Parameters
+    ----------
+    x1, x2 : ndarray (3,)
+        Euler angles (rad) and their rates (rad/s).
+    x1d, dx1d, ddx1d : ndarray (3,)
+        Reference (78) and its derivatives.
+    z : ndarray (3,)
+        Observer state ``ê_r3``.
+    inertia : ndarray (3, 3)
+        ``I_p`` used by the model (the true one in the paper).
+    k1, k2, k_obs : ndarray (3, 3)
+        Gains ``K_1``, ``K_2`` and the observer gain ``K``.
+
+    Returns
+    -------
+    u : ndarray (3,)
+        Body torque, N·m.
+    dz : ndarray (3,)
+        ``dê_r3/dt``.
+    d_hat : ndarray (3,)
+        Disturbance estimate ``D̂_r`` (13).
+    """
+    e1, e2, alpha, dalpha = tracking_errors(x1, x2, x1d, dx1d, ddx1d, k1)
+    m = inertia_matrix(inertia, x1)
+    cx2 = mv(coriolis_matrix(inertia, x1, x2), x2)
+    d_hat = disturbance_estimate(z, k_obs, e2)                       # (13)
+    u = -e1 - mv(k2, e2) - d_hat + cx2 + mv(m, dalpha)                    # (18)
+    dz = disturbance_observer_rate(k_obs, inv3(m), u - cx2, d_hat, dalpha)  # (12)
+    return u, dz, d_hat

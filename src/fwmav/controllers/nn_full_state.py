@@ -1,0 +1,77 @@
+"""Full-state-feedback RBF neural-network attitude control, eqs. (24)–(30).
+
+    u_r1 = −e_r1 − K_2 e_r2 − D̂_r + C_0(x_r1, x_r2) α_r1 + Ŵᵀ S(Z)        (24)
+    dŴ_i/dt = −Γ_i [S_i(Z) e_r2i + σ_i Ŵ_i]                               (26)
+    dê_r3/dt = −K M_0⁻¹ (u_r1 − C_0 x_r2 + D̂_r)                            (29)
+
+with the network input ``Z = [x_r1, x_r2, ė_r2, α̇_r1]`` (after eq. 25) and the
+nominal model ``M_0``, ``C_0`` of :mod:`fwmav.controllers.nominal`.
+
+``ė_r2`` depends on the torque, which depends on ``S(Z)``: an algebraic loop. It
+is broken by taking ``ė_r2`` from the nominal error dynamics (27) without the
+network term and with the lumped disturbance taken as cancelled by the observer,
+``M_0 ė_r2 ≈ −e_r1 − (K_2 + C_0) e_r2`` (docs/paper-notes.md).
+
+The law is written once, :func:`nn_attitude_law`, for a rate signal that is the
+measured ``x_r2`` here and the high-gain estimate ``x̂_r2`` in the output-feedback
+controller (46)–(50).
+"""
+import numpy as np
+from numba import njit
+
+from ..observers.disturbance import disturbance_estimate, disturbance_observer_rate
+from .backstepping import tracking_errors
+from .nominal import nominal_coriolis_matrix, nominal_inertia_matrix
+from .rbf_network import adaptive_law, network_output, rbf_basis
+from ..linalg3 import inv3, mv
+
+
+@njit(cache=True)
+def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
+                    centres, width, gamma, sigma):
+    """Torque (24)/(46), adaptive law (26)/(47) and observer (29)/(50) for a given rate signal.
+
+    Parameters
+    ----------
+    x1 : ndarray (3,)
+        Measured Euler angles, rad.
+    rate : ndarray (3,)
+        Euler-angle rates used by the law: ``x_r2`` (24) or ``x̂_r2`` (46), rad/s.
+    x1d, dx1d, ddx1d : ndarray (3,)
+        Reference (78) and its derivatives.
+    z : ndarray (3,)
+        Observer state ``ê_r3``.
+    w : ndarray (nodes, 3)
+        Network weights ``Ŵ``.
+    inertia0 : ndarray (3, 3)
+        Nominal inertia ``I_0`` of ``M_0``, ``C_0``.
+    k1, k2, k_obs : ndarray (3, 3)
+        ``K_1``, ``K_2``, observer gain ``K``.
+    centres : ndarray (nodes, 12)
+        RBF centres; width : float, RBF width ``b``.
+    gamma, sigma : ndarray (3,)
+        Adaptation gains ``Γ_i = γ_i I`` and σ-modification constants.
+
+    Returns
+    -------
+    u, dz, dw, d_hat
+        Torque (N·m), ``dê_r3/dt``, ``dŴ/dt``, ``D̂_r``.
+    """
+    e1, e2, alpha, dalpha = tracking_errors(x1, rate, x1d, dx1d, ddx1d, k1)
+    m0_inv = inv3(nominal_inertia_matrix(inertia0, x1))
+    c0 = nominal_coriolis_matrix(inertia0, x1, rate)
+    d_hat = disturbance_estimate(z, k_obs, e2)                           # (13)
+    de2 = -mv(m0_inv, e1 + mv(k2 + c0, e2))                               # ė_r2 from (27)
+    s = rbf_basis(np.concatenate((x1, rate, de2, dalpha)), centres, width)
+    u = -e1 - mv(k2, e2) - d_hat + mv(c0, alpha) + network_output(w, s)                 # (24), (46)
+    dw = adaptive_law(s, e2, w, gamma, sigma)                             # (26), (47)
+    dz = disturbance_observer_rate(k_obs, m0_inv, u - mv(c0, rate), d_hat, np.zeros(3))  # (29), (50)
+    return u, dz, dw, d_hat
+
+
+@njit(cache=True)
+def nn_full_state_attitude(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
+                           centres, width, gamma, sigma):
+    """Full-state-feedback NN controller (24), (26), (29): the law fed with the measured rates."""
+    return nn_attitude_law(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
+                           centres, width, gamma, sigma)

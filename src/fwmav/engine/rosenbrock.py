@@ -1,0 +1,396 @@
+"""Rodas5P: an L-stable, stiffly accurate Rosenbrock method of order 5(4).
+
+The method itself (coefficients, one step, finite-difference Jacobian and
+``df/dt``, a dense LU for the stage systems, the error norm); the adaptive
+driver is :mod:`fwmav.engine.integrate`.
+
+Rodas5P (Steinebach 2023) has 8 stages, order 5 with an embedded order-4
+solution, is L-stable (``R(z) ~ 12.5/z`` for ``z -> -inf``) and stiffly
+accurate.  With ``W = I/(gamma h) - J``, ``J = df/dx(t, x)``,
+``f_t = df/dt(t, x)``, a step solves for ``i = 1..8``
+
+    W u_i = f(t + c_i h, x + sum_{j<i} a_ij u_j) + sum_{j<i} (C_ij / h) u_j
+            + h d_i f_t
+
+(Hairer & Wanner, Solving ODEs II, Sec. IV.7, eq. (7.4')).  The last rows of
+``a`` equal the solution weights, so the embedded solution is the argument of
+stage 8, the main solution is that plus ``u_8``, and ``u_8`` is the error
+estimate.
+
+References
+----------
+G. Steinebach, "Construction of Rosenbrock-Wanner method Rodas5P and numerical
+benchmarks within the Julia Differential Equations package", BIT Numer. Math.
+63, 27 (2023).  Coefficients: the double-precision values of that paper in
+the (a, C, c, d) form, as tabulated in SciML OrdinaryDiffEq.jl
+(``Rodas5PTableau``).  Checked here: the diagonal of ``Gamma`` is ``gamma``,
+``sum(b) = 1``, ``c`` and ``d`` are the row sums of ``alpha`` and ``Gamma``,
+several order conditions of orders 2-5 hold to 1e-14, and the tests measure
+orders 5 and 4.
+
+E. Hairer and G. Wanner, Solving Ordinary Differential Equations II, 2nd ed.,
+Springer 1996, Sec. IV.7.
+"""
+
+import numpy as np
+from numba import njit, types
+
+VEC = types.float64[::1]
+MAT = types.float64[:, ::1]
+IVEC = types.int64[::1]
+RHS_SIGNATURE = VEC(types.float64, VEC, VEC)
+RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
+
+#: Classical order of the main solution.
+ORDER = 5
+#: Order of the embedded solution (the error estimate is O(h**(ORDER))).
+EMBEDDED_ORDER = 4
+#: Number of stages.
+NSTAGES = 8
+#: Diagonal coefficient gamma.
+GAMMA = 0.21193756319429014
+
+_A = np.zeros((8, 8))
+_A[1, 0] = 3.0
+_A[2, :2] = [2.849394379747939, 0.45842242204463923]
+_A[3, :3] = [-6.954028509809101, 2.489845061869568, -10.358996098473584]
+_A[4, :4] = [2.8029986275628964, 0.5072464736228206, -0.3988312541770524,
+             -0.04721187230404641]
+_A[5, :5] = [-7.502846399306121, 2.561846144803919, -11.627539656261098,
+             -0.18268767659942256, 0.030198172008377946]
+_A[6, :6] = _A[5, :6] + np.eye(8)[5, :6]     # stiffly accurate: rows 6-8
+_A[7, :7] = _A[6, :7] + np.eye(8)[6, :7]     # are the solution weights
+
+_C = np.zeros((8, 8))
+_C[1, 0] = -14.155112264123755
+_C[2, :2] = [-17.97296035885952, -2.859693295451294]
+_C[3, :3] = [147.12150275711716, -1.41221402718213, 71.68940251302358]
+_C[4, :4] = [165.43517024871676, -0.4592823456491126, 42.90938336958603,
+             -5.961986721573306]
+_C[5, :5] = [24.854864614690072, -3.0009227002832186, 47.4931110020768,
+             5.5814197821558125, -0.6610691825249471]
+_C[6, :6] = [30.91273214028599, -3.1208243349937974, 77.79954646070892,
+             34.28646028294783, -19.097331116725623, -28.087943162872662]
+_C[7, :7] = [37.80277123390563, -3.2571969029072276, 112.26918849496327,
+             66.9347231244047, -40.06618937091002, -54.66780262877968,
+             -9.48861652309627]
+
+_CT = np.array([0.0, 0.6358126895828704, 0.4095798393397535,
+                0.9769306725060716, 0.4288403609558664, 1.0, 1.0, 1.0])
+_D = np.array([0.21193756319429014, -0.42387512638858027, -0.3384627126235924,
+               1.8046452872882734, 2.325825639765069, 0.0, 0.0, 0.0])
+
+#: Relative increment of the forward-difference Jacobian, larger than the
+#: textbook sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding error of
+#: f (~eps 1e9 |x|) over the increment makes a relative Jacobian error
+#: ~eps / JAC_REL, which a Rosenbrock step turns into a local error
+#: ~h rho |f|.  With sqrt(eps) that noise alone exceeded rtol = 1e-8 on the
+#: stiff linear test problem (and rtol = 1e-10 took 15x more steps); 1e-6 cuts
+#: it ~70x, and its truncation error stayed harmless on Van der Pol
+#: (eps = 1e-6) down to rtol = 1e-10.
+JAC_REL = 6.0e-6
+#: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
+#: floor_j), used by `rosenbrock_step`; the driver uses floor_j from the
+#: tolerances (`jacobian_floor`).
+JAC_FLOOR = 1.0e-3
+#: Smallest half-width of the central difference in t.
+DT_FLOOR = 1.0e-7
+
+
+@njit(types.void(VEC, types.float64, VEC), cache=True)
+def jacobian_floor(atol, rtol, floor):
+    """Increment floors for :func:`fd_jacobian` from the tolerances.
+
+    Parameters
+    ----------
+    atol, rtol : ndarray (n,), float
+        Tolerances.
+    floor : ndarray, shape (n,)
+        Output: ``max(atol_j / max(rtol, 1e-10), 1e-30)``, the magnitude
+        below which the error control of component ``j`` is absolute, taken
+        as its scale (tolerance-based floors as in CVODE and MATLAB numjac).
+        A fixed floor (1e-3) made Robertson at rtol = 1e-10 take 9x more
+        steps (truncation error in the tiny, quadratic ``y2``).
+    """
+    r = max(rtol, 1e-10)
+    for j in range(floor.size):
+        floor[j] = max(atol[j] / r, 1e-30)
+
+
+@njit(types.void(RHS_TYPE, types.float64, VEC, VEC, VEC, MAT, VEC, VEC),
+      cache=True)
+def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor):
+    """Forward-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side ``f(t, x, p)``.
+    t, x, p : float, ndarray (n,), ndarray
+        Time, state (not modified), parameters.
+    f0 : ndarray, shape (n,)
+        ``f(t, x, p)``, already evaluated.
+    J : ndarray, shape (n, n)
+        Output, overwritten.
+    xwork : ndarray, shape (n,)
+        Work array.
+    floor : ndarray, shape (n,)
+        Increment floors, e.g. from :func:`jacobian_floor`.
+
+    Notes
+    -----
+    Costs ``n`` evaluations of `rhs`.  Column ``j`` uses the increment
+    ``JAC_REL * max(|x_j|, floor_j)`` (signed like ``x_j``), rounded so
+    that ``x_j + delta`` is exactly representable; see `JAC_REL` for why it
+    is not ``sqrt(eps)``.
+    """
+    n = x.size
+    for j in range(n):
+        xwork[j] = x[j]
+    for j in range(n):
+        xj = x[j]
+        delta = JAC_REL * max(abs(xj), floor[j])
+        if xj < 0.0:
+            delta = -delta
+        xwork[j] = xj + delta
+        delta = xwork[j] - xj
+        fj = rhs(t, xwork, p)
+        xwork[j] = xj - delta
+        fm = rhs(t, xwork, p)
+        inv = 0.5 / delta
+        for i in range(n):
+            J[i, j] = (fj[i] - fm[i]) * inv
+        xwork[j] = xj
+
+
+@njit(types.void(RHS_TYPE, types.float64, VEC, VEC, VEC), cache=True)
+def fd_time_derivative(rhs, t, x, p, ft):
+    """Central-difference partial derivative ``df/dt`` at ``(t, x)``.
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side.
+    t, x, p : float, ndarray (n,), ndarray
+        Time, state, parameters.
+    ft : ndarray, shape (n,)
+        Output, overwritten.
+
+    Notes
+    -----
+    Two evaluations of `rhs`, at ``t -+ delta`` with
+    ``delta = max(DT_FLOOR, 64 eps |t|)``; the divisor is the exact distance
+    of the two sample times.
+    """
+    delta = max(DT_FLOOR, 64.0 * 2.220446049250313e-16 * abs(t))
+    tp = t + delta
+    tm = t - delta
+    fp = rhs(tp, x, p)
+    fm = rhs(tm, x, p)
+    inv = 1.0 / (tp - tm)
+    for i in range(x.size):
+        ft[i] = (fp[i] - fm[i]) * inv
+
+
+@njit(types.boolean(MAT, IVEC), cache=True)
+def lu_factor(W, piv):
+    """In-place LU factorisation with partial pivoting (``P W = L U``).
+
+    Parameters
+    ----------
+    W : ndarray, shape (n, n)
+        Overwritten by ``L`` (unit lower, below the diagonal) and ``U``.
+    piv : ndarray of int64, shape (n,)
+        Output: at step ``k`` rows ``k`` and ``piv[k]`` were swapped.
+
+    Returns
+    -------
+    bool
+        False if a pivot is zero or not finite (singular matrix).
+    """
+    n = W.shape[0]
+    for k in range(n):
+        pk = k
+        amax = abs(W[k, k])
+        for i in range(k + 1, n):
+            a = abs(W[i, k])
+            if a > amax:
+                amax = a
+                pk = i
+        if not (amax > 0.0 and amax < np.inf):
+            return False
+        piv[k] = pk
+        if pk != k:
+            for j in range(n):
+                tmp = W[k, j]
+                W[k, j] = W[pk, j]
+                W[pk, j] = tmp
+        inv = 1.0 / W[k, k]
+        for i in range(k + 1, n):
+            lik = W[i, k] * inv
+            W[i, k] = lik
+            if lik != 0.0:
+                for j in range(k + 1, n):
+                    W[i, j] -= lik * W[k, j]
+    return True
+
+
+@njit(types.void(MAT, IVEC, VEC), cache=True)
+def lu_solve(LU, piv, b):
+    """Solve ``W y = b`` in place from the output of :func:`lu_factor`.
+
+    Parameters
+    ----------
+    LU, piv : ndarray, shapes (n, n) and (n,) int64
+        Factors and pivots from :func:`lu_factor`.
+    b : ndarray, shape (n,)
+        Right-hand side, overwritten by the solution.
+    """
+    n = b.size
+    for k in range(n):
+        pk = piv[k]
+        if pk != k:
+            tmp = b[k]
+            b[k] = b[pk]
+            b[pk] = tmp
+    for i in range(1, n):
+        s = b[i]
+        for j in range(i):
+            s -= LU[i, j] * b[j]
+        b[i] = s
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= LU[i, j] * b[j]
+        b[i] = s / LU[i, i]
+
+
+@njit(types.boolean(RHS_TYPE, types.float64, VEC, types.float64, VEC, VEC,
+                    MAT, VEC, MAT, IVEC, MAT, VEC, VEC, VEC), cache=True)
+def rodas5p_stages(rhs, t, x, h, p, f0, J, ft, W, piv, K, xs, x_new, err):
+    """One Rodas5P step from ``(t, x)`` with given ``f``, Jacobian and ``f_t``.
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side.
+    t, x, h, p : float, ndarray (n,), float, ndarray
+        Time, state at `t` (not modified), step, parameters.
+    f0, J, ft : ndarray, shapes (n,), (n, n), (n,)
+        ``f``, ``df/dx`` and ``df/dt`` at ``(t, x)``.
+    W, piv, K : ndarray, shapes (n, n), (n,) int64, (8, n)
+        Work: LU factors of ``I/(gamma h) - J``, pivots, stages ``u_i``.
+    xs : ndarray, shape (n,)
+        Work: stage arguments; on return the embedded (order 4) solution.
+    x_new : ndarray, shape (n,)
+        Output: order-5 solution at ``t + h``.
+    err : ndarray, shape (n,)
+        Output: error estimate ``x_new - xs`` (= ``u_8``).
+
+    Returns
+    -------
+    bool
+        False if ``I/(gamma h) - J`` could not be factorised (outputs
+        undefined).  Costs 7 evaluations of `rhs`.
+    """
+    n = x.size
+    fac = 1.0 / (GAMMA * h)
+    for i in range(n):
+        for j in range(n):
+            W[i, j] = -J[i, j]
+        W[i, i] += fac
+    if not lu_factor(W, piv):
+        return False
+    inv_h = 1.0 / h
+    for s in range(NSTAGES):
+        if s == 0:
+            fs = f0
+        else:
+            for i in range(n):
+                acc = x[i]
+                for j in range(s):
+                    acc += _A[s, j] * K[j, i]
+                xs[i] = acc
+            fs = rhs(t + _CT[s] * h, xs, p)
+        hd = h * _D[s]
+        for i in range(n):
+            acc = fs[i] + hd * ft[i]
+            for j in range(s):
+                acc += (_C[s, j] * inv_h) * K[j, i]
+            K[s, i] = acc
+        lu_solve(W, piv, K[s])
+    for i in range(n):
+        err[i] = K[NSTAGES - 1, i]
+        x_new[i] = xs[i] + err[i]
+    return True
+
+
+@njit(types.float64(VEC, VEC, VEC, VEC, types.float64), cache=True)
+def error_norm(err, x, x_new, atol, rtol):
+    """Weighted RMS norm of an error estimate (Hairer's norm).
+
+    Parameters
+    ----------
+    err, x, x_new, atol : ndarray, shape (n,)
+        Error estimate, states at the start and end of the step, absolute
+        tolerances.
+    rtol : float
+        Relative tolerance.
+
+    Returns
+    -------
+    float
+        ``sqrt(mean((err_i / (atol_i + rtol max(|x_i|, |x_new_i|)))**2))``;
+        ``inf`` if it is not finite.
+    """
+    n = err.size
+    s = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * max(abs(x[i]), abs(x_new[i]))
+        q = err[i] / sc
+        s += q * q
+    r = np.sqrt(s / n)
+    if not r < np.inf:
+        return np.inf
+    return r
+
+
+@njit(types.Tuple((VEC, VEC))(RHS_TYPE, types.float64, VEC, types.float64,
+                              VEC), cache=True)
+def rosenbrock_step(rhs, t, x, h, p):
+    """One fixed Rodas5P step, Jacobian and ``df/dt`` by finite differences.
+
+    The Jacobian increment floor is `JAC_FLOOR` for every component.
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side ``f(t, x, p)``, e.g. a ``numba.cfunc``.
+    t, x, h, p : float, ndarray (n,), float, ndarray
+        Time, state at `t`, step (> 0), parameters.
+
+    Returns
+    -------
+    x_new : ndarray, shape (n,)
+        Order-5 solution at ``t + h`` (all NaN if the stage matrix is
+        singular).
+    err : ndarray, shape (n,)
+        Error estimate; ``x_new - err`` is the embedded order-4 solution.
+    """
+    n = x.size
+    f0 = rhs(t, x, p)
+    J = np.empty((n, n))
+    ft = np.empty(n)
+    xw = np.empty(n)
+    fd_jacobian(rhs, t, x, p, f0, J, xw, np.full(n, JAC_FLOOR))
+    fd_time_derivative(rhs, t, x, p, ft)
+    W = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)
+    K = np.empty((NSTAGES, n))
+    x_new = np.empty(n)
+    err = np.empty(n)
+    if not rodas5p_stages(rhs, t, x, h, p, f0, J, ft, W, piv, K, xw, x_new,
+                          err):
+        x_new[:] = np.nan
+        err[:] = np.nan
+    return x_new, err

@@ -1,0 +1,198 @@
+"""Scenarios as data: the TOML schema, its validation and the :class:`Scenario` record.
+
+A scenario fixes everything of a run except the vehicle: the attitude and
+position controllers with their gains, references, disturbances, initial
+conditions and horizon. The paper's four simulations (Sec. V) are shipped as
+``paper-pd``, ``paper-model-based``, ``paper-nn-full-state`` and
+``paper-nn-output-feedback``; any scenario runs on any vehicle.
+"""
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+
+import numpy as np
+
+from ..closed_loop.layout import KIND_NAMES
+from ..config import (as_float, as_spd_matrix, as_vector, read_toml, require,
+                      resolve_data_file)
+from ..errors import ConfigError
+
+DATA_DIR = Path(__file__).parent / "data"
+
+ATTITUDE_GAINS = {"pd": ("Kp", "Kd"),
+                  "model-based": ("K1", "K2", "observer_gain"),
+                  "nn-full-state": ("K1", "K2", "observer_gain"),
+                  "nn-output-feedback": ("K1", "K2", "observer_gain")}
+POSITION_GAINS = ("K3", "K4", "observer_gain")
+
+
+@dataclass(frozen=True)
+class Network:
+    """RBF network of the NN controllers (eqs. 24–26): not specified by the paper."""
+    nodes: int
+    centre_range: tuple
+    width: float
+    gamma: np.ndarray
+    sigma: np.ndarray
+
+    def centres(self):
+        """Centres evenly spaced on the diagonal of the box ``centre_range``¹², shape (nodes, 12)."""
+        lo, hi = self.centre_range
+        line = np.linspace(lo, hi, self.nodes) if self.nodes > 1 else np.array([0.5 * (lo + hi)])
+        return np.repeat(line[:, None], 12, axis=1)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One simulation, independent of the vehicle.
+
+    Attributes
+    ----------
+    name, description : str
+    duration, output_step : float
+        Horizon and sampling interval of the recorded signals, s.
+    rtol : float
+        Default relative tolerance of the integrator.
+    attitude_controller : str
+        ``pd``, ``model-based``, ``nn-full-state`` or ``nn-output-feedback``.
+    attitude_gains, position_gains : mapping of str to (3, 3) arrays
+        Symmetric positive-definite gains (see ``ATTITUDE_GAINS``, ``POSITION_GAINS``).
+    network : Network or None
+        NN controllers only.
+    nominal_inertia : str or ndarray
+        ``"principal"`` (diagonal of the vehicle's ``I_p``), ``"true"``, or a 3×3 matrix.
+    nominal_inertia_scale : float
+        Factor applied to the nominal inertia.
+    hgo_epsilon : float or "auto"; hgo_lambda : float
+        High-gain observer (42)–(43), output feedback only.
+    reference, disturbance : ndarray (4, 6)
+        Sinusoid tables (amplitude, frequency, phase, offset) for roll … z.
+    initial : ndarray (12,)
+        Angles, angle rates, position, velocity at t = 0.
+    pitch_limit : float
+        |pitch| in rad at which the run is stopped (T is singular at π/2).
+    """
+    name: str
+    description: str
+    duration: float
+    output_step: float
+    rtol: float
+    attitude_controller: str
+    attitude_gains: MappingProxyType
+    position_gains: MappingProxyType
+    network: Network | None
+    nominal_inertia: object
+    nominal_inertia_scale: float
+    hgo_epsilon: object
+    hgo_lambda: float
+    reference: np.ndarray
+    disturbance: np.ndarray
+    initial: np.ndarray
+    pitch_limit: float
+
+    @property
+    def kind(self):
+        """Integer code of the attitude controller (see :mod:`fwmav.closed_loop.layout`)."""
+        return KIND_NAMES.index(self.attitude_controller)
+
+
+def _gains(table, names, where):
+    out = {}
+    for n in names:
+        out[n] = as_spd_matrix(require(table, n, where), f"{where} {n}")
+    return MappingProxyType(out)
+
+
+def _sinusoids(data, section, source):
+    table = np.zeros((4, 6))
+    for j, (loop, cols) in enumerate((("attitude", slice(0, 3)), ("position", slice(3, 6)))):
+        sub = data.get(section, {}).get(loop, {})
+        where = f"{source} [{section}.{loop}]"
+        for i, key in enumerate(("amplitude", "frequency", "phase", "offset")):
+            table[i, cols] = as_vector(sub.get(key, 0.0), f"{where} {key}")
+    return table
+
+
+def scenario_from_dict(data, source="scenario"):
+    """Build and validate a :class:`Scenario` from parsed TOML."""
+    meta = require(data, "scenario", source)
+    att = require(data, "attitude", source)
+    pos = require(data, "position", source)
+    kind = require(att, "controller", f"{source} [attitude]")
+    if kind not in ATTITUDE_GAINS:
+        raise ConfigError(f"{source} [attitude] controller must be one of "
+                          f"{', '.join(ATTITUDE_GAINS)}; got {kind!r}")
+    if pos.get("controller", "model-based") != "model-based":
+        raise ConfigError(f"{source} [position] controller must be 'model-based'")
+    network = None
+    if kind.startswith("nn-"):
+        net = att.get("network", {})
+        where = f"{source} [attitude.network]"
+        nodes = net.get("nodes", 16)
+        if not isinstance(nodes, int) or nodes < 1:
+            raise ConfigError(f"{where} nodes must be a positive integer, got {nodes!r}")
+        lo, hi = (as_float(v, f"{where} centre_range") for v in net.get("centre_range", [-1.0, 1.0]))
+        if not lo < hi:
+            raise ConfigError(f"{where} centre_range must be increasing")
+        gamma = as_vector(net.get("gamma", 100.0), f"{where} gamma")
+        sigma = as_vector(net.get("sigma", 0.02), f"{where} sigma")
+        if np.any(gamma <= 0) or np.any(sigma <= 0):
+            raise ConfigError(f"{where} gamma and sigma must be positive")
+        network = Network(nodes, (lo, hi), as_float(net.get("width", 2.0), f"{where} width",
+                                                    positive=True), gamma, sigma)
+    nominal = att.get("nominal_model", {})
+    where = f"{source} [attitude.nominal_model]"
+    nominal_inertia = nominal.get("inertia", "principal")
+    if isinstance(nominal_inertia, str):
+        if nominal_inertia not in ("principal", "true"):
+            raise ConfigError(f"{where} inertia must be 'principal', 'true' or a 3x3 matrix")
+    else:
+        nominal_inertia = as_spd_matrix(nominal_inertia, f"{where} inertia")
+    hgo = att.get("high_gain_observer", {})
+    where = f"{source} [attitude.high_gain_observer]"
+    eps = hgo.get("epsilon", "auto")
+    if eps != "auto":
+        eps = as_float(eps, f"{where} epsilon", positive=True)
+    init = data.get("initial", {})
+    initial = np.concatenate([as_vector(init.get(k, 0.0), f"{source} [initial] {k}")
+                              for k in ("attitude", "attitude_rate", "position", "velocity")])
+    duration = as_float(meta.get("duration", 20.0), f"{source} duration", positive=True)
+    step = as_float(meta.get("output_step", 0.01), f"{source} output_step", positive=True)
+    if step > duration:
+        raise ConfigError(f"{source} output_step must not exceed duration")
+    return Scenario(
+        name=str(meta.get("name", Path(str(source)).stem)),
+        description=str(meta.get("description", "")),
+        duration=duration, output_step=step,
+        rtol=as_float(meta.get("rtol", 1e-8), f"{source} rtol", positive=True),
+        attitude_controller=kind,
+        attitude_gains=_gains(att, ATTITUDE_GAINS[kind], f"{source} [attitude]"),
+        position_gains=_gains(pos, POSITION_GAINS, f"{source} [position]"),
+        network=network,
+        nominal_inertia=nominal_inertia,
+        nominal_inertia_scale=as_float(nominal.get("inertia_scale", 1.0),
+                                       f"{source} [attitude.nominal_model] inertia_scale",
+                                       positive=True),
+        hgo_epsilon=eps,
+        hgo_lambda=as_float(hgo.get("lambda", 2.0), f"{where} lambda", positive=True),
+        reference=_sinusoids(data, "reference", source),
+        disturbance=_sinusoids(data, "disturbance", source),
+        initial=initial,
+        pitch_limit=np.deg2rad(as_float(meta.get("pitch_limit_deg", 85.0),
+                                        f"{source} pitch_limit_deg", positive=True)),
+    )
+
+
+def load_scenario(name_or_path):
+    """Load a shipped scenario by name (e.g. ``"paper-model-based"``) or a TOML file by path."""
+    path = resolve_data_file(name_or_path, DATA_DIR, "scenario")
+    return scenario_from_dict(read_toml(path), source=str(path))
+
+
+def shipped_scenarios():
+    """Names of the scenarios shipped with fwmav."""
+    return sorted(p.stem for p in DATA_DIR.glob("*.toml"))
+
+
+PAPER_SCENARIOS = ("paper-pd", "paper-model-based", "paper-nn-full-state",
+                   "paper-nn-output-feedback")

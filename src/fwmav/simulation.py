@@ -1,0 +1,200 @@
+"""Run a scenario on a vehicle: build the parameters and initial state, integrate, record.
+
+>>> from fwmav import simulate
+>>> result = simulate("paper-model-based", "hummingbird-robot")   # doctest: +SKIP
+>>> result["e_roll"]                                               # doctest: +SKIP
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .closed_loop import dynamics
+from .closed_loop.layout import (DQ, HGO, NN_OUTPUT_FEEDBACK, OBS_R, OBS_T, PD, Q, QT, DQT,
+                                 KIND_NAMES, parameter_vector, state_size)
+from .controllers.backstepping import tracking_errors
+from .engine import integrate as engine
+from .engine.result import SimulationResult
+from .errors import ConfigError
+from .references import sinusoid
+from .scenarios.model import Scenario, load_scenario
+from .vehicle.model import Vehicle, load_vehicle
+
+ATOL_PER_RTOL = 1e-3     # absolute tolerance = ATOL_PER_RTOL * rtol on every state
+STATE_LIMIT = 1e6        # |plant state| beyond which a run is called diverged
+
+
+@dataclass(frozen=True)
+class Run:
+    """Everything the integrator needs for one scenario on one vehicle."""
+    scenario: Scenario
+    vehicle: Vehicle
+    kind: int
+    p: np.ndarray
+    x0: np.ndarray
+    t: np.ndarray
+
+
+def nominal_inertia(scenario, vehicle):
+    """The inertia ``I_0`` of the NN controllers' nominal model ``M_0 = Tᵀ I_0 T``."""
+    if isinstance(scenario.nominal_inertia, str):
+        i0 = (vehicle.inertia if scenario.nominal_inertia == "true"
+              else np.diag(np.diag(vehicle.inertia)))
+    else:
+        i0 = scenario.nominal_inertia
+    return scenario.nominal_inertia_scale * i0
+
+
+def high_gain_epsilon(scenario, vehicle):
+    """``ε`` of (42)–(43); ``"auto"`` is ``0.1 λ̄_1 λ_min(I_0) / λ_max(K_2)`` (docs/paper-notes.md)."""
+    if scenario.hgo_epsilon != "auto":
+        return float(scenario.hgo_epsilon)
+    i0 = nominal_inertia(scenario, vehicle)
+    k2 = scenario.attitude_gains["K2"]
+    return 0.1 * scenario.hgo_lambda * np.linalg.eigvalsh(i0).min() / np.linalg.eigvalsh(k2).max()
+
+
+def build_run(scenario, vehicle):
+    """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
+    g = scenario.attitude_gains
+    gp = scenario.position_gains
+    kind = scenario.kind
+    net = scenario.network
+    eye = np.eye(3)
+    k1 = g["Kp"] if kind == PD else g["K1"]
+    k2 = g["Kd"] if kind == PD else g["K2"]
+    k_obs_r = eye if kind == PD else g["observer_gain"]
+    p = parameter_vector(
+        inertia=vehicle.inertia, inertia0=nominal_inertia(scenario, vehicle), mass=vehicle.mass,
+        gravity=vehicle.gravity, mass0=vehicle.mass, k1=k1, k2=k2, k_obs_r=k_obs_r,
+        k3=gp["K3"], k4=gp["K4"], k_obs_t=gp["observer_gain"],
+        gamma=net.gamma if net else 0.0, sigma=net.sigma if net else 0.0,
+        epsilon=high_gain_epsilon(scenario, vehicle) if kind == NN_OUTPUT_FEEDBACK else 1.0,
+        lam=scenario.hgo_lambda, pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
+        reference=scenario.reference, disturbance=scenario.disturbance,
+        centres=net.centres() if net else np.zeros((0, 12)), width=net.width if net else 1.0)
+
+    x0 = np.zeros(state_size(kind, net.nodes if net else 0))
+    x0[:12] = scenario.initial
+    ref, dref, ddref = sinusoid(0.0, scenario.reference)
+    # Observers start from D̂(0) = 0: ê_3(0) = −K e_2(0) (13), (67).
+    _, et2, _, _ = tracking_errors(x0[QT:QT + 3], x0[DQT:DQT + 3], ref[3:], dref[3:], ddref[3:],
+                                   gp["K3"])
+    x0[OBS_T:OBS_T + 3] = -gp["observer_gain"] @ et2
+    if kind != PD:
+        rate = x0[DQ:DQ + 3]
+        if kind == NN_OUTPUT_FEEDBACK:
+            # The high-gain observer starts at the measured angles with zero rate.
+            x0[HGO:HGO + 3] = x0[Q:Q + 3]
+            rate = np.zeros(3)
+        _, er2, _, _ = tracking_errors(x0[Q:Q + 3], rate, ref[:3], dref[:3], ddref[:3], k1)
+        x0[OBS_R:OBS_R + 3] = -k_obs_r @ er2
+    n_out = int(round(scenario.duration / scenario.output_step))
+    t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
+    return Run(scenario, vehicle, kind, p, x0, t)
+
+
+def _as_scenario(s):
+    return s if isinstance(s, Scenario) else load_scenario(s)
+
+
+def _as_vehicle(v):
+    return v if isinstance(v, Vehicle) else load_vehicle(v)
+
+
+def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None, callback=None):
+    """Simulate a scenario on a vehicle and return a :class:`SimulationResult`.
+
+    Parameters
+    ----------
+    scenario : str, path or Scenario
+        Shipped scenario name, TOML path, or a loaded :class:`Scenario`.
+    vehicle : str, path or Vehicle
+        Shipped vehicle name, TOML path, or a loaded :class:`Vehicle`.
+    rtol : float, optional
+        Relative tolerance of the integrator (default: the scenario's); the absolute
+        tolerance is ``ATOL_PER_RTOL * rtol`` on every state.
+    duration : float, optional
+        Override the scenario's horizon (s).
+    callback : callable, optional
+        Called with the simulated time reached, about once per simulated second.
+
+    Returns
+    -------
+    SimulationResult
+        Sampled every ``scenario.output_step``; a run that diverged or failed has a
+        non-zero ``status``, a ``message`` and NaN samples after ``t_stop``.
+    """
+    scenario, vehicle = _as_scenario(scenario), _as_vehicle(vehicle)
+    if duration is not None:
+        from dataclasses import replace
+        scenario = replace(scenario, duration=float(duration))
+    rtol = scenario.rtol if rtol is None else float(rtol)
+    if not 0 < rtol < 1:
+        raise ConfigError(f"rtol must be in (0, 1), got {rtol:g}")
+    run = build_run(scenario, vehicle)
+    states, status, t_stop, stats = integrate_run(run, rtol, callback)
+    return record(run, states, status, t_stop, stats)
+
+
+CHUNK = 100              # output samples per call of the compiled integrator
+MAX_STEPS = 10_000_000   # per chunk
+
+
+def integrate_run(run, rtol, callback=None):
+    """Integrate a :class:`Run` chunk by chunk; returns ``(states, status, t_stop, stats)``."""
+    atol = np.full(run.x0.size, ATOL_PER_RTOL * rtol)
+    states = np.full((run.t.size, run.x0.size), np.nan)
+    states[0] = run.x0
+    stats = np.zeros(4, dtype=np.int64)
+    status, t_stop = engine.SUCCESS, run.t[0]
+    for start in range(0, run.t.size - 1, CHUNK):
+        t_chunk = run.t[start:start + CHUNK + 1]
+        x, status, t_stop, s = engine.integrate(dynamics.RHS[run.kind], dynamics.guard,
+                                                states[start].copy(), t_chunk, run.p, rtol,
+                                                atol, 0.0, np.inf, MAX_STEPS)
+        states[start:start + t_chunk.size] = x
+        stats += s
+        if callback is not None:
+            callback(t_stop)
+        if status != engine.SUCCESS:
+            break
+    return states, status, t_stop, stats
+
+
+def failure_message(status, t_stop):
+    """Human-readable reason a run stopped."""
+    if status == engine.SUCCESS:
+        return "ok"
+    if status == engine.GUARD_BASE + dynamics.PITCH_SINGULAR:
+        why = "|pitch| reached the limit (T(q) is singular at 90 deg)"
+    elif status == engine.GUARD_BASE + dynamics.BLOW_UP:
+        why = f"a state exceeded {STATE_LIMIT:g}"
+    else:
+        why = engine.status_message(status)
+    return f"diverged at t = {t_stop:.6g} s: {why}"
+
+
+def record(run, states, status, t_stop, stats):
+    """Turn integrated states into a :class:`SimulationResult` with the named signals."""
+    u, d, d_hat = dynamics.signals(run.kind, run.t, states, run.p)
+    ref = np.array([sinusoid(ti, run.scenario.reference)[0] for ti in run.t])
+    ref[~np.isfinite(states[:, 0])] = np.nan
+    pose = np.concatenate([states[:, Q:Q + 3], states[:, QT:QT + 3]], axis=1)
+    rates = np.concatenate([states[:, DQ:DQ + 3], states[:, DQT:DQT + 3]], axis=1)
+    axes = ("roll", "pitch", "yaw", "x", "y", "z")
+    rate_names = ("roll_rate", "pitch_rate", "yaw_rate", "vx", "vy", "vz")
+    sig = {}
+    for j, a in enumerate(axes):
+        sig[a] = pose[:, j]
+    for j, a in enumerate(rate_names):
+        sig[a] = rates[:, j]
+    for prefix, arr in (("{}_ref", ref), ("e_{}", pose - ref), ("u_{}", u), ("d_{}", d),
+                        ("d_hat_{}", d_hat)):
+        for j, a in enumerate(axes):
+            sig[prefix.format(a)] = arr[:, j]
+    return SimulationResult(
+        scenario=run.scenario.name, vehicle=run.vehicle.name,
+        attitude_controller=KIND_NAMES[run.kind], t=run.t, signals=sig, status=int(status),
+        message=failure_message(status, t_stop), t_stop=float(t_stop),
+        stats=dict(zip(("steps", "rejected", "rhs_evaluations", "jacobians"),
+                       (int(s) for s in stats))))

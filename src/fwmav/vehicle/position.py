@@ -1,0 +1,27 @@
+"""Position dynamics of the FWMAV, eqs. (61)–(63).
+
+    M_t q̈_t + G_t = R_IB(q_r) u_t + D_t                                 (61)
+
+with ``M_t = m I₃`` and ``G_t = [0, 0, −m g]``. As printed, gravity enters as
+``−G_t = +m g`` along the third inertial axis: the inertial z axis points down
+(north–east–down convention). ``u_t`` is the force in the body frame; the
+attitude couples into this loop through ``R_IB(q_r)``.
+"""
+import numpy as np
+from numba import njit
+
+from .kinematics import rotation_inertial_from_body
+from ..linalg3 import mv
+
+
+@njit(cache=True)
+def gravity_vector(mass, gravity):
+    """``G_t = [0, 0, −m g]`` of eq. (61)."""
+    return np.array([0.0, 0.0, -mass * gravity])
+
+
+@njit(cache=True)
+def position_acceleration(mass, gravity, q, force, disturbance):
+    """``q̈_t = M_t⁻¹ [R_IB(q_r) u_t + D_t − G_t]``, eq. (63)."""
+    return (mv(rotation_inertial_from_body(q), force) + disturbance
+            - gravity_vector(mass, gravity)) / mass

@@ -1,0 +1,170 @@
+"""Tests of the paper's figures: file names, valid PNGs, early stops, speed."""
+
+import struct
+import subprocess
+import sys
+import time
+
+import matplotlib
+import numpy as np
+import pytest
+
+import fwmav.analysis.figures as figures
+from fwmav.analysis.figures import (
+    FIGURE_KINDS,
+    PAPER_FIGURES,
+    comparison_figure,
+    figure_caption,
+    figure_filename,
+    scenario_figures,
+)
+from fwmav.engine.result import ATTITUDE_AXES, SIGNAL_NAMES, SimulationResult
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def synthetic_result(controller, duration=20.0, samples=20001, stopped_at=None):
+    """Decaying sinusoids; the PD loop has no observer (NaN estimates)."""
+    t = np.linspace(0.0, duration, samples)
+    signals = {}
+    for i, name in enumerate(SIGNAL_NAMES):
+        scale = 1e-3 if name.startswith("e_") else 1.0
+        signals[name] = scale * np.exp(-0.5 * t) * np.sin(np.pi * t + i)
+    if controller == "pd":
+        for axis in ATTITUDE_AXES:
+            signals[f"d_hat_{axis}"] = np.full_like(t, np.nan)
+    fields = {}
+    if stopped_at is not None:
+        keep = t <= stopped_at
+        t = t[keep]
+        signals = {name: values[keep] * np.exp(8 * t) for name, values in signals.items()}
+        signals["pitch"][-1] = np.inf
+        fields = dict(status=1, message=f"diverged at t = {stopped_at} s: |pitch| reached 85 deg")
+    return SimulationResult(scenario=f"paper-{controller}", vehicle="unit",
+                            attitude_controller=controller, t=t, signals=signals, **fields)
+
+
+def png_size(path):
+    """Width and height of a PNG file, checking its signature and IHDR chunk."""
+    data = path.read_bytes()
+    assert data[:8] == PNG_SIGNATURE
+    assert data[12:16] == b"IHDR"
+    assert data[-8:-4] == b"IEND"
+    return struct.unpack(">II", data[16:24])
+
+
+def expected_names():
+    return [
+        f"fig{first + k:02d}_{controller.replace('-', '_')}_{kind}.png"
+        for controller, first in PAPER_FIGURES.items()
+        for k, kind in enumerate(FIGURE_KINDS)
+    ]
+
+
+def test_paper_figure_table():
+    assert dict(PAPER_FIGURES) == {
+        "pd": 4, "model-based": 10, "nn-full-state": 16, "nn-output-feedback": 22,
+    }
+    assert FIGURE_KINDS == ("attitude_tracking", "position_tracking", "attitude_errors",
+                            "position_errors", "attitude_inputs", "position_inputs")
+    names = expected_names()
+    assert names[0] == "fig04_pd_attitude_tracking.png"
+    assert names[-1] == "fig27_nn_output_feedback_position_inputs.png"
+    assert [figure_filename(c, k) for c in PAPER_FIGURES for k in FIGURE_KINDS] == names
+
+
+def test_captions_follow_the_paper():
+    assert figure_caption("pd", "attitude_tracking") == (
+        "Fig. 4. Tracking performances of the attitude q_r by the PD control.")
+    assert figure_caption("model-based", "attitude_inputs") == (
+        "Fig. 14. Control inputs u_r0 of the attitude control by the model-based control.")
+    assert figure_caption("nn-output-feedback", "position_errors") == (
+        "Fig. 25. Tracking errors e_t1 of the position by the NN control with output feedback.")
+
+
+@pytest.fixture(scope="module")
+def all_figures(tmp_path_factory):
+    """All 25 figures, written once; prints the time taken."""
+    outdir = tmp_path_factory.mktemp("figures") / "new" / "dir"  # created on demand
+    results = [synthetic_result(c, stopped_at=0.83 if c == "pd" else None)
+               for c in PAPER_FIGURES]
+    start = time.perf_counter()
+    paths = [path for result in results for path in scenario_figures(result, outdir)]
+    paths.append(comparison_figure(results, outdir))
+    elapsed = time.perf_counter() - start
+    print(f"\n25 figures written in {elapsed:.2f} s")
+    return outdir, paths
+
+
+def test_the_24_paper_figures_and_the_comparison_are_written(all_figures):
+    outdir, paths = all_figures
+    assert [p.name for p in paths] == expected_names() + ["comparison.png"]
+    assert sorted(p.name for p in outdir.iterdir()) == sorted(p.name for p in paths)
+
+
+def test_files_are_valid_pngs_of_sensible_size(all_figures):
+    _, paths = all_figures
+    for path in paths:
+        width, height = png_size(path)
+        assert 400 <= width <= 2000 and 400 <= height <= 2000
+        assert 10_000 < path.stat().st_size < 2_000_000
+
+
+def test_failed_run_still_draws_with_its_message(tmp_path, monkeypatch):
+    result = synthetic_result("nn-full-state", stopped_at=0.5)
+    pages = []
+    original_save = figures._save
+
+    def capture(figure, path):
+        pages.append([text.get_text() for text in figure.texts])
+        return original_save(figure, path)
+
+    monkeypatch.setattr(figures, "_save", capture)
+    paths = scenario_figures(result, tmp_path)
+    assert len(paths) == len(pages) == 6
+    for path, texts in zip(paths, pages):
+        png_size(path)
+        assert any(result.message in text for text in texts)
+
+
+def test_comparison_of_a_single_run(tmp_path):
+    path = comparison_figure([synthetic_result("model-based")], tmp_path)
+    assert path == tmp_path / "comparison.png"
+    png_size(path)
+
+
+def test_degenerate_runs_still_draw(tmp_path):
+    zero = SimulationResult("zero", "unit", "pd", np.linspace(0.0, 1.0, 11),
+                            {name: np.zeros(11) for name in SIGNAL_NAMES})
+    empty = SimulationResult("empty", "unit", "model-based", np.array([]),
+                             {name: np.array([]) for name in SIGNAL_NAMES},
+                             status=3, message="failed before the first step")
+    for result in (zero, empty):
+        for path in scenario_figures(result, tmp_path / result.scenario):
+            png_size(path)
+    png_size(comparison_figure([zero, empty], tmp_path))  # nothing positive on a log axis
+    png_size(comparison_figure([], tmp_path / "none"))
+
+
+def test_unknown_controller_is_rejected(tmp_path):
+    signals = {name: np.zeros(3) for name in SIGNAL_NAMES}
+    result = SimulationResult("s", "v", "lqr", np.arange(3.0), signals)
+    with pytest.raises(ValueError, match="known: pd, model-based"):
+        scenario_figures(result, tmp_path)
+
+
+def test_pyplot_is_not_imported():
+    code = (
+        "import sys, numpy as np\n"
+        "from fwmav.analysis.figures import scenario_figures\n"
+        "print('matplotlib.pyplot' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_global_backend_is_untouched(tmp_path):
+    before = matplotlib.get_backend()
+    scenario_figures(synthetic_result("pd", samples=201), tmp_path)
+    assert matplotlib.get_backend() == before

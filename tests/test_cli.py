@@ -1,0 +1,80 @@
+"""The command line end to end on short horizons, and its handling of bad input."""
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from fwmav.cli import main
+from fwmav.engine.result import SIGNAL_NAMES
+
+
+def test_simulate_writes_timeseries_and_metrics_at_full_precision(tmp_path, capsys):
+    code = main(["simulate", "paper-model-based", "--vehicle", "unit", "--duration", "0.5",
+                 "--out", str(tmp_path)])
+    assert code == 0
+    ts = pd.read_csv(tmp_path / "timeseries.csv")
+    assert list(ts.columns) == ["t", *SIGNAL_NAMES]
+    assert len(ts) == 51 and ts["t"].iloc[-1] == pytest.approx(0.5)
+    assert (ts["e_roll"] == ts["roll"] - ts["roll_ref"]).mean() > 0.9
+    text = (tmp_path / "timeseries.csv").read_text().splitlines()[10]
+    assert max(len(v) for v in text.split(",")) >= 17          # 17 significant digits
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert list(metrics.columns)[:6] == ["scenario", "loop", "axis", "rms_error", "max_error",
+                                         "rms_input"]
+    assert len(metrics) == 6
+
+
+def test_pd_timeseries_has_empty_attitude_estimates(tmp_path):
+    assert main(["simulate", "paper-pd", "--duration", "0.2", "--out", str(tmp_path)]) == 0
+    ts = pd.read_csv(tmp_path / "timeseries.csv")
+    assert ts["d_hat_roll"].isna().all() and ts["d_hat_x"].notna().all()
+
+
+def test_reproduce_writes_24_paper_figures_comparison_and_metrics(tmp_path):
+    assert main(["reproduce", "--vehicle", "unit", "--duration", "0.3", "--out",
+                 str(tmp_path)]) == 0
+    figures = sorted(p.name for p in (tmp_path / "figures").glob("fig*.png"))
+    assert len(figures) == 24
+    assert [f[:5] for f in figures] == [f"fig{n:02d}" for n in range(4, 28)]
+    assert (tmp_path / "figures" / "comparison.png").stat().st_size > 10_000
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert len(metrics) == 4 * 6
+    assert set(metrics["scenario"]) == {"paper-pd", "paper-model-based", "paper-nn-full-state",
+                                        "paper-nn-output-feedback"}
+
+
+@pytest.mark.parametrize("args, message", [
+    (["simulate", "paper-lqr"], "unknown scenario 'paper-lqr'"),
+    (["simulate", "paper-pd", "--vehicle", "nowhere"], "unknown vehicle 'nowhere'"),
+])
+def test_bad_names_end_with_one_message_and_exit_code_2(tmp_path, capsys, args, message):
+    assert main([*args, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_bad_files_end_with_one_clear_message_without_traceback(tmp_path):
+    vehicle = tmp_path / "bad.toml"
+    vehicle.write_text("[vehicle]\nmass = 1.0\ninertia = [[1,0,0],[0,-2,0],[0,0,1]]\n")
+    scenario = tmp_path / "neg.toml"
+    from fwmav.scenarios.model import DATA_DIR
+    scenario.write_text((DATA_DIR / "paper-model-based.toml").read_text()
+                        .replace("K2 = 500.0", "K2 = -500.0"))
+    malformed = tmp_path / "broken.toml"
+    malformed.write_text("[scenario\n")
+    for args, message in ((["paper-pd", "--vehicle", str(vehicle)], "positive definite"),
+                          ([str(scenario)], "K2 must be positive definite"),
+                          ([str(malformed)], "malformed TOML")):
+        proc = subprocess.run([sys.executable, "-m", "fwmav.cli", "simulate", *args, "--out",
+                               str(tmp_path / "out")], capture_output=True, text=True)
+        assert proc.returncode == 2
+        assert message in proc.stderr
+        assert "Traceback" not in proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_negative_rtol_is_rejected_by_the_parser(tmp_path):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "paper-pd", "--rtol", "-1", "--out", str(tmp_path)])
+    assert exc.value.code == 2
