@@ -88,7 +88,7 @@ _D = np.array([0.21193756319429014, -0.42387512638858027, -0.3384627126235924,
 #: stiff linear test problem (and rtol = 1e-10 took 15x more steps); 1e-6 cuts
 #: it ~70x, and its truncation error stayed harmless on Van der Pol
 #: (eps = 1e-6) down to rtol = 1e-10.
-JAC_REL = 6.0e-6
+JAC_REL = 1.0e-6
 #: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
 #: floor_j), used by `rosenbrock_step`; the driver uses floor_j from the
 #: tolerances (`jacobian_floor`).
@@ -155,11 +155,9 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor):
         xwork[j] = xj + delta
         delta = xwork[j] - xj
         fj = rhs(t, xwork, p)
-        xwork[j] = xj - delta
-        fm = rhs(t, xwork, p)
-        inv = 0.5 / delta
+        inv = 1.0 / delta
         for i in range(n):
-            J[i, j] = (fj[i] - fm[i]) * inv
+            J[i, j] = (fj[i] - f0[i]) * inv
         xwork[j] = xj
 
 

@@ -1,0 +1,99 @@
+"""Closed loops on the paper's scenarios meet error bounds; divergence ends cleanly."""
+import numpy as np
+import pytest
+
+from fwmav.simulation import simulate
+
+ATT = ("e_roll", "e_pitch", "e_yaw")
+POS = ("e_x", "e_y", "e_z")
+
+
+def max_error(result, names, t_from):
+    window = result.t >= t_from
+    return max(np.abs(result[n][window]).max() for n in names)
+
+
+@pytest.fixture(scope="module")
+def hummingbird():
+    """The four scenarios on the default vehicle, 6 s each (steady state after ~1 s)."""
+    return {name: simulate(name, "hummingbird-robot", duration=6.0)
+            for name in ("paper-pd", "paper-model-based", "paper-nn-full-state",
+                         "paper-nn-output-feedback")}
+
+
+def test_all_paper_scenarios_run_to_the_end_on_the_default_vehicle(hummingbird):
+    for name, r in hummingbird.items():
+        assert r.succeeded, (name, r.message)
+        assert np.all(np.isfinite(r["e_roll"]))
+
+
+def test_pd_attitude_error_is_disturbance_over_stiffness(hummingbird):
+    # Steady state of (81) under (80): e ≈ −D/K_p, |D| ≤ 10 N·m, K_p = 30000.
+    err = max_error(hummingbird["paper-pd"], ATT, 3.0)
+    assert 0.8 * 10 / 30000 < err < 1.2 * 10 / 30000
+
+
+def test_model_based_attitude_error_is_set_by_the_observer_lag(hummingbird):
+    # D̃ ≈ −M_r K⁻¹ Ḋ (15) ⇒ e_r2 ≈ D̃/K_2, e_r1 ≈ e_r2/K_1: about 1e-11 rad.
+    err = max_error(hummingbird["paper-model-based"], ATT, 3.0)
+    assert 1e-12 < err < 5e-11
+
+
+@pytest.mark.parametrize("name", ["paper-nn-full-state", "paper-nn-output-feedback"])
+def test_nn_controllers_converge_far_below_pd(hummingbird, name):
+    err = max_error(hummingbird[name], ATT, 3.0)
+    assert err < 1e-9
+    assert err < 1e-4 * max_error(hummingbird["paper-pd"], ATT, 3.0)
+
+
+@pytest.mark.parametrize("name", ["paper-pd", "paper-model-based", "paper-nn-full-state",
+                                  "paper-nn-output-feedback"])
+def test_position_error_is_set_by_the_position_observer_lag(hummingbird, name):
+    # D̃_t ≈ −m K_d⁻¹ Ḋ_t, e_t2 ≈ D̃_t/K_4, e_t1 ≈ e_t2/K_3 (70), (73).
+    r = hummingbird[name]
+    from fwmav.scenarios.model import load_scenario
+    g = load_scenario(name).position_gains
+    m = 12.4481e-3
+    bound = 10 * m / g["observer_gain"][0, 0] / g["K4"][0, 0] / g["K3"][0, 0]
+    err = max_error(r, POS, 3.0)
+    assert 0.5 * bound < err < 2.0 * bound
+
+
+def test_observers_estimate_the_disturbance(hummingbird):
+    r = hummingbird["paper-model-based"]
+    window = r.t >= 3.0
+    for axis in ("roll", "pitch", "yaw", "x", "y", "z"):
+        d, d_hat = r[f"d_{axis}"][window], r[f"d_hat_{axis}"][window]
+        assert np.abs(d_hat - d).max() < 0.01 * np.abs(d).max()
+
+
+def test_pd_on_unit_vehicle_diverges_with_a_clear_status_not_a_hang():
+    r = simulate("paper-pd", "unit", duration=5.0)
+    assert not r.succeeded
+    assert r.t_stop < 2.0
+    assert r.message.startswith("diverged at t =")
+    assert np.all(np.isnan(r["roll"][r.t > r.t_stop + 0.01]))
+
+
+def test_engine_matches_a_tight_tolerance_solve():
+    """Default tolerance against rtol = 1e-11 on the well-conditioned unit vehicle."""
+    loose = simulate("paper-model-based", "unit", duration=2.0)
+    tight = simulate("paper-model-based", "unit", duration=2.0, rtol=1e-11)
+    for name in ATT + POS:
+        scale = np.abs(tight[name]).max()
+        assert np.abs(loose[name] - tight[name]).max() < 1e-5 * scale
+
+
+def test_engine_matches_independent_scipy_radau_solve():
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from reference_numpy import Reference
+    from fwmav.scenarios.model import load_scenario
+    from fwmav.vehicle.model import load_vehicle
+    from dataclasses import replace
+    sc = replace(load_scenario("paper-model-based"), duration=1.0)
+    ref = Reference(sc, load_vehicle("unit")).solve(rtol=1e-10)
+    ours = simulate(sc, "unit", rtol=1e-10)
+    np.testing.assert_allclose(ours["roll"], ref.y[0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(ours["x"], ref.y[6], rtol=0, atol=1e-9)
