@@ -4,6 +4,7 @@ import pytest
 
 from fwmav.simulation import simulate
 
+T_FROM = 1.0
 ATT = ("e_roll", "e_pitch", "e_yaw")
 POS = ("e_x", "e_y", "e_z")
 
@@ -15,8 +16,12 @@ def max_error(result, names, t_from):
 
 @pytest.fixture(scope="module")
 def hummingbird():
-    """The four scenarios on the default vehicle, 6 s each (steady state after ~1 s)."""
-    return {name: simulate(name, "hummingbird-robot", duration=6.0)
+    """The four scenarios on the default vehicle for 3.5 s.
+
+    Transients decay within 0.1 s; the window t ≥ 1 s holds the peaks of D = 10 sin t (π/2) and
+    of Ḋ (π), so the analytic steady-state bounds below are attained in it.
+    """
+    return {name: simulate(name, "hummingbird-robot", duration=3.5)
             for name in ("paper-pd", "paper-model-based", "paper-nn-full-state",
                          "paper-nn-output-feedback")}
 
@@ -29,21 +34,21 @@ def test_all_paper_scenarios_run_to_the_end_on_the_default_vehicle(hummingbird):
 
 def test_pd_attitude_error_is_disturbance_over_stiffness(hummingbird):
     # Steady state of (81) under (80): e ≈ −D/K_p, |D| ≤ 10 N·m, K_p = 30000.
-    err = max_error(hummingbird["paper-pd"], ATT, 3.0)
+    err = max_error(hummingbird["paper-pd"], ATT, T_FROM)
     assert 0.8 * 10 / 30000 < err < 1.2 * 10 / 30000
 
 
 def test_model_based_attitude_error_is_set_by_the_observer_lag(hummingbird):
     # D̃ ≈ −M_r K⁻¹ Ḋ (15) ⇒ e_r2 ≈ D̃/K_2, e_r1 ≈ e_r2/K_1: about 1e-11 rad.
-    err = max_error(hummingbird["paper-model-based"], ATT, 3.0)
+    err = max_error(hummingbird["paper-model-based"], ATT, T_FROM)
     assert 1e-12 < err < 5e-11
 
 
 @pytest.mark.parametrize("name", ["paper-nn-full-state", "paper-nn-output-feedback"])
 def test_nn_controllers_converge_far_below_pd(hummingbird, name):
-    err = max_error(hummingbird[name], ATT, 3.0)
+    err = max_error(hummingbird[name], ATT, T_FROM)
     assert err < 1e-9
-    assert err < 1e-4 * max_error(hummingbird["paper-pd"], ATT, 3.0)
+    assert err < 1e-4 * max_error(hummingbird["paper-pd"], ATT, T_FROM)
 
 
 @pytest.mark.parametrize("name", ["paper-pd", "paper-model-based", "paper-nn-full-state",
@@ -55,13 +60,13 @@ def test_position_error_is_set_by_the_position_observer_lag(hummingbird, name):
     g = load_scenario(name).position_gains
     m = 12.4481e-3
     bound = 10 * m / g["observer_gain"][0, 0] / g["K4"][0, 0] / g["K3"][0, 0]
-    err = max_error(r, POS, 3.0)
+    err = max_error(r, POS, T_FROM)
     assert 0.5 * bound < err < 2.0 * bound
 
 
 def test_observers_estimate_the_disturbance(hummingbird):
     r = hummingbird["paper-model-based"]
-    window = r.t >= 3.0
+    window = r.t >= T_FROM
     for axis in ("roll", "pitch", "yaw", "x", "y", "z"):
         d, d_hat = r[f"d_{axis}"][window], r[f"d_hat_{axis}"][window]
         assert np.abs(d_hat - d).max() < 0.01 * np.abs(d).max()

@@ -4,6 +4,7 @@ Errors in input (unknown scenario or vehicle, malformed TOML, a non-positive-def
 inertia, a negative gain, …) end with one message on stderr and exit code 2.
 """
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -50,6 +51,30 @@ def cmd_simulate(args):
     return 0 if result.succeeded else EXIT_RUN_FAILED
 
 
+def _run_scenario(name, vehicle, rtol, duration):
+    """Worker: simulate one scenario (module level, so that it can be sent to a process)."""
+    from .simulation import simulate
+    return simulate(name, vehicle, rtol=rtol, duration=duration)
+
+
+def _simulate_all(names, vehicle, rtol, duration, jobs):
+    """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    results = {}
+    with ProcessPoolExecutor(max_workers=jobs) as pool, \
+            tqdm(total=len(names), desc="scenarios", unit="scenario", file=sys.stderr) as bar:
+        # The NN scenarios are the slowest: start from the end of the list.
+        futures = {pool.submit(_run_scenario, n, vehicle, rtol, duration): n
+                   for n in reversed(names)}
+        for future in as_completed(futures):
+            name = futures[future]
+            results[name] = future.result()
+            bar.update()
+            tqdm.write(f"{name}: {results[name].message} "
+                       f"({results[name].stats.get('steps', 0)} steps)", file=sys.stderr)
+    return [results[n] for n in names]
+
+
 def cmd_reproduce(args):
     from .analysis.figures import comparison_figure, scenario_figures
     from .analysis.metrics import metrics_table, write_metrics
@@ -60,11 +85,7 @@ def cmd_reproduce(args):
     figdir = out / "figures"
     figdir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    results = []
-    for name in PAPER_SCENARIOS:
-        result = _simulate_with_progress(name, vehicle, args.rtol, args.duration)
-        results.append(result)
-        print(f"{name}: {result.message}", file=sys.stderr)
+    results = _simulate_all(PAPER_SCENARIOS, vehicle, args.rtol, args.duration, args.jobs)
     paths = []
     for result in tqdm(results, desc="figures", leave=False, file=sys.stderr):
         paths += scenario_figures(result, figdir)
@@ -114,6 +135,8 @@ def build_parser():
     p = sub.add_parser("reproduce", parents=[common],
                        help="run the paper's four scenarios; write Figures 4-27 and metrics")
     p.add_argument("--out", default="out", help="output directory (default: out)")
+    p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                   help="scenarios simulated in parallel (default: 2)")
     p.set_defaults(func=cmd_reproduce)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)

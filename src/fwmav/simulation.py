@@ -9,8 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .closed_loop import dynamics
-from .closed_loop.layout import (DQ, HGO, NN_OUTPUT_FEEDBACK, OBS_R, OBS_T, PD, Q, QT, DQT,
-                                 KIND_NAMES, parameter_vector, state_size)
+from .closed_loop.layout import (DQ, DQT, HGO, KIND_NAMES, NN_FULL_STATE, NN_OUTPUT_FEEDBACK,
+                                 OBS_R, OBS_T, PD, Q, QT, parameter_vector, state_size,
+                                 weights_offset)
 from .controllers.backstepping import tracking_errors
 from .engine import integrate as engine
 from .engine.result import SimulationResult
@@ -112,7 +113,7 @@ def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None,
         Shipped vehicle name, TOML path, or a loaded :class:`Vehicle`.
     rtol : float, optional
         Relative tolerance of the integrator (default: the scenario's); the absolute
-        tolerance is ``ATOL_PER_RTOL * rtol`` on every state.
+        tolerance is ``ATOL_PER_RTOL * rtol`` (see :func:`absolute_tolerance`).
     duration : float, optional
         Override the scenario's horizon (s).
     callback : callable, optional
@@ -136,13 +137,29 @@ def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None,
     return record(run, states, status, t_stop, stats)
 
 
+def absolute_tolerance(kind, n, rtol):
+    """Per-state absolute tolerance: ``ATOL_PER_RTOL * rtol``, looser on the RBF weights.
+
+    The weights are small (about 1e-7) and enter only through the torque ``ŴᵀS``;
+    an absolute error of ``rtol`` in a weight changes the torque by about ``rtol``
+    N·m and the attitude error by ``rtol / (K_1 K_2)``, below anything resolved.
+    Holding them to ``1e-3 rtol`` made the weights, driven by the stiff error
+    ``e_r2``, set the step size (docs/paper-notes.md, "Engine").
+    """
+    atol = np.full(n, ATOL_PER_RTOL * rtol)
+    if kind in (NN_FULL_STATE, NN_OUTPUT_FEEDBACK):
+        atol[weights_offset(kind):] = WEIGHT_ATOL_PER_RTOL * rtol
+    return atol
+
+
+WEIGHT_ATOL_PER_RTOL = 1.0
 CHUNK = 100              # output samples per call of the compiled integrator
 MAX_STEPS = 10_000_000   # per chunk
 
 
 def integrate_run(run, rtol, callback=None):
     """Integrate a :class:`Run` chunk by chunk; returns ``(states, status, t_stop, stats)``."""
-    atol = np.full(run.x0.size, ATOL_PER_RTOL * rtol)
+    atol = absolute_tolerance(run.kind, run.x0.size, rtol)
     states = np.full((run.t.size, run.x0.size), np.nan)
     states[0] = run.x0
     stats = np.zeros(4, dtype=np.int64)

@@ -233,16 +233,17 @@ def test_stiff_linear_system_matches_analytic_solution_in_few_steps():
     p, exact = _linear_stiff_problem(n)
     x0 = np.ones(n)                    # far from the slow manifold
     t_out = np.linspace(0.0, 20.0, 201)
-    rtol = 1e-8
-    atol = np.full(n, 1e-11)
-    X, status, t_stop, stats = integrate(rhs_linear, guard_none, x0, t_out,
-                                         p, rtol, atol, 0.0, 0.0, 100000)
-    assert status == SUCCESS and t_stop == 20.0
     ref = exact(x0, t_out)
-    scaled = np.abs(X - ref) / (atol + rtol * np.abs(ref))
-    assert scaled.max() < 10.0, scaled.max()
-    assert stats[0] + stats[1] < 5000, stats
-    assert stats[3] == stats[0]        # one Jacobian per accepted state
+    for rtol in (1e-8, 1e-10):         # forward / central-difference Jacobian
+        atol = np.full(n, 1e-3 * rtol)
+        X, status, t_stop, stats = integrate(rhs_linear, guard_none, x0,
+                                             t_out, p, rtol, atol, 0.0, 0.0,
+                                             100000)
+        assert status == SUCCESS and t_stop == 20.0
+        scaled = np.abs(X - ref) / (atol + rtol * np.abs(ref))
+        assert scaled.max() < 10.0, (rtol, scaled.max())
+        assert stats[0] + stats[1] < 5000, stats   # explicit: ~1e10 steps
+        assert stats[3] == stats[0]    # one Jacobian per accepted state
 
 
 def test_guard_stops_run_with_guard_code_at_crossing_time():

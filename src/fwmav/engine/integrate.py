@@ -11,10 +11,19 @@ here is compiled once and cached on disk, and callable from other njit code::
 Step-size control follows Hairer & Wanner (Solving ODEs II, Sec. IV.7 and
 the code RODAS): Hairer's RMS error norm, safety factor 0.9, step ratio in
 [0.2, 6], Gustafsson's predictive controller, no growth right after a
-rejection.  The Jacobian is recomputed by forward differences at every
-accepted state (kept after a rejection, when only the factorisation of
-``I/(gamma h) - J`` is redone); the increment of column ``j`` is
-``1e-6 max(|x_j|, atol_j / rtol)`` (see :mod:`fwmav.engine.rosenbrock`).
+rejection.  The Jacobian is recomputed at every accepted state (kept after
+a rejection, when only the factorisation of ``I/(gamma h) - J`` is redone),
+by central differences for ``rtol < CENTRAL_JACOBIAN_RTOL`` (always, by
+default) and forward ones otherwise, with increments
+``c max(|x_j|, atol_j / rtol)`` (see :mod:`fwmav.engine.rosenbrock`). The
+error estimate is filtered through ``(I - gamma h J)^-1`` as in Radau5.
+
+Measured on the paper's closed loops (docs/paper-notes.md, "Engine"):
+forward differences cost n evaluations instead of 2n but their Jacobian
+error made the Rosenbrock stages, and through them the slow states driven by
+the stiff ones (the RBF weights), inaccurate: ``paper-nn-full-state`` took
+5567 steps per simulated second at rtol 1e-8 with forward differences and
+about 660 with central ones; ``paper-pd`` 6000 against 170.
 """
 
 import numpy as np
@@ -22,7 +31,7 @@ from numba import njit, types
 
 from fwmav.engine.rosenbrock import (
     EMBEDDED_ORDER, IVEC, MAT, NSTAGES, RHS_SIGNATURE, RHS_TYPE, VEC,
-    error_norm, fd_jacobian, fd_time_derivative, jacobian_floor,
+    GAMMA, error_norm, fd_jacobian, fd_time_derivative, jacobian_floor, lu_solve,
     rodas5p_stages)
 
 GUARD_SIGNATURE = types.int64(types.float64, VEC, VEC)
@@ -37,7 +46,7 @@ GUARD_BASE = 100
 
 __all__ = ["RHS_SIGNATURE", "GUARD_SIGNATURE", "SUCCESS", "NON_FINITE",
            "STEP_TOO_SMALL", "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE",
-           "status_message", "initial_step", "integrate_interval",
+           "CENTRAL_JACOBIAN_RTOL", "status_message", "initial_step", "integrate_interval",
            "integrate"]
 
 _SAFETY = 0.9
@@ -50,6 +59,10 @@ _HMIN_ABS = 1.0e-18
 _STRETCH = 1.05         # stretch a step by up to 5 % to land on t1
 _MAX_RETRIES = 10       # consecutive singular / non-finite trials allowed
 _EPS = 2.220446049250313e-16
+#: Below this rtol the Jacobian is taken by central differences (see
+#: :func:`fwmav.engine.rosenbrock.fd_jacobian`), above by forward ones; 1.0
+#: means always central (see the module docstring for the measurements).
+CENTRAL_JACOBIAN_RTOL = 1.0
 
 
 def status_message(code):
@@ -146,6 +159,7 @@ def _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max, max_steps,
     if not t1 > t0:
         return SUCCESS, t0, h
     hmax = h_max if h_max > 0.0 else np.inf
+    central = rtol < CENTRAL_JACOBIAN_RTOL
     t = t0
     f0[:] = rhs(t, x, p)
     stats[2] += 1
@@ -177,9 +191,9 @@ def _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max, max_steps,
         if landing:
             h = remaining
         if need_jac:
-            fd_jacobian(rhs, t, x, p, f0, J, xs, floor)
+            fd_jacobian(rhs, t, x, p, f0, J, xs, floor, central)
             fd_time_derivative(rhs, t, x, p, ft)
-            stats[2] += n + 2
+            stats[2] += (2 * n if central else n) + 2
             stats[3] += 1
             need_jac = False
         steps += 1
@@ -188,6 +202,15 @@ def _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max, max_steps,
         errn = np.inf
         if factorised:
             stats[2] += NSTAGES - 1
+            # Filter the estimate through (I - gamma h J)^-1 = (gamma h W)^-1, as
+            # Radau5 does (Hairer & Wanner II, Sec. IV.8): stiff components of the
+            # raw estimate u_8 are damped by 1/|gamma h lambda|, so oscillatory
+            # modes with |h lambda| >> 1, which the L-stable step damps anyway, no
+            # longer force tiny steps; smooth components are unchanged to O(h).
+            lu_solve(W, piv, err)
+            scale = 1.0 / (GAMMA * h)
+            for i in range(n):
+                err[i] *= scale
             errn = error_norm(err, x, x_new, atol, rtol)
         if not (errn < np.inf and _all_finite(x_new)):
             # singular stage matrix or overflow: retry with a smaller step

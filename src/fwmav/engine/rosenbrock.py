@@ -89,6 +89,10 @@ _D = np.array([0.21193756319429014, -0.42387512638858027, -0.3384627126235924,
 #: it ~70x, and its truncation error stayed harmless on Van der Pol
 #: (eps = 1e-6) down to rtol = 1e-10.
 JAC_REL = 1.0e-6
+#: Relative increment of the central-difference Jacobian (~ eps**(1/3)),
+#: whose error ~eps/JAC_REL_CENTRAL + JAC_REL_CENTRAL**2 is far below any
+#: forward-difference choice; see `fd_jacobian`.
+JAC_REL_CENTRAL = 6.0e-6
 #: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
 #: floor_j), used by `rosenbrock_step`; the driver uses floor_j from the
 #: tolerances (`jacobian_floor`).
@@ -117,10 +121,10 @@ def jacobian_floor(atol, rtol, floor):
         floor[j] = max(atol[j] / r, 1e-30)
 
 
-@njit(types.void(RHS_TYPE, types.float64, VEC, VEC, VEC, MAT, VEC, VEC),
-      cache=True)
-def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor):
-    """Forward-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
+@njit(types.void(RHS_TYPE, types.float64, VEC, VEC, VEC, MAT, VEC, VEC,
+                 types.boolean), cache=True)
+def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
+    """Finite-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
 
     Parameters
     ----------
@@ -136,28 +140,42 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor):
         Work array.
     floor : ndarray, shape (n,)
         Increment floors, e.g. from :func:`jacobian_floor`.
+    central : bool
+        False: forward differences (``n`` evaluations of `rhs`), increment
+        ``JAC_REL max(|x_j|, floor_j)``.  True: central differences (``2 n``
+        evaluations), increment ``JAC_REL_CENTRAL max(|x_j|, floor_j)``.
 
     Notes
     -----
-    Costs ``n`` evaluations of `rhs`.  Column ``j`` uses the increment
-    ``JAC_REL * max(|x_j|, floor_j)`` (signed like ``x_j``), rounded so
-    that ``x_j + delta`` is exactly representable; see `JAC_REL` for why it
-    is not ``sqrt(eps)``.
+    Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
+    is exact.  Forward differences are cheaper and accurate enough for
+    rtol >= 1e-8; below that the Jacobian error limits the step.  At
+    rtol = 1e-10 central differences took 4.6x fewer steps on the PD closed
+    loop, and 4000 steps for a 130-state stiff linear system on which
+    forward differences made 30000 steps for 0.4 % of the span.
     """
     n = x.size
+    rel = JAC_REL_CENTRAL if central else JAC_REL
     for j in range(n):
         xwork[j] = x[j]
     for j in range(n):
         xj = x[j]
-        delta = JAC_REL * max(abs(xj), floor[j])
+        delta = rel * max(abs(xj), floor[j])
         if xj < 0.0:
             delta = -delta
         xwork[j] = xj + delta
         delta = xwork[j] - xj
         fj = rhs(t, xwork, p)
-        inv = 1.0 / delta
-        for i in range(n):
-            J[i, j] = (fj[i] - f0[i]) * inv
+        if central:
+            xwork[j] = xj - delta
+            fm = rhs(t, xwork, p)
+            inv = 0.5 / delta
+            for i in range(n):
+                J[i, j] = (fj[i] - fm[i]) * inv
+        else:
+            inv = 1.0 / delta
+            for i in range(n):
+                J[i, j] = (fj[i] - f0[i]) * inv
         xwork[j] = xj
 
 
@@ -358,7 +376,7 @@ def error_norm(err, x, x_new, atol, rtol):
 def rosenbrock_step(rhs, t, x, h, p):
     """One fixed Rodas5P step, Jacobian and ``df/dt`` by finite differences.
 
-    The Jacobian increment floor is `JAC_FLOOR` for every component.
+    The Jacobian is by forward differences with the floor `JAC_FLOOR`.
 
     Parameters
     ----------
@@ -380,7 +398,7 @@ def rosenbrock_step(rhs, t, x, h, p):
     J = np.empty((n, n))
     ft = np.empty(n)
     xw = np.empty(n)
-    fd_jacobian(rhs, t, x, p, f0, J, xw, np.full(n, JAC_FLOOR))
+    fd_jacobian(rhs, t, x, p, f0, J, xw, np.full(n, JAC_FLOOR), False)
     fd_time_derivative(rhs, t, x, p, ft)
     W = np.empty((n, n))
     piv = np.empty(n, dtype=np.int64)
