@@ -44,10 +44,12 @@ def test_model_based_attitude_error_is_set_by_the_observer_lag(hummingbird):
     assert 1e-12 < err < 5e-11
 
 
-@pytest.mark.parametrize("name", ["paper-nn-full-state", "paper-nn-output-feedback"])
-def test_nn_controllers_converge_far_below_pd(hummingbird, name):
+@pytest.mark.parametrize("name, bound", [("paper-nn-full-state", 1e-9),
+                                         # at its scenario rtol of 1e-6 (docs/paper-notes.md)
+                                         ("paper-nn-output-feedback", 1e-8)])
+def test_nn_controllers_converge_far_below_pd(hummingbird, name, bound):
     err = max_error(hummingbird[name], ATT, T_FROM)
-    assert err < 1e-9
+    assert err < bound
     assert err < 1e-4 * max_error(hummingbird["paper-pd"], ATT, T_FROM)
 
 

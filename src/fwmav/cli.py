@@ -23,6 +23,13 @@ def _progress(desc, total):
                            "[{elapsed}<{remaining}]")
 
 
+def _window(horizon):
+    """Metrics window: t in [5, 20] s as in the paper's runs; the second half of a shorter run."""
+    if horizon > 5.0:
+        return 5.0, min(20.0, horizon)
+    return 0.5 * horizon, horizon
+
+
 def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
     from .simulation import simulate
     from .scenarios.model import load_scenario
@@ -44,7 +51,7 @@ def cmd_simulate(args):
     t0 = time.perf_counter()
     result = _simulate_with_progress(args.scenario, vehicle, args.rtol, args.duration)
     result.to_csv(out / "timeseries.csv")
-    write_metrics(metrics_table([result], t_end=result.t[-1]), out / "metrics.csv")
+    write_metrics(metrics_table([result], *_window(result.t[-1])), out / "metrics.csv")
     print(f"{result.scenario} on {result.vehicle}: {result.message} "
           f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'} and "
           f"{out / 'metrics.csv'}")
@@ -90,8 +97,7 @@ def cmd_reproduce(args):
     for result in tqdm(results, desc="figures", leave=False, file=sys.stderr):
         paths += scenario_figures(result, figdir)
     paths.append(comparison_figure(results, figdir))
-    window_end = min(20.0, results[0].t[-1])
-    write_metrics(metrics_table(results, t_end=window_end), out / "metrics.csv")
+    write_metrics(metrics_table(results, *_window(results[0].t[-1])), out / "metrics.csv")
     print(f"wrote {len(paths)} figures to {figdir} and {out / 'metrics.csv'} "
           f"({time.perf_counter() - t0:.1f} s)")
     return 0

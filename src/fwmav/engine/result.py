@@ -131,6 +131,12 @@ class SimulationResult:
     t_stop: float | None = None
     stats: Mapping[str, int] = field(default_factory=dict)
 
+    def __reduce__(self):
+        # Read-only mappings do not pickle; rebuild from plain dicts (results cross processes).
+        return (type(self), (self.scenario, self.vehicle, self.attitude_controller, self.t,
+                             dict(self.signals), self.status, self.message, self.t_stop,
+                             dict(self.stats)))
+
     def __post_init__(self) -> None:
         t = _frozen_array(self.t, "t")
         if not np.all(np.isfinite(t)) or np.any(np.diff(t) < 0):
