@@ -20,7 +20,8 @@ from .references import sinusoid
 from .scenarios.model import Scenario, load_scenario
 from .vehicle.model import Vehicle, load_vehicle
 
-ATOL_PER_RTOL = 1e-3     # absolute tolerance = ATOL_PER_RTOL * rtol on every state
+ATOL_PER_RTOL = 1e-3     # absolute tolerance = ATOL_PER_RTOL * rtol on every state ...
+WEIGHT_ATOL_PER_RTOL = 1.0   # ... but the RBF weights (see absolute_tolerance)
 STATE_LIMIT = 1e6        # |plant state| beyond which a run is called diverged
 
 
@@ -152,7 +153,6 @@ def absolute_tolerance(kind, n, rtol):
     return atol
 
 
-WEIGHT_ATOL_PER_RTOL = 1.0
 CHUNK = 100              # output samples per call of the compiled integrator
 MAX_STEPS = 10_000_000   # per chunk
 

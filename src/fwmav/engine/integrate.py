@@ -17,13 +17,7 @@ by central differences for ``rtol < CENTRAL_JACOBIAN_RTOL`` (always, by
 default) and forward ones otherwise, with increments
 ``c max(|x_j|, atol_j / rtol)`` (see :mod:`fwmav.engine.rosenbrock`). The
 error estimate is filtered through ``(I - gamma h J)^-1`` as in Radau5.
-
-Measured on the paper's closed loops (docs/paper-notes.md, "Engine"):
-forward differences cost n evaluations instead of 2n but their Jacobian
-error made the Rosenbrock stages, and through them the slow states driven by
-the stiff ones (the RBF weights), inaccurate: ``paper-nn-full-state`` took
-5567 steps per simulated second at rtol 1e-8 with forward differences and
-about 660 with central ones; ``paper-pd`` 6000 against 170.
+Both choices and their measurements: docs/paper-notes.md, "Engine".
 """
 
 import numpy as np

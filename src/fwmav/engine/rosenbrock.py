@@ -80,14 +80,10 @@ _CT = np.array([0.0, 0.6358126895828704, 0.4095798393397535,
 _D = np.array([0.21193756319429014, -0.42387512638858027, -0.3384627126235924,
                1.8046452872882734, 2.325825639765069, 0.0, 0.0, 0.0])
 
-#: Relative increment of the forward-difference Jacobian, larger than the
-#: textbook sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding error of
-#: f (~eps 1e9 |x|) over the increment makes a relative Jacobian error
-#: ~eps / JAC_REL, which a Rosenbrock step turns into a local error
-#: ~h rho |f|.  With sqrt(eps) that noise alone exceeded rtol = 1e-8 on the
-#: stiff linear test problem (and rtol = 1e-10 took 15x more steps); 1e-6 cuts
-#: it ~70x, and its truncation error stayed harmless on Van der Pol
-#: (eps = 1e-6) down to rtol = 1e-10.
+#: Relative increment of the forward-difference Jacobian, larger than
+#: sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding noise ~eps/JAC_REL
+#: of sqrt(eps) alone exceeded rtol = 1e-8 on the stiff linear test problem;
+#: 1e-6 cuts it ~70x and stays harmless on Van der Pol (eps = 1e-6).
 JAC_REL = 1.0e-6
 #: Relative increment of the central-difference Jacobian (~ eps**(1/3)),
 #: whose error ~eps/JAC_REL_CENTRAL + JAC_REL_CENTRAL**2 is far below any
@@ -148,11 +144,9 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
     Notes
     -----
     Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
-    is exact.  Forward differences are cheaper and accurate enough for
-    rtol >= 1e-8; below that the Jacobian error limits the step.  At
-    rtol = 1e-10 central differences took 4.6x fewer steps on the PD closed
-    loop, and 4000 steps for a 130-state stiff linear system on which
-    forward differences made 30000 steps for 0.4 % of the span.
+    is exact.  The driver uses central differences by default: forward
+    ones made the paper's closed loops take up to 35x more steps
+    (docs/paper-notes.md, "Engine").
     """
     n = x.size
     rel = JAC_REL_CENTRAL if central else JAC_REL
