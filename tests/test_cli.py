@@ -78,3 +78,30 @@ def test_negative_rtol_is_rejected_by_the_parser(tmp_path):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", "paper-pd", "--rtol", "-1", "--out", str(tmp_path)])
     assert exc.value.code == 2
+
+
+def test_check_prints_each_condition_with_its_margin(capsys):
+    assert main(["check", "paper-model-based", "--vehicle", "unit"]) == 0
+    out = capsys.readouterr().out
+    assert "(23)" in out and "(77)" in out and "rho0" in out and "all conditions hold" in out
+
+
+def _weak_observer_scenario(tmp_path):
+    from fwmav.scenarios.model import DATA_DIR
+    text = (DATA_DIR / "paper-model-based.toml").read_text()
+    path = tmp_path / "weak.toml"
+    path.write_text(text.replace("observer_gain = 30.0", "observer_gain = 0.5"))
+    return path
+
+
+def test_check_reports_a_violated_condition_with_a_failing_exit_code(tmp_path, capsys):
+    assert main(["check", str(_weak_observer_scenario(tmp_path)), "--vehicle", "unit"]) == 1
+    assert "VIOLATED" in capsys.readouterr().out
+
+
+def test_simulate_warns_but_runs_when_a_condition_is_violated(tmp_path, capsys):
+    code = main(["simulate", str(_weak_observer_scenario(tmp_path)), "--vehicle", "unit",
+                 "--duration", "0.2", "--out", str(tmp_path / "out")])
+    assert code == 0 and (tmp_path / "out" / "timeseries.csv").exists()
+    err = capsys.readouterr().err
+    assert "warning" in err and "(23)" in err

@@ -1,4 +1,4 @@
-"""The ``fwmav`` command line: ``simulate``, ``reproduce`` and ``list``.
+"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check`` and ``list``.
 
 Errors in input (unknown scenario or vehicle, malformed TOML, a non-positive-definite
 inertia, a negative gain, …) end with one message on stderr and exit code 2.
@@ -42,10 +42,29 @@ def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
         return simulate(sc, vehicle, rtol=rtol, duration=duration, callback=tick)
 
 
+def _warn_if_unstable(scenario, vehicle):
+    """Warn (not fail) when a scenario violates one of the paper's stability conditions."""
+    from .analysis.stability import check
+    report = check(scenario, vehicle)
+    for c in report.violated:
+        tqdm.write(f"fwmav: warning: {report.scenario} on {report.vehicle} violates "
+                   f"({c.equation}) {c.name}: margin {c.margin:.3g} "
+                   f"(see 'fwmav check {report.scenario}')", file=sys.stderr)
+    return report
+
+
+def cmd_check(args):
+    from .analysis.stability import check
+    report = check(args.scenario, args.vehicle)
+    print(report.format())
+    return 0 if not report.violated else EXIT_RUN_FAILED
+
+
 def cmd_simulate(args):
     from .analysis.metrics import metrics_table, write_metrics
     from .vehicle.model import load_vehicle
     vehicle = load_vehicle(args.vehicle)
+    _warn_if_unstable(args.scenario, vehicle)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -88,6 +107,8 @@ def cmd_reproduce(args):
     from .scenarios.model import PAPER_SCENARIOS
     from .vehicle.model import load_vehicle
     vehicle = load_vehicle(args.vehicle)
+    for name in PAPER_SCENARIOS:
+        _warn_if_unstable(name, vehicle)
     out = Path(args.out)
     figdir = out / "figures"
     figdir.mkdir(parents=True, exist_ok=True)
@@ -144,6 +165,13 @@ def build_parser():
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                    help="scenarios simulated in parallel (default: 2)")
     p.set_defaults(func=cmd_reproduce)
+    p = sub.add_parser("check", help="evaluate the paper's stability conditions (23), (37), "
+                                     "(60), (77) for a scenario on a vehicle")
+    p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
+    p.add_argument("--vehicle", default="hummingbird-robot",
+                   help="shipped vehicle name or path to a vehicle TOML file "
+                        "(default: hummingbird-robot)")
+    p.set_defaults(func=cmd_check)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)
     return parser

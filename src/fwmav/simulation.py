@@ -9,14 +9,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from .closed_loop import dynamics
+from .closed_loop.control import control
 from .closed_loop.layout import (DQ, DQT, HGO, KIND_NAMES, NN_FULL_STATE, NN_OUTPUT_FEEDBACK,
-                                 OBS_R, OBS_T, PD, Q, QT, parameter_vector, state_size,
-                                 weights_offset)
+                                 OBS_R, OBS_T, PD, PLANT_SIZE, Q, QT, controller_state_end,
+                                 parameter_vector, state_size, weights_offset)
+from .closed_loop.sampled import run_sampled
 from .controllers.backstepping import tracking_errors
+from .disturbances import gust_table
 from .engine import integrate as engine
 from .engine.result import SimulationResult
 from .errors import ConfigError
 from .references import sinusoid
+from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
 from .vehicle.model import Vehicle, load_vehicle
 
@@ -36,25 +40,6 @@ class Run:
     t: np.ndarray
 
 
-def nominal_inertia(scenario, vehicle):
-    """The inertia ``I_0`` of the NN controllers' nominal model ``M_0 = Tᵀ I_0 T``."""
-    if isinstance(scenario.nominal_inertia, str):
-        i0 = (vehicle.inertia if scenario.nominal_inertia == "true"
-              else np.diag(np.diag(vehicle.inertia)))
-    else:
-        i0 = scenario.nominal_inertia
-    return scenario.nominal_inertia_scale * i0
-
-
-def high_gain_epsilon(scenario, vehicle):
-    """``ε`` of (42)–(43); ``"auto"`` is ``0.1 λ̄_1 λ_min(I_0) / λ_max(K_2)`` (docs/paper-notes.md)."""
-    if scenario.hgo_epsilon != "auto":
-        return float(scenario.hgo_epsilon)
-    i0 = nominal_inertia(scenario, vehicle)
-    k2 = scenario.attitude_gains["K2"]
-    return 0.1 * scenario.hgo_lambda * np.linalg.eigvalsh(i0).min() / np.linalg.eigvalsh(k2).max()
-
-
 def build_run(scenario, vehicle):
     """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
     g = scenario.attitude_gains
@@ -65,9 +50,18 @@ def build_run(scenario, vehicle):
     k1 = g["Kp"] if kind == PD else g["K1"]
     k2 = g["Kd"] if kind == PD else g["K2"]
     k_obs_r = eye if kind == PD else g["observer_gain"]
+    act = scenario.actuators
+    extra = scenario.disturbance_extras
+    n = state_size(kind, net.nodes if net else 0, act.has_lag)
+    gusts = (gust_table(extra.gust_std, extra.gust_band, extra.gust_components, extra.gust_seed)
+             if np.any(extra.gust_std > 0) else None)
     p = parameter_vector(
         inertia=vehicle.inertia, inertia0=nominal_inertia(scenario, vehicle), mass=vehicle.mass,
-        gravity=vehicle.gravity, mass0=vehicle.mass, k1=k1, k2=k2, k_obs_r=k_obs_r,
+        gravity=vehicle.gravity, mass0=scenario.model_error.mass_scale * vehicle.mass,
+        inertia_c=controller_inertia(scenario, vehicle), limit=act.limit,
+        dead_zone=act.dead_zone, lag=act.lag, actuator_offset=n - 6 if act.has_lag else -1,
+        step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
+        k1=k1, k2=k2, k_obs_r=k_obs_r,
         k3=gp["K3"], k4=gp["K4"], k_obs_t=gp["observer_gain"],
         gamma=net.gamma if net else 0.0, sigma=net.sigma if net else 0.0,
         epsilon=high_gain_epsilon(scenario, vehicle) if kind == NN_OUTPUT_FEEDBACK else 1.0,
@@ -75,7 +69,7 @@ def build_run(scenario, vehicle):
         reference=scenario.reference, disturbance=scenario.disturbance,
         centres=net.centres() if net else np.zeros((0, 12)), width=net.width if net else 1.0)
 
-    x0 = np.zeros(state_size(kind, net.nodes if net else 0))
+    x0 = np.zeros(n)
     x0[:12] = scenario.initial
     ref, dref, ddref = sinusoid(0.0, scenario.reference)
     # Observers start from D̂(0) = 0: ê_3(0) = −K e_2(0) (13), (67).
@@ -90,6 +84,11 @@ def build_run(scenario, vehicle):
             rate = np.zeros(3)
         _, er2, _, _ = tracking_errors(x0[Q:Q + 3], rate, ref[:3], dref[:3], ddref[:3], k1)
         x0[OBS_R:OBS_R + 3] = -k_obs_r @ er2
+    if act.has_lag:
+        # The actuators start in steady state at the first command (dead zone, saturation).
+        u0, _ = control(kind, 0.0, x0, x0, p, np.zeros(n))
+        x0[n - 6:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
+                             -act.limit, act.limit)
     n_out = int(round(scenario.duration / scenario.output_step))
     t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
     return Run(scenario, vehicle, kind, p, x0, t)
@@ -134,8 +133,32 @@ def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None,
     if not 0 < rtol < 1:
         raise ConfigError(f"rtol must be in (0, 1), got {rtol:g}")
     run = build_run(scenario, vehicle)
+    if scenario.sample_rate is not None:
+        return simulate_sampled(run, rtol, callback)
     states, status, t_stop, stats = integrate_run(run, rtol, callback)
     return record(run, states, status, t_stop, stats)
+
+
+def measurement_noise(scenario, n_samples):
+    """Seeded white noise of the sensors at each of ``n_samples`` samples, shape (n, 12)."""
+    rng = np.random.default_rng(scenario.sensors.seed)
+    return rng.standard_normal((n_samples, PLANT_SIZE)) * scenario.sensors.noise_std
+
+
+def simulate_sampled(run, rtol, callback=None):
+    """Run a sampled-data scenario (:mod:`fwmav.closed_loop.sampled`) and record it."""
+    sc = run.scenario
+    per_output = int(round(sc.output_step * sc.sample_rate))
+    n_samples = (run.t.size - 1) * per_output
+    delay = int(round(sc.sensors.delay * sc.sample_rate))
+    atol = absolute_tolerance(run.kind, run.x0.size, rtol)
+    end = controller_state_end(run.kind, sc.network.nodes if sc.network else 0)
+    states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
+        run.kind, dynamics.rhs_held, dynamics.guard, run.x0, run.p.copy(), 1.0 / sc.sample_rate, n_samples, per_output,
+        measurement_noise(sc, n_samples + 1), delay, end, rtol, atol, MAX_STEPS)
+    if callback is not None:
+        callback(t_stop)
+    return record(run, states, status, t_stop, stats, (u_cmd, u, d, d_hat))
 
 
 def absolute_tolerance(kind, n, rtol):
@@ -191,9 +214,14 @@ def failure_message(status, t_stop):
     return f"diverged at t = {t_stop:.6g} s: {why}"
 
 
-def record(run, states, status, t_stop, stats):
-    """Turn integrated states into a :class:`SimulationResult` with the named signals."""
-    u, d, d_hat = dynamics.signals(run.kind, run.t, states, run.p)
+def record(run, states, status, t_stop, stats, inputs=None):
+    """Turn integrated states into a :class:`SimulationResult` with the named signals.
+
+    ``inputs`` = ``(u_cmd, u_applied, D, D̂)`` at the samples; by default evaluated from
+    the states by the continuous-time loop (:func:`fwmav.closed_loop.dynamics.signals`).
+    """
+    u_cmd, u, d, d_hat = dynamics.signals(run.kind, run.t, states, run.p) if inputs is None \
+        else inputs
     ref = np.array([sinusoid(ti, run.scenario.reference)[0] for ti in run.t])
     ref[~np.isfinite(states[:, 0])] = np.nan
     pose = np.concatenate([states[:, Q:Q + 3], states[:, QT:QT + 3]], axis=1)
@@ -205,8 +233,8 @@ def record(run, states, status, t_stop, stats):
         sig[a] = pose[:, j]
     for j, a in enumerate(rate_names):
         sig[a] = rates[:, j]
-    for prefix, arr in (("{}_ref", ref), ("e_{}", pose - ref), ("u_{}", u), ("d_{}", d),
-                        ("d_hat_{}", d_hat)):
+    for prefix, arr in (("{}_ref", ref), ("e_{}", pose - ref), ("u_{}", u_cmd),
+                        ("u_applied_{}", u), ("d_{}", d), ("d_hat_{}", d_hat)):
         for j, a in enumerate(axes):
             sig[prefix.format(a)] = arr[:, j]
     return SimulationResult(

@@ -28,7 +28,8 @@ def random_state(run):
 
 def evaluated(run, x, t=0.7):
     dx = np.zeros_like(x)
-    u, d, d_hat = dynamics.evaluate(run.kind, t, x, run.p, dx)
+    u, u_applied, d, d_hat = dynamics.evaluate(run.kind, t, x, run.p, dx)
+    np.testing.assert_array_equal(u_applied, u)     # ideal actuators in the paper's scenarios
     return dx, u, d, d_hat
 
 

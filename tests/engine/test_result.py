@@ -50,14 +50,15 @@ def assert_bit_equal(a, b):
 def test_signal_names_layout():
     assert ATTITUDE_AXES == ("roll", "pitch", "yaw")
     assert POSITION_AXES == ("x", "y", "z")
-    assert len(SIGNAL_NAMES) == len(set(SIGNAL_NAMES)) == 42
+    assert len(SIGNAL_NAMES) == len(set(SIGNAL_NAMES)) == 48
     assert SIGNAL_NAMES[:12] == (
         "roll", "pitch", "yaw", "x", "y", "z",
         "roll_rate", "pitch_rate", "yaw_rate", "vx", "vy", "vz",
     )
     assert SIGNAL_NAMES[12:18] == tuple(f"{a}_ref" for a in ATTITUDE_AXES + POSITION_AXES)
     assert SIGNAL_NAMES[18] == "e_roll" and SIGNAL_NAMES[24] == "u_roll"
-    assert SIGNAL_NAMES[30] == "d_roll" and SIGNAL_NAMES[-1] == "d_hat_z"
+    assert SIGNAL_NAMES[30] == "u_applied_roll" and SIGNAL_NAMES[36] == "d_roll"
+    assert SIGNAL_NAMES[-1] == "d_hat_z"
 
 
 def test_getitem_names_and_status():

@@ -19,7 +19,13 @@ slice                 size    meaning
                               absent for PD
 ``HGO``               6       high-gain observer ``(π_1, x̂_r2)`` (42)–(43); output feedback only
 ``W``                 3·N     RBF weights ``Ŵ`` (N, 3) row-major, (26)/(47); NN only
+actuator              6       applied torques and forces ``u_a`` of a first-order actuator
+                              lag, last in ``x``; only when the scenario has a lag
 ====================  ======  ==========================================================
+
+Everything from ``OBS_T`` up to the actuator states is a state of the controller;
+in sampled-data runs those are advanced by the controller itself, sample by sample
+(:mod:`fwmav.closed_loop.sampled`).
 """
 import numpy as np
 from numba import njit
@@ -56,8 +62,17 @@ P_REFERENCE = 85       # (4, 6): amplitude, frequency, phase, offset of (78)-(79
 P_DISTURBANCE = 109    # (4, 6) of (80)
 P_NODES = 133          # N, number of RBF nodes
 P_WIDTH = 134          # RBF width b
-P_CENTRES = 135        # (N, 12) RBF centres
-P_FIXED_SIZE = 135
+P_INERTIA_C = 135      # the controller's model of I_p (model-based (18); source of I_0)
+P_LIMIT = 144          # 6 actuator saturation limits (N m, N); inf = none
+P_DEAD_ZONE = 150      # 6 actuator dead-zone half-widths; 0 = none
+P_LAG = 156            # 6 actuator lag time constants (s); 0 = none
+P_ACTUATOR = 162       # index of the actuator states in x, or -1 without a lag
+P_STEP_TIME = 163      # 6 disturbance step times (s); inf = no step
+P_STEP_SIZE = 169      # 6 disturbance step sizes (N m, N)
+P_GUSTS = 175          # number G of gust components per axis (table after the centres)
+P_HOLD = 176           # 6 commanded inputs held by a sampled-data controller
+P_CENTRES = 182        # (N, 12) RBF centres, then the gust table (G, 3, 6)
+P_FIXED_SIZE = 182
 
 
 @njit(cache=True)
@@ -66,8 +81,8 @@ def weights_offset(kind):
     return HGO + 6 if kind == NN_OUTPUT_FEEDBACK else HGO_FULL_STATE_W
 
 
-def state_size(kind, nodes):
-    """Length of the closed-loop state vector for an attitude controller kind."""
+def controller_state_end(kind, nodes):
+    """End of the controller states (``OBS_T`` up to here) in ``x``: the plant and controllers."""
     if kind == PD:
         return OBS_R
     if kind == MODEL_BASED:
@@ -75,12 +90,30 @@ def state_size(kind, nodes):
     return weights_offset(kind) + 3 * nodes
 
 
+def state_size(kind, nodes, lag=False):
+    """Length of the closed-loop state vector; ``lag`` adds the 6 actuator states."""
+    return controller_state_end(kind, nodes) + (6 if lag else 0)
+
+
+@njit(cache=True)
+def gust_offset(p):
+    """Index of the gust table ``(G, 3, 6)`` (amplitude, ω, phase per axis) in ``p``."""
+    return P_CENTRES + 12 * int(p[P_NODES])
+
+
 def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r, k3, k4,
                      k_obs_t, gamma, sigma, epsilon, lam, pitch_limit, state_limit,
-                     reference, disturbance, centres, width):
-    """Pack the constants of one run into the flat vector ``p`` (see the offsets above)."""
+                     reference, disturbance, centres, width, inertia_c=None,
+                     limit=np.inf, dead_zone=0.0, lag=0.0, actuator_offset=-1,
+                     step_time=np.inf, step_size=0.0, gusts=None):
+    """Pack the constants of one run into the flat vector ``p`` (see the offsets above).
+
+    The realism entries default to "off": no saturation, dead zone, lag, step or gust,
+    and a controller model equal to the vehicle (``inertia_c = inertia``).
+    """
     centres = np.asarray(centres, dtype=float).reshape(-1, 12)
-    p = np.zeros(P_FIXED_SIZE + centres.size)
+    gusts = np.zeros((0, 3, 6)) if gusts is None else np.asarray(gusts, dtype=float)
+    p = np.zeros(P_FIXED_SIZE + centres.size + gusts.size)
 
     def put(offset, value):
         value = np.asarray(value, dtype=float).ravel()
@@ -107,5 +140,14 @@ def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r
     put(P_DISTURBANCE, np.asarray(disturbance, dtype=float).reshape(4, 6))
     put(P_NODES, centres.shape[0])
     put(P_WIDTH, width)
+    put(P_INERTIA_C, inertia if inertia_c is None else inertia_c)
+    put(P_LIMIT, np.broadcast_to(limit, (6,)))
+    put(P_DEAD_ZONE, np.broadcast_to(dead_zone, (6,)))
+    put(P_LAG, np.broadcast_to(lag, (6,)))
+    put(P_ACTUATOR, actuator_offset)
+    put(P_STEP_TIME, np.broadcast_to(step_time, (6,)))
+    put(P_STEP_SIZE, np.broadcast_to(step_size, (6,)))
+    put(P_GUSTS, gusts.shape[0])
     put(P_CENTRES, centres)
+    put(P_CENTRES + centres.size, gusts)
     return p

@@ -36,7 +36,8 @@ SIGNAL_NAMES = (
     "roll_rate", "pitch_rate", "yaw_rate", "vx", "vy", "vz",  # rad/s, m/s
     *(f"{axis}_ref" for axis in AXES),  # desired trajectory (78)-(79)
     *(f"e_{axis}" for axis in AXES),  # tracking error, state - reference
-    *(f"u_{axis}" for axis in AXES),  # control input, N m / N
+    *(f"u_{axis}" for axis in AXES),  # control input (commanded), N m / N
+    *(f"u_applied_{axis}" for axis in AXES),  # input after the actuators, N m / N
     *(f"d_{axis}" for axis in AXES),  # true disturbance (80)
     *(f"d_hat_{axis}" for axis in AXES),  # observer estimate, NaN without observer
 )

@@ -6,7 +6,7 @@ conditions and horizon. The paper's four simulations (Sec. V) are shipped as
 ``paper-pd``, ``paper-model-based``, ``paper-nn-full-state`` and
 ``paper-nn-output-feedback``; any scenario runs on any vehicle.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
@@ -16,6 +16,8 @@ from ..closed_loop.layout import KIND_NAMES
 from ..config import (as_float, as_spd_matrix, as_vector, read_toml, require,
                       resolve_data_file)
 from ..errors import ConfigError
+from .realism import (Actuators, DisturbanceExtras, ModelError, Sensors, actuators_from,
+                      disturbance_extras_from, model_error_from, sample_rate_from, sensors_from)
 
 DATA_DIR = Path(__file__).parent / "data"
 
@@ -71,6 +73,10 @@ class Scenario:
         Angles, angle rates, position, velocity at t = 0.
     pitch_limit : float
         |pitch| in rad at which the run is stopped (T is singular at π/2).
+    sample_rate : float or None
+        Sampled-data controller rate (Hz); None for the paper's continuous-time loop.
+    sensors, actuators, model_error, disturbance_extras
+        The realism options of :mod:`fwmav.scenarios.realism`, "off" by default.
     """
     name: str
     description: str
@@ -89,6 +95,11 @@ class Scenario:
     disturbance: np.ndarray
     initial: np.ndarray
     pitch_limit: float
+    sample_rate: float | None = None
+    sensors: Sensors = field(default_factory=Sensors)
+    actuators: Actuators = field(default_factory=Actuators)
+    model_error: ModelError = field(default_factory=ModelError)
+    disturbance_extras: DisturbanceExtras = field(default_factory=DisturbanceExtras)
 
     @property
     def kind(self):
@@ -160,6 +171,12 @@ def scenario_from_dict(data, source="scenario"):
     step = as_float(meta.get("output_step", 0.01), f"{source} output_step", positive=True)
     if step > duration:
         raise ConfigError(f"{source} output_step must not exceed duration")
+    sample_rate = sample_rate_from(data, source)
+    if sample_rate is not None:
+        per_output = step * sample_rate
+        if per_output < 1 - 1e-9 or abs(per_output - round(per_output)) > 1e-6:
+            raise ConfigError(f"{source} output_step ({step:g} s) must be a whole number of "
+                              f"controller sample periods (1/{sample_rate:g} s)")
     return Scenario(
         name=str(meta.get("name", Path(str(source)).stem)),
         description=str(meta.get("description", "")),
@@ -180,13 +197,45 @@ def scenario_from_dict(data, source="scenario"):
         initial=initial,
         pitch_limit=np.deg2rad(as_float(meta.get("pitch_limit_deg", 85.0),
                                         f"{source} pitch_limit_deg", positive=True)),
+        sample_rate=sample_rate,
+        sensors=sensors_from(data, source, sample_rate),
+        actuators=actuators_from(data, source),
+        model_error=model_error_from(data, source),
+        disturbance_extras=disturbance_extras_from(data, source),
     )
 
 
-def load_scenario(name_or_path):
-    """Load a shipped scenario by name (e.g. ``"paper-model-based"``) or a TOML file by path."""
+def apply_overrides(data, overrides):
+    """A copy of parsed TOML ``data`` with ``{"section.sub.key": value}`` entries set.
+
+    Missing sections are created, so any field of the schema can be set, e.g.
+    ``{"attitude.K1": 300.0, "control.sample_rate": 1000.0, "sensors.seed": 4}``.
+    """
+    import copy
+    out = copy.deepcopy(data)
+    for dotted, value in overrides.items():
+        keys = str(dotted).split(".")
+        table = out
+        for k in keys[:-1]:
+            sub = table.setdefault(k, {})
+            if not isinstance(sub, dict):
+                raise ConfigError(f"cannot set {dotted!r}: {k!r} is a value, not a section")
+            table = sub
+        table[keys[-1]] = value
+    return out
+
+
+def load_scenario(name_or_path, overrides=None):
+    """Load a shipped scenario by name (e.g. ``"paper-model-based"``) or a TOML file by path.
+
+    ``overrides`` (optional) sets fields by dotted name before validation; see
+    :func:`apply_overrides`.
+    """
     path = resolve_data_file(name_or_path, DATA_DIR, "scenario")
-    return scenario_from_dict(read_toml(path), source=str(path))
+    data = read_toml(path)
+    if overrides:
+        data = apply_overrides(data, overrides)
+    return scenario_from_dict(data, source=str(path))
 
 
 def shipped_scenarios():

@@ -1,0 +1,168 @@
+"""Terms of the paper's Lyapunov analyses (Sec. IV) as plain functions on arrays.
+
+Every function takes stacks of states (leading axis = sample) and returns one value
+per sample; :mod:`fwmav.analysis.stability` assembles them into conditions and
+rates. Not a hot path: NumPy, with the compiled model functions called per sample.
+
+Non-symmetric matrices. ``M_r = I_p T``, ``Ṁ_r = I_p Ṫ``, ``K M_r⁻¹`` and
+``K M_0⁻¹`` are not symmetric, so "λ_min" and "λ_max" of them (eqs. (19)–(23),
+(34)–(37), (57)–(60)) are read as the extreme eigenvalues of the *symmetric part*
+``sym(A) = (A + Aᵀ)/2``: the analyses only use these matrices in quadratic forms,
+and ``xᵀ A x = xᵀ sym(A) x``, so ``λ_min(sym A) ‖x‖² ≤ xᵀ A x ≤ λ_max(sym A) ‖x‖²``
+is exactly the bound the derivations need. Norms ``‖A‖`` (in (34)–(37), (57)–(60))
+are spectral norms (largest singular value).
+"""
+import numpy as np
+
+from ..controllers.nominal import nominal_coriolis_matrix, nominal_inertia_matrix
+from ..vehicle.attitude import inertia_matrix
+from ..vehicle.kinematics import euler_rate_matrix_dot
+
+EYE = np.eye(3)
+SINGULAR_COS = 1e-12   # |cos θ2| below which T(q_r) (det T = cos θ2) is taken as singular
+
+
+def sym(a):
+    """Symmetric part ``(A + Aᵀ)/2`` of a (stack of) square matrices."""
+    return 0.5 * (a + np.swapaxes(a, -1, -2))
+
+
+def _finite(fn, a):
+    """``fn`` per matrix of the stack; ``NaN`` for matrices with non-finite entries."""
+    a = np.asarray(a, dtype=float)
+    ok = np.all(np.isfinite(a), axis=(-2, -1))
+    out = np.asarray(fn(np.where(ok[..., None, None], a, 0.0)), dtype=float)
+    return np.where(ok, out, np.nan)
+
+
+def lambda_min(a):
+    """Smallest eigenvalue of ``sym(A)``, per matrix of the stack."""
+    return _finite(lambda m: np.linalg.eigvalsh(sym(m))[..., 0], a)
+
+
+def lambda_max(a):
+    """Largest eigenvalue of ``sym(A)``, per matrix of the stack."""
+    return _finite(lambda m: np.linalg.eigvalsh(sym(m))[..., -1], a)
+
+
+def norm2(a):
+    """Spectral norm (largest singular value), per matrix of the stack."""
+    return _finite(lambda m: np.linalg.norm(m, ord=2, axis=(-2, -1)), a)
+
+
+def singular_states(angles):
+    """Samples at which ``T(q_r)`` is singular (θ2 = ±π/2): ``M_r``, ``M_0`` not invertible."""
+    return np.abs(np.cos(angles[:, 1])) < SINGULAR_COS
+
+
+def safe_inverse(m, bad):
+    """Inverse of each matrix of the stack; ``NaN`` where ``bad`` (singular)."""
+    m = np.array(m, dtype=float)
+    m[bad] = EYE
+    inv = np.linalg.inv(m)
+    inv[bad] = np.nan
+    return inv
+
+
+def plant_inertia(inertia, angles, rates):
+    """``M_r = I_p T(x_r1)`` (1) and ``Ṁ_r = I_p Ṫ(x_r1, x_r2)`` per sample, shapes (N, 3, 3)."""
+    inertia = np.array(inertia, dtype=float)   # writable copy: the compiled signatures in use
+    m = np.array([inertia_matrix(inertia, q) for q in angles])
+    mdot = np.array([inertia @ euler_rate_matrix_dot(q, dq) for q, dq in zip(angles, rates)])
+    return m.reshape(-1, 3, 3), mdot.reshape(-1, 3, 3)
+
+
+def nominal_inertia_stack(inertia0, angles):
+    """``M_0 = Tᵀ I_0 T`` (controllers/nominal.py) per sample, shape (N, 3, 3)."""
+    inertia0 = np.array(inertia0, dtype=float)
+    return np.array([nominal_inertia_matrix(inertia0, q) for q in angles]).reshape(-1, 3, 3)
+
+
+def coriolis_gain(inertia0, angles):
+    """``κ(x_r1)`` with ``‖C_0(x_r1, v) y‖ ≤ κ ‖v‖ ‖y‖`` for all ``v``, ``y``.
+
+    ``C_0(q, v)`` is linear in ``v``: ``C_0(q, v) = Σ_j v_j C_0(q, e_j)``, so by
+    Cauchy–Schwarz ``‖C_0(q, v)‖ ≤ ‖v‖ (Σ_j ‖C_0(q, e_j)‖²)^½ =: κ ‖v‖``.
+    """
+    inertia0 = np.array(inertia0, dtype=float)
+    out = np.empty(len(angles))
+    for k, q in enumerate(angles):
+        blocks = np.array([nominal_coriolis_matrix(inertia0, q, e) for e in EYE])
+        out[k] = np.sqrt(np.sum(norm2(blocks) ** 2))
+    return out
+
+
+# --- model-based control (18): eqs. (19)-(23) -------------------------------------------
+
+def damping_margin(k2, mdot, shift=0.5):
+    """``λ_min(K_2 − ½ Ṁ_r − shift·I)``, first condition of (23) (``shift`` = ½)."""
+    return lambda_min(k2 - 0.5 * mdot) - shift
+
+
+def observer_margin(k, m_inv):
+    """``λ_min(K M⁻¹ − I)``: second condition of (23) (``M = M_r``) and of (77) (``M = M_t``)."""
+    return lambda_min(k @ m_inv) - 1.0
+
+
+def rho0(k1, damping, m, observer):
+    """ρ0 of (21): ``min[2λ_min(K_1), 2 damping / λ_max(M_r), 2 observer]`` per sample."""
+    return np.minimum(np.minimum(2.0 * lambda_min(k1), 2.0 * damping / lambda_max(m)),
+                      2.0 * observer)
+
+
+# --- NN controllers (24), (46): eqs. (34)-(37), (57)-(60) -------------------------------
+
+def young_observer_margin(k, m0_inv, psi):
+    """``λ_min[K M_0⁻¹ − (‖K M_0⁻¹‖²/ψ + 1) I]``: last condition of (37) and of (60)."""
+    a = k @ m0_inv
+    return lambda_min(a) - norm2(a) ** 2 / psi - 1.0
+
+
+def psi_threshold(k, m0_inv):
+    """Smallest ψ for which :func:`young_observer_margin` is positive at every sample.
+
+    The margin is ``λ_min(sym A) − 1 − ‖A‖²/ψ`` (``A = K M_0⁻¹``), increasing in ψ
+    with supremum ``λ_min(sym A) − 1``; it is positive iff
+    ``ψ > ‖A‖² / (λ_min(sym A) − 1)``. Returns ``inf`` if ``λ_min(sym A) ≤ 1`` at
+    some sample (then no ψ works). Since ``‖A‖ ≥ λ_min(sym A)``, the threshold is
+    always at least 4: for ψ ≤ 4 the condition fails whatever the gains.
+    """
+    a = k @ m0_inv
+    lo = lambda_min(a) - 1.0
+    if not np.all(lo > 0):
+        return np.inf
+    return float(np.max(norm2(a) ** 2 / lo))
+
+
+def sigma_gamma(sigma, gamma):
+    """``min_i σ_i / λ_max(Γ_i⁻¹) = min_i σ_i γ_i`` for ``Γ_i = γ_i I`` (last term of (35))."""
+    return float(np.min(np.asarray(sigma) * np.asarray(gamma)))
+
+
+def rho1(k1, k2, m0, observer, sigma, gamma):
+    """ρ1 of (35), with ``λ_max(M_0)`` where (35) prints ``λ_max(M_r)`` (V1 (31) has M_0)."""
+    terms = (np.full(len(m0), 2.0 * lambda_min(k1)),
+             2.0 * (lambda_min(k2) - 1.0) / lambda_max(m0),
+             2.0 * observer,
+             np.full(len(m0), sigma_gamma(sigma, gamma)))
+    return np.min(np.array(terms), axis=0)
+
+
+def rho2(k1, c2, k2, m0, observer, sigma, gamma):
+    """ρ2 of (58).
+
+    ``min[2λ_min(K_1 − c_2²I), 2λ_min(K_2 − 5/2 I)/λ_max(M_0), 2·observer, min σ_iγ_i/2]``.
+    """
+    terms = (np.full(len(m0), 2.0 * (lambda_min(k1) - c2 ** 2)),
+             2.0 * (lambda_min(k2) - 2.5) / lambda_max(m0),
+             2.0 * observer,
+             np.full(len(m0), 0.5 * sigma_gamma(sigma, gamma)))
+    return np.min(np.array(terms), axis=0)
+
+
+# --- position control (73): eqs. (74)-(77) ----------------------------------------------
+
+def rho3(k3, k4, mass, kd):
+    """ρ3 of (75): ``min[2λ_min(K_3), 2λ_min(K_4 − ½I)/m, 2λ_min(K_d/m − I)]`` (``M_t = m I``)."""
+    return float(min(2.0 * lambda_min(k3), 2.0 * (lambda_min(k4) - 0.5) / mass,
+                     2.0 * (lambda_min(kd) / mass - 1.0)))

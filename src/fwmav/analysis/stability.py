@@ -1,0 +1,400 @@
+"""The paper's stability conditions, evaluated for a scenario on a vehicle.
+
+>>> from fwmav.analysis.stability import check
+>>> report = check("paper-model-based", "unit")       # doctest: +SKIP
+>>> print(report.format()); report.violated           # doctest: +SKIP
+
+For the scenario's attitude controller and its position loop, :func:`check`
+evaluates the conditions of Sec. IV — (23) model-based (18), (37) full-state NN
+(24), (60) output-feedback NN (46), (77) position (73) — with the convergence
+rates ρ0 (21), ρ1 (35), ρ2 (58), ρ3 (75) and the bounds C0 (22), C1 (36), C2 (59),
+C3 (76). The math is in :mod:`fwmav.analysis.lyapunov`.
+
+**This is the reference envelope, not the closed-loop trajectory.** The conditions
+depend on the state through ``M_r(x_r1)``, ``Ṁ_r(x_r1, x_r2)``, ``M_0(x_r1)``; they
+are evaluated at ``x_r1 = x_r1d(t)``, ``x_r2 = ẋ_r1d(t)`` of the reference (78)
+(the scenario's ``reference`` table) on a uniform grid over ``[0, duration]``
+(both ends included, at least 2001 samples and 200 per period of the fastest
+attitude reference), and each condition reports its worst case (minimum margin)
+and where it occurs. The closed loop leaves this envelope during transients
+(e.g. its initial state is not on it), so a margin is a statement about the
+states near the reference only.
+
+Decisions (each is stated where it is used; copy them to docs/paper-notes.md):
+
+1. **Non-symmetric matrices.** ``M_r = I_p T``, ``Ṁ_r = I_p Ṫ``, ``K M_r⁻¹``,
+   ``K M_0⁻¹`` are not symmetric. The analyses use them only in quadratic forms,
+   ``xᵀAx = xᵀ sym(A) x``, so λ_min/λ_max of a matrix are those of its symmetric
+   part ``(A + Aᵀ)/2``; in particular ``λ_max(M_r)`` of (21) is ``λ_max(sym M_r)``.
+   Norms ``‖·‖`` of matrices are spectral norms.
+2. **Implicit premises.** ``V0`` (16) is a Lyapunov function only if
+   ``sym(M_r) > 0``; ``V1`` (31), ``V2`` (52) need ``M_0 > 0``. The paper does not
+   state these; they are reported as conditions with ``implicit=True`` under the
+   equation of the Lyapunov function and count in :attr:`StabilityReport.violated`.
+3. **``K(e_r2)``** of (11)–(15), (28)–(30), (49)–(51) is the constant observer gain
+   ``K`` (scenario ``attitude.observer_gain``); ``K_d`` of (67)–(77) is
+   ``position.observer_gain``.
+4. **β is the bound of Ḋ.** Assumption 1 bounds ``D``, but (19), (34), (57), (74)
+   use β for ``‖Ḋ‖`` (from ``−D̃ᵀḊ ≤ ½‖D̃‖² + ½‖Ḋ‖²``). For the scenario's
+   ``D_i = c_i + A_i sin(ω_i t + φ_i)``, ``|Ḋ_i| ≤ |A_i| ω_i =: β_i``; then
+   ``C0 = ½β_rᵀβ_r`` (22) and ``C3 = ½β_tᵀβ_t`` (76).
+5. **ψ1 (34)–(37), ψ2 (57)–(60)** are free constants of Young's inequality. The
+   observer condition ``λ_min(A) − ‖A‖²/ψ − 1 > 0`` (``A = K M_0⁻¹``) cannot hold
+   for ψ ≤ 4 whatever the gains (``‖A‖ ≥ λ_min(sym A)`` and ``x − x²/ψ − 1 < 0``
+   for ψ ≤ 4), so ψ = 1 would make every NN scenario fail. Default (``psi=None``):
+   ``ψ = 2ψ*`` with ``ψ*`` the smallest ψ for which the condition holds over the
+   whole envelope; the margin is then at least half its supremum
+   ``λ_min(sym A) − 1`` at every sample. If no ψ works (``λ_min(sym A) ≤ 1``
+   somewhere), ψ = ∞ and the margin reported is that supremum (≤ 0). ``psi=``
+   overrides. ψ enters C1, C2 (larger ψ: larger bound) — reported as an assumption.
+6. **(35) prints λ_max(M_r)** but V1 (31) weighs ``e_r2`` with ``M_0``; ρ1 uses
+   ``λ_max(M_0)``, as (58) does for ρ2.
+7. **c1, c2 of (53)–(60).** The paper's step ``C_0(x_r1, x̂_r2)α_r1 −
+   C_0(x_r1, x_r2)α_r1 = C_0(x_r1, α_r1)ξ_2`` uses the symmetry
+   ``C_0(q, x)y = C_0(q, y)x`` of Property 1, which fwmav's ``C_0`` lacks; by
+   linearity the difference is ``C_0(x_r1, ξ_2)α_r1``, bounded by
+   ``κ(x_r1)‖ξ_2‖‖α_r1‖`` (:func:`~fwmav.analysis.lyapunov.coriolis_gain`). With
+   ``‖ξ_2‖ ≤ εh_2`` (44)–(45) and ``‖α_r1‖ ≤ ‖ẋ_r1d‖ + ‖K_1‖‖e_r1‖``:
+   ``c1 = max κ ε h_2 ‖ẋ_r1d‖``, ``c2 = max κ ε h_2 ‖K_1‖`` over the envelope.
+8. **h2 of (44)–(45).** The observer (42)–(43) is ``x̂_r2 = s/(ε²s² + λ̄_1 εs + 1) x_r1``,
+   so ``ξ_2 = −ελ̄_1 ẍ_r1 + O(ε²)``: ``h_2 := λ̄_1 max‖ẍ_r1d‖`` (the reference
+   acceleration standing in for the closed-loop one); ε is the scenario's
+   (:func:`fwmav.scenarios.controller_model.high_gain_epsilon`).
+9. **s_i, l_i of (34), (56).** Gaussian basis functions are ≤ 1, so
+   ``‖S_i‖ ≤ s_i = √nodes`` and ``l_i = nodes``.
+10. **C1 (36), C2 (59) are not computable**: they need ``‖W*_i‖``, ``ε̄`` (and
+    ``‖St_i‖`` for C2), which the paper leaves unknown. They are ``None`` in
+    :attr:`StabilityReport.bounds`; the computable part is reported as
+    ``C1_known = ½β_rᵀβ_r`` and ``C2_known = c1² + ½(‖K_2‖² + Σ_i 2l_i/σ_i)ε²h_2² +
+    ½β_rᵀβ_r``, lower bounds of C1, C2.
+11. **Ultimate bounds.** By Lemma 1 / (83), ``V(t) ≤ V(0)e^{−ρt} + C/ρ``; ``C0/rho0``
+    and ``C3/rho3`` are reported where ρ > 0.
+12. **PD (81)** has no stability analysis in the paper: the report has no attitude
+    conditions and lists the attitude loop in :attr:`StabilityReport.unchecked`
+    (not "pass"). Its position loop (73) is checked as usual.
+13. **Position (74)** has sign typos: ``−D̃ᵀ(−K_d M_t⁻¹ − I)D̃`` is read as
+    ``−D̃ᵀ(K_d M_t⁻¹ − I)D̃`` as in (75), (77), and ``−ρ3 V̇3`` as ``−ρ3 V3``. With
+    ``M_t = m I`` the position conditions and ρ3 are state-independent (no
+    worst-case state). ``σ_i/Γ_i⁻¹`` of (35) is ``σ_iγ_i`` for ``Γ_i = γ_i I``, and
+    ``σ_i/(2Γ_i⁻¹)`` of (58) is ``σ_iγ_i/2``.
+14. **Singular T.** At θ2 = ±90° ``M_r``, ``M_0`` are not invertible; the margins
+    there are −∞ (violated).
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import lyapunov as ly
+from ..errors import ConfigError
+from ..references import sinusoid
+from ..scenarios.controller_model import high_gain_epsilon, nominal_inertia
+from ..scenarios.model import Scenario, load_scenario
+from ..vehicle.model import Vehicle, load_vehicle
+
+MIN_SAMPLES = 2001
+SAMPLES_PER_PERIOD = 200
+CONTROLLER_EQUATION = {"pd": "(81)", "model-based": "(18)", "nn-full-state": "(24)",
+                       "nn-output-feedback": "(46)"}
+RATE_EQUATION = {"rho0": "(21)", "rho1": "(35)", "rho2": "(58)", "rho3": "(75)"}
+BOUND_EQUATION = {"C0": "(22)", "C1": "(36)", "C1_known": "(36)", "C2": "(59)",
+                  "C2_known": "(59)", "C3": "(76)", "C0/rho0": "(83)", "C3/rho3": "(83)"}
+
+
+@dataclass(frozen=True)
+class EnvelopeState:
+    """A state of the reference envelope: time (s), angles ``x_r1d`` (rad), rates ``ẋ_r1d``."""
+    t: float
+    angles: tuple
+    rates: tuple
+
+    def format(self):
+        deg = ", ".join(f"{math.degrees(a):.1f}" for a in self.angles)
+        return f"t={self.t:.4g} s, angles=({deg}) deg"
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One inequality of the paper, evaluated over the envelope.
+
+    ``margin`` is the λ_min value of the inequality at its worst case (positive =
+    holds); ``worst`` is where that occurs, ``None`` if the condition does not depend
+    on the state. ``implicit`` marks premises the paper does not state (decision 2).
+    """
+    loop: str
+    equation: str
+    name: str
+    expression: str
+    margin: float
+    worst: EnvelopeState | None = None
+    implicit: bool = False
+
+    @property
+    def holds(self):
+        return bool(self.margin > 0)
+
+
+@dataclass(frozen=True)
+class StabilityReport:
+    """Result of :func:`check`.
+
+    ``conditions``: :class:`Condition` list (attitude first, then position (77));
+    ``rates``: worst-case ρ over the envelope (``rho0``…``rho3``); ``bounds``: C0…C3,
+    ``None`` where not computable, with ``C1_known``/``C2_known`` (computable parts)
+    and ``C0/rho0``, ``C3/rho3`` (ultimate bounds of V, (83)); ``assumptions``: the
+    decisions and assumed constants, with values; ``unchecked``: loops for which the
+    paper states no condition (PD (81)); ``parameters``: the constants used
+    (``beta_r``, ``beta_t``, ``psi1``/``psi2``, ``epsilon``, ``h2``, ``c1``, ``c2``).
+    """
+    scenario: str
+    vehicle: str
+    attitude_controller: str
+    conditions: list
+    rates: dict
+    bounds: dict
+    assumptions: list
+    unchecked: list = field(default_factory=list)
+    parameters: dict = field(default_factory=dict)
+    samples: int = 0
+    t_range: tuple = (0.0, 0.0)
+
+    @property
+    def violated(self):
+        """The conditions (stated or implicit) whose margin is not positive."""
+        return [c for c in self.conditions if not c.holds]
+
+    def format(self):
+        """Plain-text table: one line per condition with margin and OK/VIOLATED, then rates."""
+        att = CONTROLLER_EQUATION.get(self.attitude_controller, "")
+        lines = [f"stability conditions: {self.scenario} on {self.vehicle} "
+                 f"(attitude {self.attitude_controller} {att}, position model-based (73))",
+                 f"evaluated on the reference envelope: {self.samples} samples over t in "
+                 f"[{self.t_range[0]:g}, {self.t_range[1]:g}] s (not the closed-loop trajectory)",
+                 "",
+                 f"{'loop':<9} {'eq.':<6} {'condition':<40} {'margin':>11}  "
+                 f"{'status':<8}  worst case"]
+        for c in self.conditions:
+            eq = c.equation + ("*" if c.implicit else "")
+            where = c.worst.format() if c.worst is not None else "state-independent"
+            lines.append(f"{c.loop:<9} {eq:<6} {c.name:<40} {c.margin:>11.4g}  "
+                         f"{'OK' if c.holds else 'VIOLATED':<8}  {where}")
+        for u in self.unchecked:
+            lines.append(f"{'attitude':<9} {'':<6} {u}")
+        if any(c.implicit for c in self.conditions):
+            lines.append("* premise the paper does not state (positive-definite Lyapunov function)")
+        lines += ["", "convergence rates (worst case over the envelope):"]
+        lines += [f"  {k:<8} {RATE_EQUATION.get(k, ''):<6} {v:.4g}" for k, v in self.rates.items()]
+        lines += ["bounds:"]
+        lines += [f"  {k:<8} {BOUND_EQUATION.get(k, ''):<6} "
+                  + ("not computable" if v is None else f"{v:.4g}") for k, v in self.bounds.items()]
+        lines += ["assumptions:"] + [f"  - {a}" for a in self.assumptions]
+        verdict = ("all conditions hold" if not self.violated else
+                   f"{len(self.violated)} condition(s) VIOLATED")
+        return "\n".join(lines + ["", verdict])
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Reference (78): times (N,), angles, rates, accelerations (N, 3)."""
+    t: np.ndarray
+    angles: np.ndarray
+    rates: np.ndarray
+    accelerations: np.ndarray
+
+    def state(self, i):
+        return EnvelopeState(float(self.t[i]), tuple(map(float, self.angles[i])),
+                             tuple(map(float, self.rates[i])))
+
+
+def sample_count(scenario):
+    """Number of envelope samples: ≥ MIN_SAMPLES and ≥ SAMPLES_PER_PERIOD per fastest period."""
+    periods = scenario.duration * np.abs(scenario.reference[1, :3]).max() / (2 * np.pi)
+    return max(MIN_SAMPLES, int(math.ceil(periods * SAMPLES_PER_PERIOD)) + 1)
+
+
+def reference_envelope(scenario, samples=None, times=None):
+    """Sample the attitude reference of ``scenario`` (``fwmav.references.sinusoid``)."""
+    if times is None:
+        times = np.linspace(0.0, scenario.duration, samples or sample_count(scenario))
+    t = np.atleast_1d(np.asarray(times, dtype=float))
+    vals = [sinusoid(float(ti), scenario.reference) for ti in t]
+    q, dq, ddq = (np.array([v[j][:3] for v in vals]).reshape(-1, 3) for j in range(3))
+    return Envelope(t, q, dq, ddq)
+
+
+def _worst(loop, equation, name, expression, margins, env, implicit=False):
+    """The condition at its worst sample (NaN counts as −∞)."""
+    m = np.where(np.isnan(margins), -np.inf, np.asarray(margins, dtype=float))
+    i = int(np.argmin(m))
+    return Condition(loop, equation, name, expression, float(m[i]), env.state(i), implicit)
+
+
+def _min(values):
+    v = np.asarray(values, dtype=float)
+    return float(np.min(np.where(np.isnan(v), -np.inf, v)))
+
+
+def _model_based(sc, veh, env, bad, out):
+    g = sc.attitude_gains
+    m, mdot = ly.plant_inertia(veh.inertia, env.angles, env.rates)
+    prem = np.where(bad, -np.inf, ly.lambda_min(m))
+    damp = ly.damping_margin(g["K2"], mdot)
+    obs = np.where(bad, -np.inf, ly.observer_margin(g["observer_gain"], ly.safe_inverse(m, bad)))
+    out["conditions"] += [
+        _worst("attitude", "(16)", "sym(Mr) > 0", "V0 of (16) is positive definite: smallest "
+               "eigenvalue of the symmetric part of Mr = Ip T is positive", prem, env, True),
+        _worst("attitude", "(23)", "K2 - Mr'/2 - I/2 > 0", "smallest eigenvalue of the symmetric "
+               "part of K2 - (1/2) dMr/dt - (1/2) I is positive", damp, env),
+        _worst("attitude", "(23)", "K Mr^-1 - I > 0", "smallest eigenvalue of the symmetric part "
+               "of K Mr^-1 - I is positive (K: attitude observer gain)", obs, env)]
+    out["rates"]["rho0"] = _min(ly.rho0(g["K1"], damp, m, obs))
+    out["bounds"]["C0"] = out["c_beta"]
+
+
+def _nn(sc, veh, env, bad, out, psi, output_feedback):
+    g, net = sc.attitude_gains, sc.network
+    k1, k2, k = g["K1"], g["K2"], g["observer_gain"]
+    m0 = ly.nominal_inertia_stack(nominal_inertia(sc, veh), env.angles)
+    m0_inv = ly.safe_inverse(m0, bad)
+    lyap, sub = ("(52)", "2") if output_feedback else ("(31)", "1")
+    eq = "(60)" if output_feedback else "(37)"
+    if psi is None:
+        star = ly.psi_threshold(k, m0_inv[~bad]) if np.any(~bad) else np.inf
+        psi_used = 2.0 * star if np.isfinite(star) and not np.any(bad) else np.inf
+        how = (f"auto: 2x the smallest value {star:.4g} for which {eq} holds over the envelope"
+               if np.isfinite(psi_used) else f"no finite psi{sub} satisfies {eq} on the envelope; "
+               "margin is its supremum lambda_min(sym(K M0^-1)) - 1")
+    else:
+        psi_used, how = float(psi), "given"
+    obs = np.where(bad, -np.inf, ly.young_observer_margin(k, m0_inv, psi_used))
+    out["parameters"][f"psi{sub}"] = psi_used
+    out["assumptions"].append(f"psi{sub} = {psi_used:.4g} ({how}); psi{sub} <= 4 can never "
+                              f"satisfy {eq}; a larger psi{sub} enlarges C{sub}")
+    conds = [_worst("attitude", lyap, "M0 > 0", f"V{sub} of {lyap} is positive definite: "
+                    "smallest eigenvalue of M0 = T' I0 T is positive",
+                    np.where(bad, -np.inf, ly.lambda_min(m0)), env, True)]
+    beta2 = out["c_beta"]
+    if output_feedback:
+        eps, lam = high_gain_epsilon(sc, veh), sc.hgo_lambda
+        acc = np.linalg.norm(env.accelerations, axis=1)
+        h2 = lam * float(acc.max())
+        kappa = ly.coriolis_gain(nominal_inertia(sc, veh), env.angles)
+        c1 = float(np.max(kappa * eps * h2 * np.linalg.norm(env.rates, axis=1)))
+        c2 = float(np.max(kappa)) * eps * h2 * float(ly.norm2(k1))
+        i = int(np.argmax(kappa))
+        out["parameters"].update(epsilon=eps, h2=h2, c1=c1, c2=c2)
+        conds += [Condition("attitude", eq, "K1 - c2^2 I > 0", "smallest eigenvalue of K1 - c2^2 I "
+                            "is positive (c2 bounds C0(xr1, alpha_r1) xi2, (53))",
+                            float(ly.lambda_min(k1)) - c2 ** 2, env.state(i)),
+                  Condition("attitude", eq, "K2 - 5/2 I > 0", "smallest eigenvalue of K2 - (5/2) I "
+                            "is positive", float(ly.lambda_min(k2)) - 2.5)]
+        rho = ly.rho2(k1, c2, k2, m0, obs, net.sigma, net.gamma)
+        l_sum = float(np.sum(2.0 * net.nodes / net.sigma))
+        known = c1 ** 2 + 0.5 * (float(ly.norm2(k2)) ** 2 + l_sum) * eps ** 2 * h2 ** 2 + beta2
+        out["assumptions"] += [
+            f"epsilon = {eps:.4g} s (high-gain observer), h2 = lambda1 max|xr1d''| = {h2:.4g} "
+            f"(xi2 = -epsilon lambda1 xr1'' + O(epsilon^2)), c1 = {c1:.4g}, c2 = {c2:.4g} "
+            "(from |C0(q, v) y| <= kappa |v| |y|, max over the envelope)",
+            f"|S_i| <= s_i = sqrt(nodes) = {math.sqrt(net.nodes):.4g}, l_i = nodes = {net.nodes}"]
+    else:
+        conds.append(Condition("attitude", eq, "K2 - I > 0", "smallest eigenvalue of K2 - I is "
+                               "positive", float(ly.lambda_min(k2)) - 1.0))
+        rho = ly.rho1(k1, k2, m0, obs, net.sigma, net.gamma)
+        known = beta2
+    conds.append(_worst("attitude", eq, f"K M0^-1 - (|K M0^-1|^2/psi{sub} + 1) I > 0",
+                        f"smallest eigenvalue of the symmetric part of K M0^-1 - (|K M0^-1|^2/"
+                        f"psi{sub} + 1) I is positive (K: attitude observer gain)", obs, env))
+    out["conditions"] += conds
+    out["rates"][f"rho{sub}"] = _min(np.where(bad, -np.inf, rho))
+    out["bounds"][f"C{sub}"] = None
+    out["bounds"][f"C{sub}_known"] = known
+    out["assumptions"].append(f"C{sub} needs |W*_i| and the NN error bound eps_bar"
+                              + (" and |St_i|" if output_feedback else "")
+                              + f" (unknown): not computable; C{sub}_known is its computable "
+                              f"part (a lower bound)")
+
+
+def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, psi=None):
+    """Evaluate the paper's stability conditions for ``scenario`` on ``vehicle``.
+
+    Parameters
+    ----------
+    scenario : str, path or Scenario
+        Shipped scenario name, TOML path or a loaded :class:`Scenario`.
+    vehicle : str, path or Vehicle
+        Shipped vehicle name, TOML path or a loaded :class:`Vehicle`.
+    samples : int, optional
+        Number of envelope samples over ``[0, duration]`` (default: :func:`sample_count`).
+    times : array_like, optional
+        Explicit sample times instead (e.g. ``[0.0]``).
+    psi : float, optional
+        ψ1 (37) or ψ2 (60) of the NN controllers (default: automatic, decision 5).
+
+    Returns
+    -------
+    StabilityReport
+        Conditions with worst-case margins over the **reference envelope** (78)
+        — ``x_r1 = x_r1d(t)``, ``x_r2 = ẋ_r1d(t)`` — not over the closed-loop
+        trajectory; worst-case rates ρ; bounds C; the assumptions made.
+
+    Raises
+    ------
+    fwmav.errors.ConfigError
+        Unknown or invalid scenario or vehicle, or invalid ``samples``/``times``/``psi``.
+    """
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    veh = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+    if (samples is not None and samples < 1) or (times is not None and np.size(times) == 0) \
+            or (psi is not None and not psi > 0):
+        raise ConfigError("check: samples must be >= 1, times non-empty and psi positive")
+    env = reference_envelope(sc, samples, times)
+    bad = ly.singular_states(env.angles)
+    beta_r = np.abs(sc.disturbance[0, :3] * sc.disturbance[1, :3])
+    beta_t = np.abs(sc.disturbance[0, 3:] * sc.disturbance[1, 3:])
+    out = {"conditions": [], "rates": {}, "bounds": {}, "c_beta": 0.5 * float(beta_r @ beta_r),
+           "parameters": {"beta_r": beta_r, "beta_t": beta_t},
+           "assumptions": [
+               "reference envelope: x_r1 = x_r1d(t), x_r2 = x_r1d'(t) of (78); not the closed loop",
+               "lambda_min/lambda_max of non-symmetric matrices (Mr = Ip T, dMr/dt, K Mr^-1, "
+               "K M0^-1) are those of their symmetric parts; matrix norms are spectral norms",
+               "K(e_r2) = the constant attitude observer gain K; K_d = the position observer gain"]}
+    unchecked = []
+    kind = sc.attitude_controller
+    if kind == "pd":
+        unchecked.append("PD (81): the paper states no stability condition (not checked)")
+    else:
+        out["assumptions"].append(
+            "beta_r = |A| omega of the attitude disturbance = "
+            f"{np.array2string(beta_r, precision=4)} "
+            "(bound of |dD_r/dt|, used where the paper writes beta_r)")
+        if kind == "model-based":
+            _model_based(sc, veh, env, bad, out)
+        else:
+            if kind == "nn-full-state":
+                out["assumptions"].append("(35) prints lambda_max(Mr); V1 (31) has M0, so "
+                                          "lambda_max(M0) is used")
+            _nn(sc, veh, env, bad, out, psi, kind == "nn-output-feedback")
+        if np.any(bad):
+            out["assumptions"].append("the reference reaches pitch +-90 deg: T singular there, "
+                                      "margins -inf")
+    gp, mass = sc.position_gains, veh.mass
+    out["conditions"] += [
+        Condition("position", "(77)", "K4 - I/2 > 0", "smallest eigenvalue of K4 - (1/2) I is "
+                  "positive", float(ly.lambda_min(gp["K4"])) - 0.5),
+        Condition("position", "(77)", "Kd Mt^-1 - I > 0", "smallest eigenvalue of Kd Mt^-1 - I is "
+                  "positive (Mt = m I, Kd: position observer gain)",
+                  float(ly.observer_margin(gp["observer_gain"], np.eye(3) / mass)))]
+    out["rates"]["rho3"] = ly.rho3(gp["K3"], gp["K4"], mass, gp["observer_gain"])
+    out["bounds"]["C3"] = 0.5 * float(beta_t @ beta_t)
+    out["assumptions"].append(
+        f"beta_t = |A| omega of the position disturbance = {np.array2string(beta_t, precision=4)}"
+        "; position conditions are state-independent (Mt = m I)")
+    for c, r in (("C0", "rho0"), ("C3", "rho3")):
+        if c in out["bounds"] and out["rates"][r] > 0:
+            out["bounds"][f"{c}/{r}"] = out["bounds"][c] / out["rates"][r]
+    return StabilityReport(
+        scenario=sc.name, vehicle=veh.name, attitude_controller=kind,
+        conditions=out["conditions"], rates=out["rates"], bounds=out["bounds"],
+        assumptions=out["assumptions"], unchecked=unchecked, parameters=out["parameters"],
+        samples=int(env.t.size),
+        t_range=(float(env.t[0]), float(env.t[-1])))

@@ -1,0 +1,134 @@
+"""Dormand–Prince 5(4): an explicit adaptive Runge–Kutta method for non-stiff intervals.
+
+In a sampled-data run the controller, with all its high gains, acts only at the
+sample instants; between two samples the plant is driven by a held command and is
+not stiff (its own time scales are the rigid-body ones, far slower than a 1 ms
+sample). There an explicit method costs six evaluations per step and no Jacobian,
+against about ``2n + 10`` for the Rosenbrock engine of :mod:`.integrate`.
+
+Coefficients: J. R. Dormand and P. J. Prince, "A family of embedded Runge–Kutta
+formulae", J. Comput. Appl. Math. 6, 19 (1980); order 5 with an embedded order-4
+solution, first same as last. Step control as in Hairer, Nørsett & Wanner, Solving
+ODEs I, Sec. II.4 (Hairer's RMS norm, safety 0.9, ratio in [0.2, 10]).
+"""
+import numpy as np
+from numba import njit, types
+
+from .integrate import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
+from .rosenbrock import IVEC, RHS_TYPE, VEC, error_norm
+
+ORDER = 5
+_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_A = np.zeros((7, 7))
+_A[1, 0] = 1 / 5
+_A[2, :2] = [3 / 40, 9 / 40]
+_A[3, :3] = [44 / 45, -56 / 15, 32 / 9]
+_A[4, :4] = [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729]
+_A[5, :5] = [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656]
+_A[6, :6] = [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]   # = b (FSAL)
+#: b − b̂, the difference of the order-5 and order-4 weights.
+_E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
+_SAFETY = 0.9
+_FAC_MIN = 0.2
+_FAC_MAX = 10.0
+_STRETCH = 1.05
+_MAX_RETRIES = 10
+
+
+@njit(types.Tuple((types.int64, types.float64, types.float64))(
+    RHS_TYPE, VEC, types.float64, types.float64, VEC, types.float64, VEC, types.float64,
+    types.int64, IVEC), cache=True)
+def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
+    """Advance ``x`` in place from `t0` to exactly `t1` with adaptive Dormand–Prince steps.
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side ``f(t, x, p)``.
+    x : ndarray (n,)
+        State at `t0`, overwritten by the state at the returned time.
+    t0, t1 : float
+        Interval (``t1 >= t0``).
+    p : ndarray
+        Parameters passed to `rhs`.
+    rtol, atol : float, ndarray (n,)
+        Tolerances (Hairer's RMS norm, as in :func:`fwmav.engine.rosenbrock.error_norm`).
+    h : float
+        Trial step; ``h <= 0`` starts from the whole interval.
+    max_steps : int
+        Largest number of accepted + rejected steps in this call.
+    stats : ndarray of int64 (4,)
+        Incremented: accepted steps, rejected steps, evaluations of `rhs`, 0 (no Jacobian).
+
+    Returns
+    -------
+    status, t_reached, h_next : int, float, float
+        ``SUCCESS``, ``NON_FINITE``, ``STEP_TOO_SMALL`` or ``TOO_MANY_STEPS``; the time
+        of `x`; the step proposed for what follows (the landing does not shorten it).
+    """
+    n = x.size
+    span = t1 - t0
+    if not span > 0.0:
+        return SUCCESS, t0, h
+    if not h > 0.0:
+        h = span
+    k = np.empty((7, n))
+    xs = np.empty(n)
+    err = np.empty(n)
+    t = t0
+    k[0] = rhs(t, x, p)
+    stats[2] += 1
+    steps = retries = 0
+    reject = False
+    while True:
+        remaining = t1 - t
+        if remaining <= 4.0 * 2.220446049250313e-16 * max(abs(t), abs(t1)):
+            return SUCCESS, t1, h
+        if steps >= max_steps:
+            return TOO_MANY_STEPS, t, h
+        if h < 1e-14 * max(abs(t), 1.0):
+            return STEP_TOO_SMALL, t, h
+        h_prop = h
+        landing = _STRETCH * h >= remaining
+        if landing:
+            h = remaining
+        for s in range(1, 7):
+            for i in range(n):
+                acc = x[i]
+                for j in range(s):
+                    acc += h * _A[s, j] * k[j, i]
+                xs[i] = acc
+            k[s] = rhs(t + _C[s] * h, xs, p)
+        stats[2] += 6
+        steps += 1
+        for i in range(n):
+            acc = 0.0
+            for j in range(7):
+                acc += _E[j] * k[j, i]
+            err[i] = h * acc
+        errn = error_norm(err, x, xs, atol, rtol)   # xs is the order-5 solution (FSAL row)
+        if not errn < np.inf:
+            stats[1] += 1
+            retries += 1
+            if retries > _MAX_RETRIES:
+                return NON_FINITE, t, h
+            h *= _FAC_MIN
+            reject = True
+            continue
+        retries = 0
+        fac = _SAFETY * errn ** (-1.0 / ORDER) if errn > 0.0 else _FAC_MAX
+        fac = min(_FAC_MAX, max(_FAC_MIN, fac))
+        if errn <= 1.0:
+            stats[0] += 1
+            t = t1 if landing else t + h
+            x[:] = xs
+            k[0] = k[6]
+            h_new = h * (min(fac, 1.0) if reject else fac)
+            reject = False
+            h = max(h_new, h_prop) if landing else h_new
+            if landing:
+                return SUCCESS, t, h
+        else:
+            stats[1] += 1
+            h *= fac
+            reject = True
