@@ -105,3 +105,12 @@ def test_simulate_warns_but_runs_when_a_condition_is_violated(tmp_path, capsys):
     assert code == 0 and (tmp_path / "out" / "timeseries.csv").exists()
     err = capsys.readouterr().err
     assert "warning" in err and "(23)" in err
+
+
+def test_reproduce_realistic_set_writes_figures_and_metrics_of_the_realistic_runs(tmp_path):
+    assert main(["reproduce", "--set", "realistic", "--duration", "0.3", "--out",
+                 str(tmp_path)]) == 0
+    assert len(list((tmp_path / "figures").glob("fig*.png"))) == 24
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert set(metrics["scenario"]) == {"realistic-pd", "realistic-model-based",
+                                        "realistic-nn-full-state", "realistic-nn-output-feedback"}

@@ -48,7 +48,7 @@ def _warn_if_unstable(scenario, vehicle):
     report = check(scenario, vehicle)
     for c in report.violated:
         tqdm.write(f"fwmav: warning: {report.scenario} on {report.vehicle} violates "
-                   f"({c.equation}) {c.name}: margin {c.margin:.3g} "
+                   f"{c.equation} {c.name}: margin {c.margin:.3g} "
                    f"(see 'fwmav check {report.scenario}')", file=sys.stderr)
     return report
 
@@ -104,16 +104,17 @@ def _simulate_all(names, vehicle, rtol, duration, jobs):
 def cmd_reproduce(args):
     from .analysis.figures import comparison_figure, scenario_figures
     from .analysis.metrics import metrics_table, write_metrics
-    from .scenarios.model import PAPER_SCENARIOS
+    from .scenarios.model import SCENARIO_SETS
     from .vehicle.model import load_vehicle
     vehicle = load_vehicle(args.vehicle)
-    for name in PAPER_SCENARIOS:
+    names = SCENARIO_SETS[args.set]
+    for name in names:
         _warn_if_unstable(name, vehicle)
     out = Path(args.out)
     figdir = out / "figures"
     figdir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    results = _simulate_all(PAPER_SCENARIOS, vehicle, args.rtol, args.duration, args.jobs)
+    results = _simulate_all(names, vehicle, args.rtol, args.duration, args.jobs)
     paths = []
     for result in tqdm(results, desc="figures", leave=False, file=sys.stderr):
         paths += scenario_figures(result, figdir)
@@ -161,6 +162,9 @@ def build_parser():
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", parents=[common],
                        help="run the paper's four scenarios; write Figures 4-27 and metrics")
+    p.add_argument("--set", choices=("paper", "realistic"), default="paper",
+                   help="the paper's scenarios (default) or the realistic-* ones, drawn as "
+                        "the paper's figures of the same kind")
     p.add_argument("--out", default="out", help="output directory (default: out)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                    help="scenarios simulated in parallel (default: 2)")

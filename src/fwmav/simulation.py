@@ -61,6 +61,7 @@ def build_run(scenario, vehicle):
         inertia_c=controller_inertia(scenario, vehicle), limit=act.limit,
         dead_zone=act.dead_zone, lag=act.lag, actuator_offset=n - 6 if act.has_lag else -1,
         step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
+        weight_r=g.get("e1_weight", eye), weight_t=gp["e1_weight"],
         k1=k1, k2=k2, k_obs_r=k_obs_r,
         k3=gp["K3"], k4=gp["K4"], k_obs_t=gp["observer_gain"],
         gamma=net.gamma if net else 0.0, sigma=net.sigma if net else 0.0,

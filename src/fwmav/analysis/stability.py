@@ -378,6 +378,13 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
             out["assumptions"].append("the reference reaches pitch +-90 deg: T singular there, "
                                       "margins -inf")
     gp, mass = sc.position_gains, veh.mass
+    weighted = [loop for loop, g in (("attitude", sc.attitude_gains), ("position", gp))
+                if not np.array_equal(g.get("e1_weight", np.eye(3)), np.eye(3))]
+    if weighted:
+        out["assumptions"].append(
+            f"e1_weight P != I ({', '.join(weighted)}): with V = 1/2 e1' P e1 + ... the cross "
+            "terms still cancel, so the conditions are the paper's; the rates are given for "
+            "P = I (their 2 lambda_min(K1) term becomes 2 lambda_min(sym(P K1)) / lambda_max(P))")
     out["conditions"] += [
         Condition("position", "(77)", "K4 - I/2 > 0", "smallest eigenvalue of K4 - (1/2) I is "
                   "positive", float(ly.lambda_min(gp["K4"])) - 0.5),

@@ -21,7 +21,7 @@ from ..references import sinusoid
 from .layout import (DQ, DQT, HGO, MODEL_BASED, NN_FULL_STATE, NN_OUTPUT_FEEDBACK, OBS_R, OBS_T,
                      P_CENTRES, P_EPSILON, P_GAMMA, P_GRAVITY, P_INERTIA0, P_INERTIA_C, P_K1,
                      P_K2, P_K3, P_K4, P_KOBS_R, P_KOBS_T, P_LAMBDA, P_MASS0, P_NODES, P_REFERENCE,
-                     P_SIGMA, P_WIDTH, PD, Q, QT, weights_offset)
+                     P_SIGMA, P_WEIGHT_R, P_WEIGHT_T, P_WIDTH, PD, Q, QT, weights_offset)
 
 
 @njit(cache=True)
@@ -47,7 +47,8 @@ def _position(y, x, p, ref, dref, ddref, dx, u, d_hat):
     """Position controller (73) + observer (69): fill ``u[3:]``, ``d_hat[3:]``, ``dx[OBS_T]``."""
     u[3:], dx[OBS_T:OBS_T + 3], d_hat[3:] = position_control(
         y[QT:QT + 3], y[DQT:DQT + 3], ref[3:], dref[3:], ddref[3:], x[OBS_T:OBS_T + 3],
-        y[Q:Q + 3], p[P_MASS0], p[P_GRAVITY], _mat(p, P_K3), _mat(p, P_K4), _mat(p, P_KOBS_T))
+        y[Q:Q + 3], p[P_MASS0], p[P_GRAVITY], _mat(p, P_K3), _mat(p, P_K4), _mat(p, P_KOBS_T),
+        _mat(p, P_WEIGHT_T))
     return u, d_hat
 
 
@@ -68,7 +69,8 @@ def control_model_based(t, y, x, p, dx):
     d_hat = np.empty(6)
     u[:3], dx[OBS_R:OBS_R + 3], d_hat[:3] = model_based_attitude(
         y[Q:Q + 3], y[DQ:DQ + 3], ref[:3], dref[:3], ddref[:3], x[OBS_R:OBS_R + 3],
-        _mat(p, P_INERTIA_C), _mat(p, P_K1), _mat(p, P_K2), _mat(p, P_KOBS_R))
+        _mat(p, P_INERTIA_C), _mat(p, P_K1), _mat(p, P_K2), _mat(p, P_KOBS_R),
+        _mat(p, P_WEIGHT_R))
     return _position(y, x, p, ref, dref, ddref, dx, u, d_hat)
 
 
@@ -83,7 +85,7 @@ def control_nn_full_state(t, y, x, p, dx):
     u[:3], dx[OBS_R:OBS_R + 3], dw, d_hat[:3] = nn_full_state_attitude(
         y[Q:Q + 3], y[DQ:DQ + 3], ref[:3], dref[:3], ddref[:3], x[OBS_R:OBS_R + 3], w,
         _mat(p, P_INERTIA0), _mat(p, P_K1), _mat(p, P_K2), _mat(p, P_KOBS_R), centres,
-        p[P_WIDTH], p[P_GAMMA:P_GAMMA + 3], p[P_SIGMA:P_SIGMA + 3])
+        p[P_WIDTH], p[P_GAMMA:P_GAMMA + 3], p[P_SIGMA:P_SIGMA + 3], _mat(p, P_WEIGHT_R))
     dx[w0:w0 + dw.size] = dw.ravel()
     return _position(y, x, p, ref, dref, ddref, dx, u, d_hat)
 
@@ -105,7 +107,7 @@ def control_nn_output_feedback(t, y, x, p, dx):
             y[Q:Q + 3], ref[:3], dref[:3], ddref[:3], x[OBS_R:OBS_R + 3], x[HGO:HGO + 3],
             x[HGO + 3:HGO + 6], w, _mat(p, P_INERTIA0), _mat(p, P_K1), _mat(p, P_K2),
             _mat(p, P_KOBS_R), centres, p[P_WIDTH], p[P_GAMMA:P_GAMMA + 3],
-            p[P_SIGMA:P_SIGMA + 3], p[P_EPSILON], p[P_LAMBDA])
+            p[P_SIGMA:P_SIGMA + 3], p[P_EPSILON], p[P_LAMBDA], _mat(p, P_WEIGHT_R))
     dx[w0:w0 + dw.size] = dw.ravel()
     return _position(y, x, p, ref, dref, ddref, dx, u, d_hat)
 

@@ -71,8 +71,10 @@ P_STEP_TIME = 163      # 6 disturbance step times (s); inf = no step
 P_STEP_SIZE = 169      # 6 disturbance step sizes (N m, N)
 P_GUSTS = 175          # number G of gust components per axis (table after the centres)
 P_HOLD = 176           # 6 commanded inputs held by a sampled-data controller
-P_CENTRES = 182        # (N, 12) RBF centres, then the gust table (G, 3, 6)
-P_FIXED_SIZE = 182
+P_WEIGHT_R = 182       # weight P of −P e_r1 in (18), (24), (46) (the paper: I)
+P_WEIGHT_T = 191       # weight P_t of −P_t e_t1 in (73) (the paper: I)
+P_CENTRES = 200        # (N, 12) RBF centres, then the gust table (G, 3, 6)
+P_FIXED_SIZE = 200
 
 
 @njit(cache=True)
@@ -105,11 +107,13 @@ def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r
                      k_obs_t, gamma, sigma, epsilon, lam, pitch_limit, state_limit,
                      reference, disturbance, centres, width, inertia_c=None,
                      limit=np.inf, dead_zone=0.0, lag=0.0, actuator_offset=-1,
-                     step_time=np.inf, step_size=0.0, gusts=None):
+                     step_time=np.inf, step_size=0.0, gusts=None, weight_r=None,
+                     weight_t=None):
     """Pack the constants of one run into the flat vector ``p`` (see the offsets above).
 
     The realism entries default to "off": no saturation, dead zone, lag, step or gust,
-    and a controller model equal to the vehicle (``inertia_c = inertia``).
+    a controller model equal to the vehicle (``inertia_c = inertia``), and the paper's
+    unit weights of ``−e_1`` (``weight_r = weight_t = I``).
     """
     centres = np.asarray(centres, dtype=float).reshape(-1, 12)
     gusts = np.zeros((0, 3, 6)) if gusts is None else np.asarray(gusts, dtype=float)
@@ -148,6 +152,8 @@ def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r
     put(P_STEP_TIME, np.broadcast_to(step_time, (6,)))
     put(P_STEP_SIZE, np.broadcast_to(step_size, (6,)))
     put(P_GUSTS, gusts.shape[0])
+    put(P_WEIGHT_R, np.eye(3) if weight_r is None else weight_r)
+    put(P_WEIGHT_T, np.eye(3) if weight_t is None else weight_t)
     put(P_CENTRES, centres)
     put(P_CENTRES + centres.size, gusts)
     return p

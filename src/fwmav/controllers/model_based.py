@@ -3,6 +3,12 @@
     u_r0 = −e_r1 − K_2 e_r2 − D̂_r + C_r(x_r1, x_r2) x_r2 + M_r(x_r1) α̇_r1      (18)
 
 with the true ``M_r``, ``C_r`` of the vehicle (eq. 1) and the observer (12)–(13).
+
+``−e_r1`` is the term that cancels the cross term ``e_r1ᵀ e_r2`` of ``V̇`` for
+``V = ½ e_r1ᵀ e_r1 + ½ e_r2ᵀ M_r e_r2``. fwmav writes it ``−P e_r1`` with a symmetric
+positive-definite weight ``P`` (``V = ½ e_r1ᵀ P e_r1 + …``; the paper: ``P = I``),
+because on an insect-scale vehicle the unit weight alone sets a stiffness of
+1 N·m/rad, i.e. ``ω ≈ (1/I_p)^½ ≈ 500 rad/s`` (docs/paper-notes.md).
 """
 from numba import njit
 
@@ -13,7 +19,7 @@ from ..linalg3 import inv3, mv
 
 
 @njit(cache=True)
-def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs):
+def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs, e1_weight):
     """Torque (18) and observer rate (12).
 
     Parameters
@@ -28,6 +34,8 @@ def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs):
         ``I_p`` used by the model (the true one in the paper).
     k1, k2, k_obs : ndarray (3, 3)
         Gains ``K_1``, ``K_2`` and the observer gain ``K``.
+    e1_weight : ndarray (3, 3)
+        Weight ``P`` of ``−P e_r1`` (the paper: ``I``).
 
     Returns
     -------
@@ -42,6 +50,6 @@ def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs):
     m = inertia_matrix(inertia, x1)
     cx2 = mv(coriolis_matrix(inertia, x1, x2), x2)
     d_hat = disturbance_estimate(z, k_obs, e2)                       # (13)
-    u = -e1 - mv(k2, e2) - d_hat + cx2 + mv(m, dalpha)                    # (18)
+    u = -mv(e1_weight, e1) - mv(k2, e2) - d_hat + cx2 + mv(m, dalpha)        # (18)
     dz = disturbance_observer_rate(k_obs, inv3(m), u - cx2, d_hat, dalpha)  # (12)
     return u, dz, d_hat

@@ -10,7 +10,8 @@ nominal model ``M_0``, ``C_0`` of :mod:`fwmav.controllers.nominal`.
 ``ė_r2`` depends on the torque, which depends on ``S(Z)``: an algebraic loop. It
 is broken by taking ``ė_r2`` from the nominal error dynamics (27) without the
 network term and with the lumped disturbance taken as cancelled by the observer,
-``M_0 ė_r2 ≈ −e_r1 − (K_2 + C_0) e_r2`` (docs/paper-notes.md).
+``M_0 ė_r2 ≈ −P e_r1 − (K_2 + C_0) e_r2`` (docs/paper-notes.md). ``P`` weighs the
+``−e_r1`` term as in :mod:`fwmav.controllers.model_based` (the paper: ``P = I``).
 
 The law is written once, :func:`nn_attitude_law`, for a rate signal that is the
 measured ``x_r2`` here and the high-gain estimate ``x̂_r2`` in the output-feedback
@@ -28,7 +29,7 @@ from ..linalg3 import inv3, mv
 
 @njit(cache=True)
 def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
-                    centres, width, gamma, sigma):
+                    centres, width, gamma, sigma, e1_weight):
     """Torque (24)/(46), adaptive law (26)/(47) and observer (29)/(50) for a given rate signal.
 
     Parameters
@@ -51,6 +52,8 @@ def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
         RBF centres; width : float, RBF width ``b``.
     gamma, sigma : ndarray (3,)
         Adaptation gains ``Γ_i = γ_i I`` and σ-modification constants.
+    e1_weight : ndarray (3, 3)
+        Weight ``P`` of ``−P e_r1`` (the paper: ``I``).
 
     Returns
     -------
@@ -61,9 +64,9 @@ def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
     m0_inv = inv3(nominal_inertia_matrix(inertia0, x1))
     c0 = nominal_coriolis_matrix(inertia0, x1, rate)
     d_hat = disturbance_estimate(z, k_obs, e2)                           # (13)
-    de2 = -mv(m0_inv, e1 + mv(k2 + c0, e2))                               # ė_r2 from (27)
+    de2 = -mv(m0_inv, mv(e1_weight, e1) + mv(k2 + c0, e2))                # ė_r2 from (27)
     s = rbf_basis(np.concatenate((x1, rate, de2, dalpha)), centres, width)
-    u = -e1 - mv(k2, e2) - d_hat + mv(c0, alpha) + network_output(w, s)                 # (24), (46)
+    u = -mv(e1_weight, e1) - mv(k2, e2) - d_hat + mv(c0, alpha) + network_output(w, s)  # (24), (46)
     dw = adaptive_law(s, e2, w, gamma, sigma)                             # (26), (47)
     dz = disturbance_observer_rate(k_obs, m0_inv, u - mv(c0, rate), d_hat, np.zeros(3))  # (29), (50)
     return u, dz, dw, d_hat
@@ -71,7 +74,7 @@ def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
 
 @njit(cache=True)
 def nn_full_state_attitude(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
-                           centres, width, gamma, sigma):
+                           centres, width, gamma, sigma, e1_weight):
     """Full-state-feedback NN controller (24), (26), (29): the law fed with the measured rates."""
     return nn_attitude_law(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
-                           centres, width, gamma, sigma)
+                           centres, width, gamma, sigma, e1_weight)

@@ -20,7 +20,7 @@ from .nn_full_state import nn_attitude_law
 
 @njit(cache=True)
 def nn_output_feedback_attitude(x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, inertia0, k1, k2,
-                                k_obs, centres, width, gamma, sigma, epsilon, lam):
+                                k_obs, centres, width, gamma, sigma, epsilon, lam, e1_weight):
     """Torque (46), adaptive law (47), observer (50) and high-gain observer (42)–(43).
 
     Parameters
@@ -38,6 +38,6 @@ def nn_output_feedback_attitude(x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, inertia0
     u, dz, dw, d_hat, dpi1, dxhat2
     """
     u, dz, dw, d_hat = nn_attitude_law(x1, xhat2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2,
-                                       k_obs, centres, width, gamma, sigma)
+                                       k_obs, centres, width, gamma, sigma, e1_weight)
     dpi1, dxhat2 = high_gain_observer_rate(pi1, xhat2, x1, epsilon, lam)   # (42)-(43)
     return u, dz, dw, d_hat, dpi1, dxhat2

@@ -6,7 +6,8 @@
 
 with ``α_t1 = ẋ_t1d − K_3 e_t1`` (65). The paper's position gains are named
 Kt3 = ``K_3``, Kt4 = ``K_4`` and K5 = ``K_d``. ``mass`` is the controller's
-model of ``m`` (the true mass in the paper).
+model of ``m`` (the true mass in the paper). As in the attitude loop, ``−e_t1`` is
+weighted, ``−P_t e_t1`` (the paper: ``P_t = I``; see :mod:`.model_based`).
 """
 import numpy as np
 from numba import njit
@@ -19,7 +20,7 @@ from ..linalg3 import mtv, mv
 
 
 @njit(cache=True)
-def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_obs):
+def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_obs, e1_weight):
     """Body-frame force (73) and observer rate (69).
 
     Parameters
@@ -36,6 +37,8 @@ def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_
         Model of ``m`` (kg) and ``g`` (m/s²).
     k3, k4, k_obs : ndarray (3, 3)
         ``K_3``, ``K_4``, ``K_d``.
+    e1_weight : ndarray (3, 3)
+        ``P_t`` (the paper: ``I``).
 
     Returns
     -------
@@ -46,6 +49,6 @@ def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_
     d_hat = disturbance_estimate(z, k_obs, e2)                               # (67)
     g_t = gravity_vector(mass, gravity)
     r = rotation_inertial_from_body(q_r)
-    u = mtv(r, -e1 - mv(k4, e2) - d_hat + g_t + mass * dalpha)                 # (73), R_IB⁻¹ = R_IBᵀ
+    u = mtv(r, -mv(e1_weight, e1) - mv(k4, e2) - d_hat + g_t + mass * dalpha)  # (73), R_IB⁻¹ = R_IBᵀ
     dz = disturbance_observer_rate(k_obs, np.eye(3) / mass, mv(r, u) - g_t, d_hat, dalpha)  # (69)
     return u, dz, d_hat

@@ -107,10 +107,17 @@ class Scenario:
         return KIND_NAMES.index(self.attitude_controller)
 
 
-def _gains(table, names, where):
+#: Optional gains with their defaults: the weight ``P`` of ``−P e_1`` in (18), (24), (46),
+#: (73); the paper's laws have ``P = I`` (see fwmav.controllers.model_based).
+OPTIONAL_GAINS = {"e1_weight": 1.0}
+
+
+def _gains(table, names, where, optional=()):
     out = {}
     for n in names:
         out[n] = as_spd_matrix(require(table, n, where), f"{where} {n}")
+    for n in optional:
+        out[n] = as_spd_matrix(table.get(n, OPTIONAL_GAINS[n]), f"{where} {n}")
     return MappingProxyType(out)
 
 
@@ -183,8 +190,9 @@ def scenario_from_dict(data, source="scenario"):
         duration=duration, output_step=step,
         rtol=as_float(meta.get("rtol", 1e-8), f"{source} rtol", positive=True),
         attitude_controller=kind,
-        attitude_gains=_gains(att, ATTITUDE_GAINS[kind], f"{source} [attitude]"),
-        position_gains=_gains(pos, POSITION_GAINS, f"{source} [position]"),
+        attitude_gains=_gains(att, ATTITUDE_GAINS[kind], f"{source} [attitude]",
+                              () if kind == "pd" else ("e1_weight",)),
+        position_gains=_gains(pos, POSITION_GAINS, f"{source} [position]", ("e1_weight",)),
         network=network,
         nominal_inertia=nominal_inertia,
         nominal_inertia_scale=as_float(nominal.get("inertia_scale", 1.0),
@@ -245,3 +253,7 @@ def shipped_scenarios():
 
 PAPER_SCENARIOS = ("paper-pd", "paper-model-based", "paper-nn-full-state",
                    "paper-nn-output-feedback")
+#: The same four controllers in a realistic loop on the hummingbird robot
+#: (docs/realistic-results.md).
+REALISTIC_SCENARIOS = tuple(n.replace("paper-", "realistic-") for n in PAPER_SCENARIOS)
+SCENARIO_SETS = {"paper": PAPER_SCENARIOS, "realistic": REALISTIC_SCENARIOS}
