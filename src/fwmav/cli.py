@@ -1,4 +1,4 @@
-"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check`` and ``list``.
+"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep`` and ``list``.
 
 Errors in input (unknown scenario or vehicle, malformed TOML, a non-positive-definite
 inertia, a negative gain, …) end with one message on stderr and exit code 2.
@@ -21,13 +21,6 @@ def _progress(desc, total):
     return tqdm(total=total, desc=desc, unit="s sim", leave=False, file=sys.stderr,
                 bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s simulated "
                            "[{elapsed}<{remaining}]")
-
-
-def _window(horizon):
-    """Metrics window: t in [5, 20] s as in the paper's runs; the second half of a shorter run."""
-    if horizon > 5.0:
-        return 5.0, min(20.0, horizon)
-    return 0.5 * horizon, horizon
 
 
 def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
@@ -61,7 +54,7 @@ def cmd_check(args):
 
 
 def cmd_simulate(args):
-    from .analysis.metrics import metrics_table, write_metrics
+    from .analysis.metrics import default_window, metrics_table, write_metrics
     from .vehicle.model import load_vehicle
     vehicle = load_vehicle(args.vehicle)
     _warn_if_unstable(args.scenario, vehicle)
@@ -70,7 +63,7 @@ def cmd_simulate(args):
     t0 = time.perf_counter()
     result = _simulate_with_progress(args.scenario, vehicle, args.rtol, args.duration)
     result.to_csv(out / "timeseries.csv")
-    write_metrics(metrics_table([result], *_window(result.t[-1])), out / "metrics.csv")
+    write_metrics(metrics_table([result], *default_window(result.t[-1])), out / "metrics.csv")
     print(f"{result.scenario} on {result.vehicle}: {result.message} "
           f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'} and "
           f"{out / 'metrics.csv'}")
@@ -103,7 +96,7 @@ def _simulate_all(names, vehicle, rtol, duration, jobs):
 
 def cmd_reproduce(args):
     from .analysis.figures import comparison_figure, scenario_figures
-    from .analysis.metrics import metrics_table, write_metrics
+    from .analysis.metrics import default_window, metrics_table, write_metrics
     from .scenarios.model import SCENARIO_SETS
     from .vehicle.model import load_vehicle
     vehicle = load_vehicle(args.vehicle)
@@ -119,9 +112,44 @@ def cmd_reproduce(args):
     for result in tqdm(results, desc="figures", leave=False, file=sys.stderr):
         paths += scenario_figures(result, figdir)
     paths.append(comparison_figure(results, figdir))
-    write_metrics(metrics_table(results, *_window(results[0].t[-1])), out / "metrics.csv")
+    write_metrics(metrics_table(results, *default_window(results[0].t[-1])), out / "metrics.csv")
     print(f"wrote {len(paths)} figures to {figdir} and {out / 'metrics.csv'} "
           f"({time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
+def cmd_sweep(args):
+    from .analysis.sweep_figures import error_distributions, failure_map
+    from .sweep.runner import execute, summary
+    from .sweep.spec import load_spec
+    from .sweep.store import ResultStore
+    spec = load_spec(args.spec)
+    runs = spec.runs()
+    out = Path(args.out)
+    store = ResultStore(out, spec.fingerprint(), len(runs), args.spec)
+    done = len(store.done_ids())
+    failures = int((store.table().get("status", []) != 0).sum()) if done else 0
+    t0 = time.perf_counter()
+    with tqdm(total=len(runs), initial=done, desc="runs", unit="run", file=sys.stderr,
+              dynamic_ncols=True) as bar:
+        bar.set_postfix(failed=failures)
+
+        def tick(row):
+            nonlocal failures
+            failures += row["status"] != 0
+            bar.set_postfix(failed=failures)
+            bar.update()
+        executed = execute(runs, store, jobs=args.jobs, scheduler=args.scheduler,
+                           batch=args.batch, progress=tick)
+    table = store.consolidate()
+    figdir = out / "figures"
+    figdir.mkdir(exist_ok=True)
+    error_distributions(table, figdir)
+    failure_map(table, figdir)
+    print(summary(table).to_string())
+    print(f"{executed} runs now, {done} resumed, {int((table['status'] != 0).sum())} failed "
+          f"({time.perf_counter() - t0:.1f} s); wrote {out / 'results.parquet'} and "
+          f"{figdir}/errors.png, failures.png")
     return 0
 
 
@@ -176,6 +204,16 @@ def build_parser():
                    help="shipped vehicle name or path to a vehicle TOML file "
                         "(default: hummingbird-robot)")
     p.set_defaults(func=cmd_check)
+    p = sub.add_parser("sweep", help="run a grid or random sample of scenario fields; "
+                                     "resumable, local or on a Dask cluster")
+    p.add_argument("spec", help="sweep specification TOML file")
+    p.add_argument("--out", default="sweep-out", help="output directory (default: sweep-out)")
+    p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                   help="local worker processes (default: 2)")
+    p.add_argument("--scheduler", default=None,
+                   help="address of a Dask distributed scheduler to run on instead")
+    p.add_argument("--batch", type=int, default=2, help="runs per task (default: 2)")
+    p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)
     return parser

@@ -33,6 +33,13 @@ METRIC_COLUMNS = ("scenario", "loop", "axis", "rms_error", "max_error", "rms_inp
 LOOPS = (("attitude", ATTITUDE_AXES), ("position", POSITION_AXES))
 
 
+def default_window(horizon: float) -> tuple[float, float]:
+    """Metrics window: t in [5, 20] s as in the paper's runs; the second half of a shorter run."""
+    if horizon > 5.0:
+        return 5.0, min(20.0, horizon)
+    return 0.5 * horizon, horizon
+
+
 def _rms(t: np.ndarray, values: np.ndarray) -> float:
     """Time-weighted RMS of ``values`` sampled at ``t`` (trapezoidal rule)."""
     squares = values * values

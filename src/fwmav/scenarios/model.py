@@ -233,6 +233,39 @@ def apply_overrides(data, overrides):
     return out
 
 
+def scenario_fields(controller):
+    """Every dotted field name a scenario with this attitude controller understands."""
+    loops = ("attitude", "position")
+    fields = {f"scenario.{k}" for k in ("name", "description", "duration", "output_step",
+                                         "rtol", "pitch_limit_deg")}
+    fields |= {"attitude.controller", "position.controller"}
+    fields |= {f"attitude.{g}" for g in ATTITUDE_GAINS.get(controller, ())}
+    fields |= {f"position.{g}" for g in POSITION_GAINS} | {"position.e1_weight"}
+    if controller != "pd":
+        fields.add("attitude.e1_weight")
+    if str(controller).startswith("nn-"):
+        fields |= {f"attitude.network.{k}" for k in ("nodes", "centre_range", "width", "gamma",
+                                                      "sigma")}
+        fields |= {"attitude.nominal_model.inertia", "attitude.nominal_model.inertia_scale"}
+    if controller == "nn-output-feedback":
+        fields |= {"attitude.high_gain_observer.epsilon", "attitude.high_gain_observer.lambda"}
+    for loop in loops:
+        fields |= {f"reference.{loop}.{k}" for k in ("amplitude", "frequency", "phase", "offset")}
+        fields |= {f"disturbance.{loop}.{k}" for k in ("amplitude", "frequency", "phase",
+                                                        "offset")}
+        fields |= {f"disturbance.{loop}.step.{k}" for k in ("time", "size")}
+        fields |= {f"disturbance.{loop}.gust.{k}" for k in ("std", "band", "components", "seed")}
+    fields |= {f"initial.{k}" for k in ("attitude", "attitude_rate", "position", "velocity")}
+    fields |= {"control.sample_rate"}
+    fields |= {f"sensors.{k}" for k in ("attitude_noise", "rate_noise", "position_noise",
+                                         "velocity_noise", "delay", "seed")}
+    fields |= {f"actuators.{k}_{w}" for k in ("torque", "force")
+               for w in ("limit", "dead_zone", "lag")}
+    fields |= {f"model_error.{k}" for k in ("inertia_scale", "products_of_inertia",
+                                             "mass_scale")}
+    return fields
+
+
 def load_scenario(name_or_path, overrides=None):
     """Load a shipped scenario by name (e.g. ``"paper-model-based"``) or a TOML file by path.
 
@@ -243,6 +276,11 @@ def load_scenario(name_or_path, overrides=None):
     data = read_toml(path)
     if overrides:
         data = apply_overrides(data, overrides)
+        controller = data.get("attitude", {}).get("controller")
+        unknown = sorted(set(map(str, overrides)) - scenario_fields(controller))
+        if unknown:
+            raise ConfigError(f"{path}: no field {', '.join(map(repr, unknown))} for a "
+                              f"{controller} scenario (a misspelt name would change nothing)")
     return scenario_from_dict(data, source=str(path))
 
 
