@@ -99,3 +99,28 @@ def test_paper_gains_sampled_on_the_insect_vehicle_diverge_with_a_reason():
     r = simulate(sc, "hummingbird-robot")
     assert r.status != 0 and "diverged" in r.message and r.t_stop < 1.0
     assert np.isnan(r["roll"][-1]) and np.isfinite(r["roll"][0])
+
+
+def test_dead_zone_removes_small_commands_from_the_applied_input():
+    sc = pd({"control.sample_rate": 1000.0, "actuators.force_dead_zone": 0.05}, 1.0)
+    r = simulate(sc, "unit")
+    u_cmd, u = r["u_x"], r["u_applied_x"]
+    expected = np.sign(u_cmd) * np.maximum(np.abs(u_cmd) - 0.05, 0.0)
+    np.testing.assert_array_equal(u, expected)
+    assert np.any(u == 0.0) and np.any(u != 0.0)
+
+
+def test_disturbance_step_and_gust_reach_the_plant_in_the_continuous_loop():
+    sc = load_scenario("paper-model-based", {
+        "scenario.duration": 1.0, "scenario.rtol": 1e-6,
+        "disturbance.attitude.step.time": 0.5, "disturbance.attitude.step.size": 2.0,
+        "disturbance.position.gust.std": 0.3, "disturbance.position.gust.band": [0.5, 3.0]})
+    r = simulate(sc, "unit")
+    assert r.status == 0
+    jump = r["d_roll"] - 10.0 * np.sin(r.t)
+    np.testing.assert_allclose(jump[r.t < 0.5], 0.0, atol=1e-12)
+    np.testing.assert_allclose(jump[r.t >= 0.5], 2.0, atol=1e-12)
+    gust = r["d_x"] - 10.0 * np.sin(r.t)
+    assert 0.05 < gust.std() < 1.0
+    # the observer follows the step: D̂ ends within a few percent of D
+    assert abs(r["d_hat_roll"][-1] - r["d_roll"][-1]) < 0.05 * abs(r["d_roll"][-1])
