@@ -1,7 +1,7 @@
 """Disturbances: the paper's sinusoid (80), steps and band-limited gusts (fwmav.disturbances)."""
 import numpy as np
 
-from fwmav.disturbances import disturbance, gust_table
+from fwmav.disturbances import disturbance, gust_table, vector_sin_into
 
 PAPER = np.zeros((4, 6))
 PAPER[0], PAPER[1] = 10.0, 1.0          # D_i = 10 sin(t), eq. (80)
@@ -43,3 +43,35 @@ def test_gust_has_the_requested_standard_deviation():
     d = np.array([disturbance(ti, zero, NO_STEP, np.zeros(6), gusts) for ti in t])
     np.testing.assert_allclose(d.std(axis=0), std, rtol=0.05)
     assert np.all(np.abs(d.mean(axis=0)) <= 0.05 * std + 1e-12)
+
+
+def test_vector_sine_agrees_with_numpy_to_the_last_bits():
+    rng = np.random.default_rng(3)
+    for lo, hi in [(-1.0, 1.0), (-300.0, 300.0), (0.0, 1e4), (-8e5, 8e5)]:
+        x = rng.uniform(lo, hi, 200_000)
+        got = vector_sin_into(x, np.empty_like(x))
+        expected = np.sin(x)
+        assert np.all(np.abs(got - expected) <= 2 * np.spacing(np.abs(expected)))
+        assert np.abs(got - expected).max() <= 2.3e-16
+    special = np.array([0.0, -0.0, 1e-300, -1e-300, np.pi / 2, np.pi, 1.5 * np.pi, 710.0])
+    np.testing.assert_allclose(vector_sin_into(special, np.empty(8)), np.sin(special),
+                               rtol=3e-16, atol=3e-16)
+
+
+def test_vector_sine_falls_back_to_numpy_outside_its_range():
+    for bad in (np.inf, np.nan, 1e6, -1e300):
+        x = np.array([0.3, bad, 2.0])
+        with np.errstate(invalid="ignore"):
+            expected = np.sin(x)
+        np.testing.assert_array_equal(vector_sin_into(x, np.empty(3)), expected)
+
+
+def test_gust_is_its_sum_of_sinusoids():
+    gusts = gust_table(np.array([0.0, 1.0, 2.0, 0.5, 3.0, 1e-3]), (0.1, 2.0), 16, seed=2)
+    zero = np.zeros((4, 6))
+    for t in (0.0, 0.37, 19.99):
+        expected = (gusts[:, 0] * np.sin(gusts[:, 1] * t + gusts[:, 2])).sum(axis=0)
+        got = disturbance(t, zero, NO_STEP, np.zeros(6), gusts)
+        # the sines agree with np.sin to 1 ulp; summation order differs from NumPy's
+        scale = gusts[:, 0].sum(axis=0).max()
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-15 * scale)

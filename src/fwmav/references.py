@@ -12,7 +12,30 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def sinusoid_1(t, a, w, phi, c):
+    """Value, rate and acceleration of ``c + A sin(ωt + φ)`` at ``t`` (``A = 0``: no ``sin``)."""
+    if a == 0.0:
+        return c, 0.0, 0.0
+    s = np.sin(w * t + phi)
+    co = np.cos(w * t + phi)
+    return c + a * s, a * w * co, -a * w * w * s
+
+
+@njit(cache=True, error_model="numpy")
+def sinusoid_axes(t, v, table, j):
+    """:func:`sinusoid_1` of the axes ``j, j+1, j+2`` of a (4, 6) table stored row-major at
+    ``v[table:]`` (as in the parameter vector): value, rate and acceleration, three 3-tuples."""
+    v0, r0, a0 = sinusoid_1(t, v[table + j], v[table + 6 + j], v[table + 12 + j],
+                            v[table + 18 + j])
+    v1, r1, a1 = sinusoid_1(t, v[table + j + 1], v[table + 7 + j], v[table + 13 + j],
+                            v[table + 19 + j])
+    v2, r2, a2 = sinusoid_1(t, v[table + j + 2], v[table + 8 + j], v[table + 14 + j],
+                            v[table + 20 + j])
+    return (v0, v1, v2), (r0, r1, r2), (a0, a1, a2)
+
+
+@njit(cache=True, error_model="numpy")
 def sinusoid(t, table):
     """Value, first and second derivative of ``c + A sin(ωt + φ)`` per column of ``table``.
 
@@ -27,7 +50,9 @@ def sinusoid(t, table):
     -------
     value, rate, acceleration : ndarray, shape (n,)
     """
-    a, w, phi, c = table[0], table[1], table[2], table[3]
-    s = np.sin(w * t + phi)
-    co = np.cos(w * t + phi)
-    return c + a * s, a * w * co, -a * w * w * s
+    n = table.shape[1]
+    value, rate, acceleration = np.empty(n), np.empty(n), np.empty(n)
+    for j in range(n):
+        value[j], rate[j], acceleration[j] = sinusoid_1(t, table[0, j], table[1, j], table[2, j],
+                                                        table[3, j])
+    return value, rate, acceleration

@@ -71,3 +71,21 @@ def test_solution_that_becomes_infinite_is_reported_not_returned():
                                    np.zeros(4, dtype=np.int64))
     assert status in (NON_FINITE, STEP_TOO_SMALL, TOO_MANY_STEPS)
     assert abs(t - 1.0) < 1e-3 and np.all(np.isfinite(x))
+
+
+def test_work_array_variant_is_the_same_integration():
+    from fwmav.engine.explicit import WORK_ROWS, dopri5_interval_work
+    runs = []
+    for with_work in (False, True):
+        x = exact(0.0)
+        stats = np.zeros(4, dtype=np.int64)
+        args = (rhs_smooth, x, 0.0, 2.0, np.zeros(1), 1e-8, np.full(2, 1e-8), 0.0, 100_000, stats)
+        if with_work:
+            out = dopri5_interval_work(*args, np.full((WORK_ROWS, 2), np.nan))
+        else:
+            out = dopri5_interval(*args)
+        runs.append((out, x, stats))
+    (out_a, x_a, s_a), (out_b, x_b, s_b) = runs
+    assert out_a == out_b
+    np.testing.assert_array_equal(x_a, x_b)
+    np.testing.assert_array_equal(s_a, s_b)

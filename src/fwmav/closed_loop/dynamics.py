@@ -2,7 +2,7 @@
 
 :func:`plant` is the vehicle: the disturbances (80), the actuators and the attitude
 and position dynamics (eqs. 5, 63). In the paper's continuous-time loop
-(``evaluate_<kind>``) the controllers of :mod:`.control` read the true state and
+(``evaluate_<kind>_into``) the controllers of :mod:`.control` read the true state and
 command the plant directly; the compiled right-hand sides handed to the integrator
 (:data:`RHS`) and the recorded signals (:func:`signals`) both call it, so what is
 plotted is exactly what was integrated. In sampled-data runs the plant is driven by
@@ -11,13 +11,16 @@ the held command instead (:data:`rhs_held`, :mod:`.sampled`).
 import numpy as np
 from numba import cfunc, njit
 
-from ..disturbances import disturbance
+from ..disturbances import disturbance_into
 from ..engine.integrate import GUARD_SIGNATURE, RHS_SIGNATURE
-from ..vehicle.actuators import actuator_output
-from ..vehicle.attitude import attitude_acceleration
-from ..vehicle.position import position_acceleration
-from .control import (control_model_based, control_nn_full_state, control_nn_output_feedback,
-                      control_pd)
+from ..linalg3 import load3, load33, store3
+from ..vehicle.actuators import actuator_1
+from ..vehicle.attitude import attitude_acceleration_t
+from ..vehicle.kinematics import euler_trig
+from ..vehicle.position import position_acceleration_t
+from .control import (SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_model_based_into,
+                      control_nn_full_state_into, control_nn_output_feedback_into,
+                      control_pd_into, control_work_size)
 from .layout import (DQ, DQT, MODEL_BASED, NN_FULL_STATE, P_ACTUATOR, P_DEAD_ZONE,
                      P_DISTURBANCE, P_GRAVITY, P_GUSTS, P_HOLD, P_INERTIA, P_LAG, P_LIMIT,
                      P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT, P_STEP_SIZE, P_STEP_TIME, PD,
@@ -29,114 +32,156 @@ BLOW_UP = 2            # a plant state left the plausible range
 CONTROLLER_DIVERGED = 3  # a controller state became non-finite (sampled-data runs)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def plant_work_size(p):
+    """Floats of scratch of :func:`plant_into`: the gusts' phases and sines, 12 per component."""
+    return max(1, 12 * int(p[P_GUSTS]))
+
+
+@njit(cache=True, error_model="numpy")
+def work_size(p):
+    """Floats of scratch for one evaluation (controller, then plant) with parameters ``p``."""
+    return max(control_work_size(p), plant_work_size(p))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def disturbance_at_into(t, p, out, work):
+    """The true disturbance ``[D_r, D_t]`` at ``t`` (80), with the scenario's steps and gusts.
+
+    ``work``: scratch of :func:`plant_work_size` floats.
+    """
+    return disturbance_into(t, p, P_DISTURBANCE, P_STEP_TIME, P_STEP_SIZE, gust_offset(p),
+                            int(p[P_GUSTS]), out, work)
+
+
+@njit(cache=True, error_model="numpy")
 def disturbance_at(t, p):
     """The true disturbance ``[D_r, D_t]`` at ``t`` (80), with the scenario's steps and gusts."""
-    g0 = gust_offset(p)
-    gusts = p[g0:g0 + 18 * int(p[P_GUSTS])].reshape((int(p[P_GUSTS]), 3, 6))
-    return disturbance(t, p[P_DISTURBANCE:P_DISTURBANCE + 24].reshape((4, 6)),
-                       p[P_STEP_TIME:P_STEP_TIME + 6], p[P_STEP_SIZE:P_STEP_SIZE + 6], gusts)
+    return disturbance_at_into(t, p, np.empty(6), np.empty(plant_work_size(p)))
 
 
-@njit(cache=True)
-def plant(t, x, u_cmd, p, dx):
-    """The vehicle driven by the commanded inputs: write the plant rates into ``dx``.
+@njit(cache=True, error_model="numpy", inline="always")
+def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
+    """The vehicle driven by the commanded inputs ``cmd[cmd_at:cmd_at+6]``: write the plant
+    rates into ``dx``.
 
     Actuators (dead zone, saturation, lag; :mod:`fwmav.vehicle.actuators`), then the
-    attitude (4)–(5) and position (62)–(63) dynamics under the disturbance. Returns
-    the applied inputs and the disturbance.
+    attitude (4)–(5) and position (62)–(63) dynamics under the disturbance. Writes the
+    applied inputs and the disturbance into ``sig`` at ``SIG_U`` and ``SIG_D``. ``trig``
+    holds the sines and cosines of the angles ``x[Q:Q+3]``; ``work`` has
+    :func:`plant_work_size` floats.
     """
     a0 = int(p[P_ACTUATOR])
-    lag_state = x[a0:a0 + 6] if a0 >= 0 else x[:0]
-    u, rate = actuator_output(u_cmd, lag_state, p[P_DEAD_ZONE:P_DEAD_ZONE + 6],
-                              p[P_LIMIT:P_LIMIT + 6], p[P_LAG:P_LAG + 6])
-    if a0 >= 0:
-        dx[a0:a0 + 6] = rate
-    d = disturbance_at(t, p)
-    q, dq = x[Q:Q + 3], x[DQ:DQ + 3]
-    inertia = p[P_INERTIA:P_INERTIA + 9].reshape((3, 3))
-    dx[Q:Q + 3] = dq                                                             # (4)
-    dx[DQ:DQ + 3] = attitude_acceleration(inertia, q, dq, u[:3], d[:3])          # (5)
-    dx[QT:QT + 3] = x[DQT:DQT + 3]                                               # (62)
-    dx[DQT:DQT + 3] = position_acceleration(p[P_MASS], p[P_GRAVITY], q, u[3:], d[3:])  # (63)
-    return u, d
+    has_lag = a0 >= 0
+    for i in range(6):
+        sig[SIG_U + i], rate = actuator_1(cmd[cmd_at + i], p[P_DEAD_ZONE + i], p[P_LIMIT + i],
+                                          p[P_LAG + i], has_lag, x[a0 + i] if has_lag else 0.0)
+        if has_lag:
+            dx[a0 + i] = rate
+    disturbance_at_into(t, p, sig[SIG_D:SIG_D + 6], work)
+    dq = load3(x, DQ)
+    torque, force = load3(sig, SIG_U), load3(sig, SIG_U + 3)
+    d_r, d_t = load3(sig, SIG_D), load3(sig, SIG_D + 3)
+    store3(dx, dq, Q)                                                            # (4)
+    store3(dx, attitude_acceleration_t(load33(p, P_INERTIA), trig, dq, torque, d_r), DQ)  # (5)
+    store3(dx, load3(x, DQT), QT)                                                # (62)
+    store3(dx, position_acceleration_t(p[P_MASS], p[P_GRAVITY], trig, force, d_t), DQT)  # (63)
 
 
-@njit(cache=True)
-def evaluate_pd(t, x, p, dx):
-    """PD attitude (81) + position (73) on the true state: write ``ẋ`` into ``dx``.
-
-    Returns ``(u_cmd, u_applied, D, D̂)``; ``D̂`` is NaN on the attitude axes (no observer).
-    """
-    u_cmd, d_hat = control_pd(t, x, x, p, dx)
-    u, d = plant(t, x, u_cmd, p, dx)
-    return u_cmd, u, d, d_hat
+@njit(cache=True, error_model="numpy")
+def plant(t, x, u_cmd, p, dx):
+    """:func:`plant_into` with fresh arrays; returns the applied inputs and the disturbance."""
+    sig = np.empty(SIGNALS)
+    plant_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig,
+               np.empty(plant_work_size(p)))
+    return sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6]
 
 
-@njit(cache=True)
-def evaluate_model_based(t, x, p, dx):
-    """Model-based attitude (18) + observer (12) + position (73); see :func:`evaluate_pd`."""
-    u_cmd, d_hat = control_model_based(t, x, x, p, dx)
-    u, d = plant(t, x, u_cmd, p, dx)
-    return u_cmd, u, d, d_hat
+# The continuous-time loops: controller and plant on the true state. Each writes ẋ into
+# dx and the signals into sig (SIGNALS floats: u_cmd, u_applied, D, D̂ at the SIG_*
+# offsets of .control); the angles' sines and cosines are computed once for both, and
+# work has work_size(p) floats.
+
+@njit(cache=True, error_model="numpy", inline="always")
+def evaluate_pd_into(t, x, p, dx, sig, work):
+    """PD attitude (81) + position (73); ``D̂`` is NaN on the attitude axes (no observer)."""
+    trig = euler_trig(x[Q:Q + 3])
+    control_pd_into(t, x, x, p, trig, dx, sig, work)
+    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
-@njit(cache=True)
-def evaluate_nn_full_state(t, x, p, dx):
-    """Full-state NN attitude (24), (26), (29) + position (73); see :func:`evaluate_pd`."""
-    u_cmd, d_hat = control_nn_full_state(t, x, x, p, dx)
-    u, d = plant(t, x, u_cmd, p, dx)
-    return u_cmd, u, d, d_hat
+@njit(cache=True, error_model="numpy", inline="always")
+def evaluate_model_based_into(t, x, p, dx, sig, work):
+    """Model-based attitude (18) + observer (12) + position (73)."""
+    trig = euler_trig(x[Q:Q + 3])
+    control_model_based_into(t, x, x, p, trig, dx, sig, work)
+    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
-@njit(cache=True)
-def evaluate_nn_output_feedback(t, x, p, dx):
-    """Output-feedback NN attitude (42)–(50) + position (73); see :func:`evaluate_pd`.
+@njit(cache=True, error_model="numpy", inline="always")
+def evaluate_nn_full_state_into(t, x, p, dx, sig, work):
+    """Full-state NN attitude (24), (26), (29) + position (73)."""
+    trig = euler_trig(x[Q:Q + 3])
+    control_nn_full_state_into(t, x, x, p, trig, dx, sig, work)
+    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def evaluate_nn_output_feedback_into(t, x, p, dx, sig, work):
+    """Output-feedback NN attitude (42)–(50) + position (73).
 
     The attitude controller is handed the angles and its own states, never the rates
-    (:func:`fwmav.closed_loop.control.control_nn_output_feedback`).
+    (:func:`fwmav.closed_loop.control.control_nn_output_feedback_into`).
     """
-    u_cmd, d_hat = control_nn_output_feedback(t, x, x, p, dx)
-    u, d = plant(t, x, u_cmd, p, dx)
-    return u_cmd, u, d, d_hat
+    trig = euler_trig(x[Q:Q + 3])
+    control_nn_output_feedback_into(t, x, x, p, trig, dx, sig, work)
+    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
-@cfunc(RHS_SIGNATURE, cache=True)
+# The right-hand sides handed to the integrators: two allocations per evaluation, the
+# returned ẋ and one buffer for the signals (discarded) and the scratch.
+
+@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
 def rhs_pd(t, x, p):
     dx = np.zeros_like(x)
-    evaluate_pd(t, x, p, dx)
+    buf = np.empty(SIGNALS + work_size(p))
+    evaluate_pd_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-@cfunc(RHS_SIGNATURE, cache=True)
+@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
 def rhs_model_based(t, x, p):
     dx = np.zeros_like(x)
-    evaluate_model_based(t, x, p, dx)
+    buf = np.empty(SIGNALS + work_size(p))
+    evaluate_model_based_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-@cfunc(RHS_SIGNATURE, cache=True)
+@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
 def rhs_nn_full_state(t, x, p):
     dx = np.zeros_like(x)
-    evaluate_nn_full_state(t, x, p, dx)
+    buf = np.empty(SIGNALS + work_size(p))
+    evaluate_nn_full_state_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-@cfunc(RHS_SIGNATURE, cache=True)
+@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
 def rhs_nn_output_feedback(t, x, p):
     dx = np.zeros_like(x)
-    evaluate_nn_output_feedback(t, x, p, dx)
+    buf = np.empty(SIGNALS + work_size(p))
+    evaluate_nn_output_feedback_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
 RHS = (rhs_pd, rhs_model_based, rhs_nn_full_state, rhs_nn_output_feedback)
 
 
-@cfunc(RHS_SIGNATURE, cache=True)
+@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
 def rhs_held(t, x, p):
     """The plant under the command held in ``p[P_HOLD:P_HOLD+6]``; controller states frozen."""
     dx = np.zeros_like(x)
-    plant(t, x, p[P_HOLD:P_HOLD + 6], p, dx)
+    buf = np.empty(SIGNALS + plant_work_size(p))
+    plant_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
@@ -151,31 +196,45 @@ def guard(t, x, p):
     return 0
 
 
-@njit(cache=True)
-def evaluate(kind, t, x, p, dx):
-    """Dispatch to ``evaluate_<kind>`` by the integer code of :mod:`.layout`."""
+@njit(cache=True, error_model="numpy")
+def evaluate_into(kind, t, x, p, dx, sig, work):
+    """Dispatch to ``evaluate_<kind>_into`` by the integer code of :mod:`.layout`."""
     if kind == PD:
-        return evaluate_pd(t, x, p, dx)
-    if kind == MODEL_BASED:
-        return evaluate_model_based(t, x, p, dx)
-    if kind == NN_FULL_STATE:
-        return evaluate_nn_full_state(t, x, p, dx)
-    return evaluate_nn_output_feedback(t, x, p, dx)
+        evaluate_pd_into(t, x, p, dx, sig, work)
+    elif kind == MODEL_BASED:
+        evaluate_model_based_into(t, x, p, dx, sig, work)
+    elif kind == NN_FULL_STATE:
+        evaluate_nn_full_state_into(t, x, p, dx, sig, work)
+    else:
+        evaluate_nn_output_feedback_into(t, x, p, dx, sig, work)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def evaluate(kind, t, x, p, dx):
+    """The continuous-time loop ``kind`` at ``(t, x)``: write ``ẋ`` into ``dx``.
+
+    Returns ``(u_cmd, u_applied, D, D̂)``; ``D̂`` is NaN on the attitude axes of PD.
+    """
+    sig = np.empty(SIGNALS)
+    evaluate_into(kind, t, x, p, dx, sig, np.empty(work_size(p)))
+    return (sig[SIG_U_CMD:SIG_U_CMD + 6], sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6],
+            sig[SIG_D_HAT:SIG_D_HAT + 6])
+
+
+@njit(cache=True, error_model="numpy")
 def signals(kind, t, states, p):
     """Commanded and applied inputs, disturbances and estimates at each sample.
 
     Four arrays of shape ``(len(t), 6)``, NaN where the state is not finite.
     """
     n = t.shape[0]
-    u_cmd = np.full((n, 6), np.nan)
-    u = np.full((n, 6), np.nan)
-    d = np.full((n, 6), np.nan)
-    d_hat = np.full((n, 6), np.nan)
+    out = np.full((n, SIGNALS), np.nan)
     dx = np.zeros(states.shape[1])
+    sig = np.empty(SIGNALS)
+    work = np.empty(work_size(p))
     for i in range(n):
         if np.all(np.isfinite(states[i])):
-            u_cmd[i], u[i], d[i], d_hat[i] = evaluate(kind, t[i], states[i], p, dx)
-    return u_cmd, u, d, d_hat
+            evaluate_into(kind, t[i], states[i], p, dx, sig, work)
+            out[i] = sig
+    return (out[:, SIG_U_CMD:SIG_U_CMD + 6].copy(), out[:, SIG_U:SIG_U + 6].copy(),
+            out[:, SIG_D:SIG_D + 6].copy(), out[:, SIG_D_HAT:SIG_D_HAT + 6].copy())

@@ -16,14 +16,15 @@ The output-feedback controller still receives the (measured) angles only.
 import numpy as np
 from numba import njit
 
-from ..engine.explicit import dopri5_interval
+from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from ..engine.integrate import GUARD_BASE, SUCCESS
-from .control import control
-from .dynamics import CONTROLLER_DIVERGED, plant
-from .layout import OBS_T, P_HOLD, PLANT_SIZE
+from ..vehicle.kinematics import euler_trig
+from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_into
+from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size
+from .layout import OBS_T, P_HOLD, PLANT_SIZE, Q
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noise, delay,
                 controller_end, rtol, atol, max_steps):
     """Simulate ``n_samples`` sample periods; record every ``per_output``-th sample.
@@ -68,32 +69,42 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
     stats = np.zeros(4, dtype=np.int64)
     x = x0.copy()
     history = np.empty((delay + 1, PLANT_SIZE))
+    y = np.empty(PLANT_SIZE)
     dx = np.zeros(n)
     scratch = np.zeros(n)
+    sig = np.empty(SIGNALS)
+    work = np.empty(work_size(p))
+    step_work = np.empty((WORK_ROWS, n))
     h = 0.0
     for k in range(n_samples + 1):
         t = k * period
         history[k % (delay + 1)] = x[:PLANT_SIZE]
-        y = (history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]) + noise[k]
+        measured = history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
+        for i in range(PLANT_SIZE):
+            y[i] = measured[i] + noise[k, i]
         dx[:] = 0.0
-        u_cmd, d_hat = control(kind, t, y, x, p, dx)
+        control_into(kind, t, y, x, p, euler_trig(y[Q:Q + 3]), dx, sig, work)
         if k % per_output == 0:
             j = k // per_output
+            plant_into(t, x, euler_trig(x[Q:Q + 3]), sig, SIG_U_CMD, p, scratch, sig, work)
             X[j] = x
-            U_cmd[j] = u_cmd
-            U[j], D[j] = plant(t, x, u_cmd, p, scratch)
-            D_hat[j] = d_hat
+            U_cmd[j] = sig[SIG_U_CMD:SIG_U_CMD + 6]
+            U[j] = sig[SIG_U:SIG_U + 6]
+            D[j] = sig[SIG_D:SIG_D + 6]
+            D_hat[j] = sig[SIG_D_HAT:SIG_D_HAT + 6]
         if k == n_samples:
             break
-        p[P_HOLD:P_HOLD + 6] = u_cmd
-        status, t_reached, h = dopri5_interval(rhs_held, x, t, t + period, p, rtol, atol, h,
-                                               max_steps, stats)
+        p[P_HOLD:P_HOLD + 6] = sig[SIG_U_CMD:SIG_U_CMD + 6]
+        status, t_reached, h = dopri5_interval_work(rhs_held, x, t, t + period, p, rtol, atol, h,
+                                                    max_steps, stats, step_work)
         if status != SUCCESS:
             return X, U_cmd, U, D, D_hat, status, t_reached, stats
+        diverged = False
         for i in range(OBS_T, controller_end):
             x[i] += period * dx[i]
+            diverged |= not np.isfinite(x[i])
         g = guard(t + period, x, p)
-        if g == 0 and not np.isfinite(x[OBS_T:controller_end]).all():
+        if g == 0 and diverged:
             g = CONTROLLER_DIVERGED
         if g != 0:
             return X, U_cmd, U, D, D_hat, GUARD_BASE + g, t + period, stats

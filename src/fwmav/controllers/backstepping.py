@@ -9,12 +9,35 @@
 so no controller needs a differentiated signal. For the position loop ``K_1`` is
 the paper's ``K3``.
 """
+import numpy as np
 from numba import njit
 
-from ..linalg3 import mv
+from ..linalg3 import mv, rows, sub
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def tracking_errors_t(x1, x2, x1d, dx1d, ddx1d, k1):
+    """:func:`tracking_errors` on tuples (``k1`` a matrix tuple; vectors tuples or arrays)."""
+    e1 = sub(x1, x1d)
+    alpha = sub(dx1d, mv(k1, e1))
+    e2 = sub(x2, alpha)
+    dalpha = sub(ddx1d, mv(k1, sub(x2, dx1d)))
+    return e1, e2, alpha, dalpha
+
+
+@njit(cache=True, error_model="numpy")
+def backstepping_law(pe1, ke2, d_hat, a, b):
+    """``−P e_1 − K e_2 − D̂ + a + b`` per axis, summed left to right, as a tuple.
+
+    The form shared by the laws (18), (24), (46) and (73), whose model terms ``a``, ``b``
+    differ (e.g. ``C_r x_r2`` and ``M_r α̇_r1`` in (18)).
+    """
+    return (-pe1[0] - ke2[0] - d_hat[0] + a[0] + b[0],
+            -pe1[1] - ke2[1] - d_hat[1] + a[1] + b[1],
+            -pe1[2] - ke2[2] - d_hat[2] + a[2] + b[2])
+
+
+@njit(cache=True, error_model="numpy")
 def tracking_errors(x1, x2, x1d, dx1d, ddx1d, k1):
     """Error variables of eqs. (6)–(8) (attitude) or (64)–(66) (position).
 
@@ -31,8 +54,5 @@ def tracking_errors(x1, x2, x1d, dx1d, ddx1d, k1):
     -------
     e1, e2, alpha, dalpha : ndarray, shape (3,)
     """
-    e1 = x1 - x1d
-    alpha = dx1d - mv(k1, e1)
-    e2 = x2 - alpha
-    dalpha = ddx1d - mv(k1, x2 - dx1d)
-    return e1, e2, alpha, dalpha
+    e1, e2, alpha, dalpha = tracking_errors_t(x1, x2, x1d, dx1d, ddx1d, rows(k1))
+    return np.array(e1), np.array(e2), np.array(alpha), np.array(dalpha)

@@ -10,15 +10,35 @@ positive-definite weight ``P`` (``V = ½ e_r1ᵀ P e_r1 + …``; the paper: ``P 
 because on an insect-scale vehicle the unit weight alone sets a stiffness of
 1 N·m/rad, i.e. ``ω ≈ (1/I_p)^½ ≈ 500 rad/s`` (docs/paper-notes.md).
 """
+import numpy as np
 from numba import njit
 
-from ..observers.disturbance import disturbance_estimate, disturbance_observer_rate
-from ..vehicle.attitude import coriolis_matrix, inertia_matrix
-from .backstepping import tracking_errors
-from ..linalg3 import inv3, mv
+from ..observers.disturbance import disturbance_estimate_t, disturbance_observer_rate_t
+from ..vehicle.attitude import coriolis_matrix_t
+from ..vehicle.kinematics import euler_rate_matrix_dot_t, euler_rate_matrix_t, euler_trig
+from .backstepping import backstepping_law, tracking_errors_t
+from ..linalg3 import inv3, mm, mv, rows, sub
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def model_based_attitude_t(x1, x2, x1d, dx1d, ddx1d, z, trig, inertia, k1, k2, k_obs,
+                           e1_weight):
+    """:func:`model_based_attitude` on tuples: ``(u, dz, d_hat)``.
+
+    ``trig`` holds the sines and cosines of ``x1``
+    (:func:`~fwmav.vehicle.kinematics.euler_trig`); the matrices are tuples.
+    """
+    e1, e2, alpha, dalpha = tracking_errors_t(x1, x2, x1d, dx1d, ddx1d, k1)
+    t = euler_rate_matrix_t(trig)
+    m = mm(inertia, t)                                                      # M_r = I_p T
+    cx2 = mv(coriolis_matrix_t(inertia, t, euler_rate_matrix_dot_t(trig, x2), x2), x2)
+    d_hat = disturbance_estimate_t(z, k_obs, e2)                            # (13)
+    u = backstepping_law(mv(e1_weight, e1), mv(k2, e2), d_hat, cx2, mv(m, dalpha))   # (18)
+    dz = disturbance_observer_rate_t(k_obs, inv3(m), sub(u, cx2), d_hat, dalpha)    # (12)
+    return u, dz, d_hat
+
+
+@njit(cache=True, error_model="numpy")
 def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs, e1_weight):
     """Torque (18) and observer rate (12).
 
@@ -46,10 +66,7 @@ def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs, e1
     d_hat : ndarray (3,)
         Disturbance estimate ``D̂_r`` (13).
     """
-    e1, e2, alpha, dalpha = tracking_errors(x1, x2, x1d, dx1d, ddx1d, k1)
-    m = inertia_matrix(inertia, x1)
-    cx2 = mv(coriolis_matrix(inertia, x1, x2), x2)
-    d_hat = disturbance_estimate(z, k_obs, e2)                       # (13)
-    u = -mv(e1_weight, e1) - mv(k2, e2) - d_hat + cx2 + mv(m, dalpha)        # (18)
-    dz = disturbance_observer_rate(k_obs, inv3(m), u - cx2, d_hat, dalpha)  # (12)
-    return u, dz, d_hat
+    u, dz, d_hat = model_based_attitude_t(x1, x2, x1d, dx1d, ddx1d, z, euler_trig(x1),
+                                          rows(inertia), rows(k1), rows(k2), rows(k_obs),
+                                          rows(e1_weight))
+    return np.array(u), np.array(dz), np.array(d_hat)

@@ -20,14 +20,39 @@ controller (46)–(50).
 import numpy as np
 from numba import njit
 
-from ..observers.disturbance import disturbance_estimate, disturbance_observer_rate
-from .backstepping import tracking_errors
-from .nominal import nominal_coriolis_matrix, nominal_inertia_matrix
-from .rbf_network import adaptive_law, network_output, rbf_basis
-from ..linalg3 import inv3, mv
+from ..observers.disturbance import disturbance_estimate_t, disturbance_observer_rate_t
+from ..vehicle.kinematics import euler_rate_matrix_dot_t, euler_rate_matrix_t, euler_trig
+from .backstepping import backstepping_law, tracking_errors_t
+from .nominal import nominal_coriolis_matrix_t, nominal_inertia_matrix_t
+from .rbf_network import adaptive_law_into, network_output_t, rbf_basis_into
+from ..linalg3 import add, inv3, load3, madd, mv, neg, rows, sub
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def nn_attitude_law_t(x1, rate, x1d, dx1d, ddx1d, z, w, trig, inertia0, k1, k2, k_obs,
+                      centres, width, gamma, sigma, e1_weight, dw, s):
+    """:func:`nn_attitude_law` on tuples: returns ``(u, dz, d_hat)``, writes ``dŴ/dt`` into ``dw``.
+
+    ``trig`` holds the sines and cosines of ``x1``
+    (:func:`~fwmav.vehicle.kinematics.euler_trig`); the matrices are tuples; ``w``,
+    ``dw`` (nodes, 3) and ``centres`` (nodes, 12) arrays; ``s`` (nodes,) receives ``S(Z)``.
+    """
+    e1, e2, alpha, dalpha = tracking_errors_t(x1, rate, x1d, dx1d, ddx1d, k1)
+    t = euler_rate_matrix_t(trig)
+    m0_inv = inv3(nominal_inertia_matrix_t(inertia0, t))
+    c0 = nominal_coriolis_matrix_t(inertia0, t, euler_rate_matrix_dot_t(trig, rate), rate)
+    d_hat = disturbance_estimate_t(z, k_obs, e2)                            # (13)
+    pe1 = mv(e1_weight, e1)
+    de2 = neg(mv(m0_inv, add(pe1, mv(madd(k2, c0), e2))))                  # ė_r2 from (27)
+    rbf_basis_into(load3(x1) + load3(rate) + de2 + dalpha, centres, width, s)   # Z after (25)
+    u = backstepping_law(pe1, mv(k2, e2), d_hat, mv(c0, alpha), network_output_t(w, s))  # (24)
+    adaptive_law_into(s, e2, w, gamma, sigma, dw)                           # (26), (47)
+    dz = disturbance_observer_rate_t(k_obs, m0_inv, sub(u, mv(c0, rate)), d_hat,
+                                     (0.0, 0.0, 0.0))                       # (29), (50)
+    return u, dz, d_hat
+
+
+@njit(cache=True, error_model="numpy")
 def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
                     centres, width, gamma, sigma, e1_weight):
     """Torque (24)/(46), adaptive law (26)/(47) and observer (29)/(50) for a given rate signal.
@@ -60,19 +85,15 @@ def nn_attitude_law(x1, rate, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
     u, dz, dw, d_hat
         Torque (N·m), ``dê_r3/dt``, ``dŴ/dt``, ``D̂_r``.
     """
-    e1, e2, alpha, dalpha = tracking_errors(x1, rate, x1d, dx1d, ddx1d, k1)
-    m0_inv = inv3(nominal_inertia_matrix(inertia0, x1))
-    c0 = nominal_coriolis_matrix(inertia0, x1, rate)
-    d_hat = disturbance_estimate(z, k_obs, e2)                           # (13)
-    de2 = -mv(m0_inv, mv(e1_weight, e1) + mv(k2 + c0, e2))                # ė_r2 from (27)
-    s = rbf_basis(np.concatenate((x1, rate, de2, dalpha)), centres, width)
-    u = -mv(e1_weight, e1) - mv(k2, e2) - d_hat + mv(c0, alpha) + network_output(w, s)  # (24), (46)
-    dw = adaptive_law(s, e2, w, gamma, sigma)                             # (26), (47)
-    dz = disturbance_observer_rate(k_obs, m0_inv, u - mv(c0, rate), d_hat, np.zeros(3))  # (29), (50)
-    return u, dz, dw, d_hat
+    dw = np.empty_like(w)
+    u, dz, d_hat = nn_attitude_law_t(x1, rate, x1d, dx1d, ddx1d, z, w, euler_trig(x1),
+                                     rows(inertia0), rows(k1), rows(k2), rows(k_obs), centres,
+                                     width, gamma, sigma, rows(e1_weight), dw,
+                                     np.empty(centres.shape[0]))
+    return np.array(u), np.array(dz), dw, np.array(d_hat)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def nn_full_state_attitude(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
                            centres, width, gamma, sigma, e1_weight):
     """Full-state-feedback NN controller (24), (26), (29): the law fed with the measured rates."""

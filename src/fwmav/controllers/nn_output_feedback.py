@@ -12,13 +12,31 @@ controller with ``x_r2`` replaced by ``x̂_r2``:
 :func:`nn_output_feedback_attitude` has no argument through which the true rates
 could reach it: the closed loop passes it the angles and its own states only.
 """
+import numpy as np
 from numba import njit
 
-from ..observers.high_gain import high_gain_observer_rate
-from .nn_full_state import nn_attitude_law
+from ..observers.high_gain import high_gain_observer_rate_t
+from ..vehicle.kinematics import euler_trig
+from .nn_full_state import nn_attitude_law_t
+from ..linalg3 import rows
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def nn_output_feedback_attitude_t(x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, trig, inertia0, k1,
+                                  k2, k_obs, centres, width, gamma, sigma, epsilon, lam,
+                                  e1_weight, dw, s):
+    """:func:`nn_output_feedback_attitude` on tuples: ``(u, dz, d_hat, dpi1, dxhat2)``.
+
+    Writes ``dŴ/dt`` into ``dw``; arguments as in
+    :func:`fwmav.controllers.nn_full_state.nn_attitude_law_t`.
+    """
+    u, dz, d_hat = nn_attitude_law_t(x1, xhat2, x1d, dx1d, ddx1d, z, w, trig, inertia0, k1, k2,
+                                     k_obs, centres, width, gamma, sigma, e1_weight, dw, s)
+    dpi1, dxhat2 = high_gain_observer_rate_t(pi1, xhat2, x1, epsilon, lam)   # (42)-(43)
+    return u, dz, d_hat, dpi1, dxhat2
+
+
+@njit(cache=True, error_model="numpy")
 def nn_output_feedback_attitude(x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, inertia0, k1, k2,
                                 k_obs, centres, width, gamma, sigma, epsilon, lam, e1_weight):
     """Torque (46), adaptive law (47), observer (50) and high-gain observer (42)–(43).
@@ -37,7 +55,9 @@ def nn_output_feedback_attitude(x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, inertia0
     -------
     u, dz, dw, d_hat, dpi1, dxhat2
     """
-    u, dz, dw, d_hat = nn_attitude_law(x1, xhat2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2,
-                                       k_obs, centres, width, gamma, sigma, e1_weight)
-    dpi1, dxhat2 = high_gain_observer_rate(pi1, xhat2, x1, epsilon, lam)   # (42)-(43)
-    return u, dz, dw, d_hat, dpi1, dxhat2
+    dw = np.empty_like(w)
+    u, dz, d_hat, dpi1, dxhat2 = nn_output_feedback_attitude_t(
+        x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, euler_trig(x1), rows(inertia0), rows(k1),
+        rows(k2), rows(k_obs), centres, width, gamma, sigma, epsilon, lam, rows(e1_weight), dw,
+        np.empty(centres.shape[0]))
+    return np.array(u), np.array(dz), dw, np.array(d_hat), np.array(dpi1), np.array(dxhat2)

@@ -13,22 +13,34 @@ for which ``Ṁ_0 − 2 C_0 = (ṪᵀI_0T − TᵀI_0Ṫ) + 2 Tᵀ skew(I_0 T q�
 skew-symmetric and ``M_0`` symmetric positive definite away from θ2 = ±π/2.
 See docs/paper-notes.md.
 """
+import numpy as np
 from numba import njit
 
-from ..vehicle.kinematics import euler_rate_matrix, euler_rate_matrix_dot, skew
+from ..vehicle.kinematics import euler_rate_matrix_dot_t, euler_rate_matrix_t, euler_trig
+from ..linalg3 import mm, msub, mtm, mv, rows, skew
 
-from ..linalg3 import mm, mtm, mv
 
-
-@njit(cache=True)
-def nominal_inertia_matrix(inertia0, q):
-    """``M_0(q_r) = T(q_r)ᵀ I_0 T(q_r)``."""
-    t = euler_rate_matrix(q)
+@njit(cache=True, error_model="numpy", inline="always")
+def nominal_inertia_matrix_t(inertia0, t):
+    """``M_0 = Tᵀ I_0 T`` from ``T``; tuples in and out."""
     return mtm(t, mm(inertia0, t))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def nominal_coriolis_matrix_t(inertia0, t, t_dot, dq):
+    """``C_0 = Tᵀ I_0 Ṫ − Tᵀ skew(I_0 T q̇_r) T`` from ``T`` and ``Ṫ``; tuples in and out."""
+    return mtm(t, msub(mm(inertia0, t_dot), mm(skew(mv(inertia0, mv(t, dq))), t)))
+
+
+@njit(cache=True, error_model="numpy")
+def nominal_inertia_matrix(inertia0, q):
+    """``M_0(q_r) = T(q_r)ᵀ I_0 T(q_r)``."""
+    return np.array(nominal_inertia_matrix_t(rows(inertia0), euler_rate_matrix_t(euler_trig(q))))
+
+
+@njit(cache=True, error_model="numpy")
 def nominal_coriolis_matrix(inertia0, q, dq):
     """``C_0(q_r, q̇_r) = Tᵀ I_0 Ṫ − Tᵀ skew(I_0 T q̇_r) T`` (Property 1 holds)."""
-    t = euler_rate_matrix(q)
-    return mtm(t, mm(inertia0, euler_rate_matrix_dot(q, dq)) - mm(skew(mv(inertia0, mv(t, dq))), t))
+    trig = euler_trig(q)
+    return np.array(nominal_coriolis_matrix_t(rows(inertia0), euler_rate_matrix_t(trig),
+                                              euler_rate_matrix_dot_t(trig, dq), dq))

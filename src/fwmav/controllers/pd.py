@@ -5,12 +5,19 @@
 The paper pairs it with the model-based position controller (73) and gives the
 attitude loop no disturbance observer.
 """
+import numpy as np
 from numba import njit
 
-from ..linalg3 import mv
+from ..linalg3 import mv, neg, rows, sub
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def pd_attitude_t(x1, x2, x1d, dx1d, kp, kd):
+    """Torque of eq. (81) as a tuple (``kp``, ``kd`` matrix tuples)."""
+    return sub(neg(mv(kp, sub(x1, x1d))), mv(kd, sub(x2, dx1d)))
+
+
+@njit(cache=True, error_model="numpy")
 def pd_attitude(x1, x2, x1d, dx1d, kp, kd):
     """Torque of eq. (81) from the angles ``x1``, their rates ``x2`` and the reference."""
-    return -mv(kp, x1 - x1d) - mv(kd, x2 - dx1d)
+    return np.array(pd_attitude_t(x1, x2, x1d, dx1d, rows(kp), rows(kd)))

@@ -12,14 +12,34 @@ weighted, ``−P_t e_t1`` (the paper: ``P_t = I``; see :mod:`.model_based`).
 import numpy as np
 from numba import njit
 
-from ..observers.disturbance import disturbance_estimate, disturbance_observer_rate
-from ..vehicle.kinematics import rotation_inertial_from_body
-from ..vehicle.position import gravity_vector
-from .backstepping import tracking_errors
-from ..linalg3 import mtv, mv
+from ..observers.disturbance import disturbance_estimate_t, disturbance_observer_rate_t
+from ..vehicle.kinematics import euler_trig, rotation_inertial_from_body_t
+from ..vehicle.position import gravity_vector_t
+from .backstepping import backstepping_law, tracking_errors_t
+from ..linalg3 import mtv, mv, rows, scale, sub
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def position_control_t(x1, x2, x1d, dx1d, ddx1d, z, trig, mass, gravity, k3, k4, k_obs,
+                       e1_weight):
+    """:func:`position_control` on tuples: ``(u, dz, d_hat)``.
+
+    ``trig`` holds the sines and cosines of the Euler angles
+    (:func:`~fwmav.vehicle.kinematics.euler_trig`); the gains are matrix tuples.
+    """
+    e1, e2, alpha, dalpha = tracking_errors_t(x1, x2, x1d, dx1d, ddx1d, k3)
+    d_hat = disturbance_estimate_t(z, k_obs, e2)                            # (67)
+    g_t = gravity_vector_t(mass, gravity)
+    r = rotation_inertial_from_body_t(trig)
+    u = mtv(r, backstepping_law(mv(e1_weight, e1), mv(k4, e2), d_hat, g_t,
+                                scale(mass, dalpha)))                       # (73), R_IB⁻¹ = R_IBᵀ
+    one, zero = 1.0 / mass, 0.0 / mass
+    m_inv = (one, zero, zero), (zero, one, zero), (zero, zero, one)         # M_t⁻¹
+    dz = disturbance_observer_rate_t(k_obs, m_inv, sub(mv(r, u), g_t), d_hat, dalpha)   # (69)
+    return u, dz, d_hat
+
+
+@njit(cache=True, error_model="numpy")
 def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_obs, e1_weight):
     """Body-frame force (73) and observer rate (69).
 
@@ -45,10 +65,6 @@ def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_
     u, dz, d_hat
         Force in body axes (N), ``dê_t3/dt``, ``D̂_t``.
     """
-    e1, e2, alpha, dalpha = tracking_errors(x1, x2, x1d, dx1d, ddx1d, k3)
-    d_hat = disturbance_estimate(z, k_obs, e2)                               # (67)
-    g_t = gravity_vector(mass, gravity)
-    r = rotation_inertial_from_body(q_r)
-    u = mtv(r, -mv(e1_weight, e1) - mv(k4, e2) - d_hat + g_t + mass * dalpha)  # (73), R_IB⁻¹ = R_IBᵀ
-    dz = disturbance_observer_rate(k_obs, np.eye(3) / mass, mv(r, u) - g_t, d_hat, dalpha)  # (69)
-    return u, dz, d_hat
+    u, dz, d_hat = position_control_t(x1, x2, x1d, dx1d, ddx1d, z, euler_trig(q_r), mass,
+                                      gravity, rows(k3), rows(k4), rows(k_obs), rows(e1_weight))
+    return np.array(u), np.array(dz), np.array(d_hat)

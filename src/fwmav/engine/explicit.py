@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, types
 
 from .integrate import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
-from .rosenbrock import IVEC, RHS_TYPE, VEC, error_norm
+from .rosenbrock import IVEC, MAT, RHS_TYPE, VEC, error_norm
 
 ORDER = 5
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -35,10 +35,14 @@ _STRETCH = 1.05
 _MAX_RETRIES = 10
 
 
-@njit(types.Tuple((types.int64, types.float64, types.float64))(
-    RHS_TYPE, VEC, types.float64, types.float64, VEC, types.float64, VEC, types.float64,
-    types.int64, IVEC), cache=True)
-def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
+_RESULT = types.Tuple((types.int64, types.float64, types.float64))
+#: Rows of the work array of :func:`dopri5_interval_work`: 7 stages, the trial state, the error.
+WORK_ROWS = 9
+
+
+@njit(_RESULT(RHS_TYPE, VEC, types.float64, types.float64, VEC, types.float64, VEC, types.float64,
+              types.int64, IVEC, MAT), cache=True)
+def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, work):
     """Advance ``x`` in place from `t0` to exactly `t1` with adaptive Dormand–Prince steps.
 
     Parameters
@@ -59,6 +63,9 @@ def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
         Largest number of accepted + rejected steps in this call.
     stats : ndarray of int64 (4,)
         Incremented: accepted steps, rejected steps, evaluations of `rhs`, 0 (no Jacobian).
+    work : ndarray (WORK_ROWS, n)
+        Scratch (the stages, the trial state and the error estimate), so that a caller
+        that advances many intervals allocates it once.
 
     Returns
     -------
@@ -72,9 +79,9 @@ def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
         return SUCCESS, t0, h
     if not h > 0.0:
         h = span
-    k = np.empty((7, n))
-    xs = np.empty(n)
-    err = np.empty(n)
+    k = work[:7]
+    xs = work[7]
+    err = work[8]
     t = t0
     k[0] = rhs(t, x, p)
     stats[2] += 1
@@ -132,3 +139,11 @@ def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
             stats[1] += 1
             h *= fac
             reject = True
+
+
+@njit(_RESULT(RHS_TYPE, VEC, types.float64, types.float64, VEC, types.float64, VEC, types.float64,
+              types.int64, IVEC), cache=True)
+def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
+    """:func:`dopri5_interval_work` with a work array of its own (same arguments, less ``work``)."""
+    return dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats,
+                                np.empty((WORK_ROWS, x.size)))

@@ -18,18 +18,31 @@ where ``M ė_2 = τ + D − M a`` is the loop's model of the error dynamics:
 
 Then ``dD̂/dt = K M⁻¹ (D − D̂)`` up to what the model omits (eq. 15, 30, 70).
 """
+import numpy as np
 from numba import njit
 
-from ..linalg3 import mv
+from ..linalg3 import add, mv, neg, rows
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def disturbance_estimate_t(z, gain, e2):
+    """``D̂ = ê_3 + K e_2``, eqs. (13) and (67), as a tuple (``gain`` a matrix tuple)."""
+    return add(z, mv(gain, e2))
+
+
+@njit(cache=True, error_model="numpy")
+def disturbance_observer_rate_t(gain, m_inv, tau, d_hat, a):
+    """``dê_3/dt = −K M⁻¹ (τ + D̂) + K a`` as a tuple (matrices as tuples)."""
+    return add(neg(mv(gain, mv(m_inv, add(tau, d_hat)))), mv(gain, a))
+
+
+@njit(cache=True, error_model="numpy")
 def disturbance_estimate(z, gain, e2):
     """``D̂ = ê_3 + K e_2``, eqs. (13) and (67)."""
-    return z + mv(gain, e2)
+    return np.array(disturbance_estimate_t(z, rows(gain), e2))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def disturbance_observer_rate(gain, m_inv, tau, d_hat, a):
     """``dê_3/dt = −K M⁻¹ (τ + D̂) + K a``, eqs. (12), (29), (50), (69)."""
-    return -mv(gain, mv(m_inv, tau + d_hat)) + mv(gain, a)
+    return np.array(disturbance_observer_rate_t(rows(gain), rows(m_inv), tau, d_hat, a))

@@ -15,30 +15,55 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def dead_zone_1(u, width):
+    """Dead zone of one axis: ``0`` for ``|u| <= width``, else ``u − width sign(u)``."""
+    if u > width:
+        return u - width
+    if u < -width:
+        return u + width
+    return 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def saturate_1(u, limit):
+    """``u`` clipped to ``[−limit, limit]``."""
+    return min(max(u, -limit), limit)
+
+
+@njit(cache=True, error_model="numpy")
+def actuator_1(u_cmd, width, limit, tau, has_lag, lag_state):
+    """Applied input and lag-state rate ``(u_a, u̇_a)`` of one axis.
+
+    ``has_lag``: the scenario has lag states, ``lag_state`` is this axis' one (else
+    ignored). Without a lag (``tau = 0`` or no states) the applied input is the shaped
+    command and the rate 0.
+    """
+    u_sat = saturate_1(dead_zone_1(u_cmd, width), limit)
+    if has_lag and tau > 0.0:
+        return lag_state, (u_sat - lag_state) / tau
+    return u_sat, 0.0
+
+
+@njit(cache=True, error_model="numpy")
 def dead_zone(u, width):
     """``0`` inside ``[−width, width]``, shifted by ``width`` outside (continuous)."""
     out = np.empty(u.size)
     for i in range(u.size):
-        if u[i] > width[i]:
-            out[i] = u[i] - width[i]
-        elif u[i] < -width[i]:
-            out[i] = u[i] + width[i]
-        else:
-            out[i] = 0.0
+        out[i] = dead_zone_1(u[i], width[i])
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def saturate(u, limit):
     """``u`` clipped to ``[−limit, limit]`` per axis."""
     out = np.empty(u.size)
     for i in range(u.size):
-        out[i] = min(max(u[i], -limit[i]), limit[i])
+        out[i] = saturate_1(u[i], limit[i])
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def actuator_output(u_cmd, lag_state, width, limit, tau):
     """Applied inputs and the lag-state rates for commanded inputs ``u_cmd``.
 
@@ -56,15 +81,10 @@ def actuator_output(u_cmd, lag_state, width, limit, tau):
     applied, rate : ndarray (6,)
         Applied inputs and ``u̇_a`` (zero where there is no lag or no lag state).
     """
-    u_sat = saturate(dead_zone(u_cmd, width), limit)
-    rate = np.zeros(6)
-    if lag_state.size == 0:
-        return u_sat, rate
     applied = np.empty(6)
+    rate = np.empty(6)
+    has_lag = lag_state.size > 0
     for i in range(6):
-        if tau[i] > 0.0:
-            applied[i] = lag_state[i]
-            rate[i] = (u_sat[i] - lag_state[i]) / tau[i]
-        else:
-            applied[i] = u_sat[i]
+        state = lag_state[i] if has_lag else 0.0
+        applied[i], rate[i] = actuator_1(u_cmd[i], width[i], limit[i], tau[i], has_lag, state)
     return applied, rate
