@@ -38,8 +38,8 @@ def error_matrix_from_states(ref, y):
 
 
 def deviation(a, b, t, t_from=5.0):
-    """Max over t >= t_from of |a − b| per loop (attitude, position)."""
-    w = t >= t_from
+    """Max over t >= t_from (the second half of a shorter run) of |a − b| per loop."""
+    w = t >= min(t_from, 0.5 * t[-1])
     d = np.abs(a[w] - b[w])
     return d[:, :3].max(), d[:, 3:].max()
 

@@ -1,0 +1,420 @@
+"""Tests of the Radau IIA integrator (fwmav.engine.radau / .radau_core)."""
+
+import numpy as np
+import pytest
+from numba import cfunc, njit, types
+from scipy.integrate import solve_ivp
+
+from fwmav.engine.integrate import (
+    GUARD_BASE, GUARD_SIGNATURE, NON_FINITE, RHS_SIGNATURE, STEP_TOO_SMALL,
+    SUCCESS, TOO_MANY_STEPS)
+from fwmav.engine.radau import (
+    DENSE_DEFAULT, integrate, integrate_dense, integrate_interval,
+    status_message)
+from fwmav.engine.radau_core import ORDER, radau_step
+
+VEC = types.float64[::1]
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_nonstiff(t, x, p):
+    # exact solution x0 = sin t + 2, x1 = exp(t^2 / 2)
+    out = np.empty(2)
+    out[0] = -x[0] * x[0] + np.cos(t) + (np.sin(t) + 2.0) ** 2
+    out[1] = t * x[1]
+    return out
+
+
+def exact_nonstiff(t):
+    t = np.asarray(t)
+    return np.stack([np.sin(t) + 2.0, np.exp(t ** 2 / 2.0)], axis=-1)
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_prothero_robinson(t, x, p):
+    out = np.empty(1)
+    out[0] = p[0] * (x[0] - np.sin(t)) + np.cos(t)
+    return out
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_vdp(t, x, p):
+    out = np.empty(2)
+    out[0] = x[1]
+    out[1] = ((1.0 - x[0] * x[0]) * x[1] - x[0]) / p[0]
+    return out
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_robertson(t, y, p):
+    out = np.empty(3)
+    out[0] = -0.04 * y[0] + 1e4 * y[1] * y[2]
+    out[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1]
+    out[2] = 3e7 * y[1] * y[1]
+    return out
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_linear(t, x, p):
+    # x' = A x + b1 sin(2 t) + b2 sin(t), p = [A.ravel(), b1, b2]
+    n = x.size
+    out = np.empty(n)
+    s1 = np.sin(2.0 * t)
+    s2 = np.sin(t)
+    for i in range(n):
+        acc = p[n * n + i] * s1 + p[n * n + n + i] * s2
+        for j in range(n):
+            acc += p[i * n + j] * x[j]
+        out[i] = acc
+    return out
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_square(t, x, p):
+    out = np.empty(1)
+    out[0] = x[0] * x[0]
+    return out
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_growth(t, x, p):
+    out = np.empty(1)
+    out[0] = x[0]
+    return out
+
+
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_nan_after_half(t, x, p):
+    out = np.empty(1)
+    out[0] = np.nan if t > 0.5 else 1.0
+    return out
+
+
+@cfunc(GUARD_SIGNATURE, cache=True)
+def guard_none(t, x, p):
+    return 0
+
+
+@cfunc(GUARD_SIGNATURE, cache=True)
+def guard_above_two(t, x, p):
+    if x[0] > 2.0:
+        return 7
+    return 0
+
+
+@njit(types.Tuple((types.float64[:, ::1], types.int64, types.int64[::1]))(
+    types.FunctionType(RHS_SIGNATURE), types.FunctionType(GUARD_SIGNATURE),
+    VEC, VEC, VEC, types.float64, VEC), cache=True)
+def run_sampled(rhs, guard, x0, t_grid, p, rtol, atol):
+    """Call integrate_interval once per grid interval from compiled code."""
+    x = x0.copy()
+    X = np.empty((t_grid.size, x.size))
+    X[0] = x
+    stats = np.zeros(4, dtype=np.int64)
+    h = 0.0
+    for k in range(1, t_grid.size):
+        status, t, h = integrate_interval(rhs, guard, x, t_grid[k - 1],
+                                          t_grid[k], p, rtol, atol, h, 0.0,
+                                          10000, stats)
+        if status != SUCCESS:
+            return X[:k], status, stats
+        X[k] = x
+    return X, SUCCESS, stats
+
+
+def test_fixed_steps_converge_with_order_5():
+    p = np.zeros(1)
+    errors = []
+    for n_steps in (2, 4, 8, 16):
+        h = 1.0 / n_steps
+        x = np.array([2.0, 1.0])
+        for k in range(n_steps):
+            x, _ = radau_step(rhs_nonstiff, k * h, x, h, p)
+        errors.append(np.abs(x - exact_nonstiff(1.0)).max())
+    errors = np.array(errors)
+    slope = -np.polyfit(np.log([2, 4, 8, 16]), np.log(errors), 1)[0]
+    assert ORDER == 5
+    assert abs(slope - ORDER) < 0.2, (slope, errors)
+    orders = np.log2(errors[:-1] / errors[1:])
+    assert np.all(np.abs(orders - ORDER) < 0.3), orders
+
+
+def test_local_error_estimate_is_of_order_4():
+    # the embedded method has order 3, so its local error is O(h**4)
+    p = np.zeros(1)
+    est = [np.abs(radau_step(rhs_nonstiff, 0.3, exact_nonstiff(0.3), h, p)[1])
+           .max() for h in (0.2, 0.1, 0.05)]
+    orders = np.log2(np.array(est[:-1]) / np.array(est[1:]))
+    assert np.all(np.abs(orders - 4.0) < 0.5), orders
+
+
+def test_prothero_robinson_fixed_large_steps_stay_accurate():
+    p = np.array([-1e8])
+    errors = []
+    for n_steps in (5, 10, 20, 40):      # h * |lambda| from 2e7 to 2.5e6
+        h = 1.0 / n_steps
+        x = np.array([0.0])
+        for k in range(n_steps):
+            x, _ = radau_step(rhs_prothero_robinson, k * h, x, h, p)
+        errors.append(abs(x[0] - np.sin(1.0)))
+    errors = np.array(errors)
+    assert np.all(errors < 1e-11), errors
+
+
+def test_prothero_robinson_adaptive_takes_few_steps_and_follows_rtol():
+    p = np.array([-1e8])
+    t_out = np.linspace(0.0, 10.0, 11)
+    for rtol in (1e-6, 1e-10):
+        X, status, _, stats = integrate(
+            rhs_prothero_robinson, guard_none, np.array([0.5]), t_out, p,
+            rtol, np.array([rtol]), 0.0, 0.0, 100000)
+        assert status == SUCCESS
+        err = np.abs(X[1:, 0] - np.sin(t_out[1:]))
+        assert err.max() < 10 * rtol, (rtol, err.max())
+        assert stats[0] + stats[1] < 2000, stats
+
+
+def test_error_on_stiff_van_der_pol_follows_rtol():
+    eps = 1e-6
+    x0 = np.array([2.0, 0.0])          # off the slow manifold
+    t_out = np.linspace(0.0, 0.8, 9)   # ends just before the jump
+
+    def f(t, x):
+        return [x[1], ((1 - x[0] ** 2) * x[1] - x[0]) / eps]
+
+    def jac(t, x):
+        return [[0.0, 1.0],
+                [(-2 * x[0] * x[1] - 1) / eps, (1 - x[0] ** 2) / eps]]
+
+    ref = solve_ivp(f, (0.0, 0.8), x0, method="Radau", rtol=1e-12,
+                    atol=1e-12, jac=jac, t_eval=t_out).y.T
+    errors = []
+    for rtol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9):
+        atol = np.full(2, rtol)
+        X, status, t_stop, stats = integrate(
+            rhs_vdp, guard_none, x0, t_out, np.array([eps]), rtol, atol,
+            0.0, 0.0, 100000)
+        assert status == SUCCESS and t_stop == 0.8
+        scaled = np.abs(X - ref) / (atol + rtol * np.abs(ref))
+        assert scaled.max() < 100.0, (rtol, scaled.max())
+        errors.append(np.abs(X - ref).max())
+        assert stats[3] < stats[0], stats        # Jacobians are reused
+    errors = np.array(errors)
+    assert np.all(errors[2:] < errors[:-2]), errors   # per two decades
+    assert errors[0] / errors[-1] > 1e4, errors
+
+
+def test_robertson_tiny_component_follows_rtol_in_few_steps():
+    def f(t, y):
+        return [-0.04 * y[0] + 1e4 * y[1] * y[2],
+                0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
+                3e7 * y[1] ** 2]
+
+    def jac(t, y):
+        return [[-0.04, 1e4 * y[2], 1e4 * y[1]],
+                [0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1]],
+                [0.0, 6e7 * y[1], 0.0]]
+
+    y0 = np.array([1.0, 0.0, 0.0])
+    t_out = np.array([0.0, 1e-3, 1.0, 1e3, 1e5])
+    ref = solve_ivp(f, (0.0, 1e5), y0, method="Radau", rtol=1e-12,
+                    atol=1e-20, jac=jac, t_eval=t_out).y.T
+    for rtol in (1e-6, 1e-10):
+        atol = np.array([1e-4, 1e-10, 1e-4]) * rtol   # y2 ~ 1e-5 ... 1e-8
+        X, status, _, stats = integrate(rhs_robertson, guard_none, y0, t_out,
+                                        np.zeros(1), rtol, atol, 0.0, 0.0,
+                                        100000)
+        assert status == SUCCESS
+        rel_y2 = np.abs(X[1:, 1] - ref[1:, 1]) / ref[1:, 1]
+        assert rel_y2.max() < 100 * rtol, (rtol, rel_y2)
+        assert np.abs(X.sum(axis=1) - 1.0).max() < 1e-12   # mass conserved
+        assert stats[0] + stats[1] < 5000, stats
+
+
+def _linear_stiff_problem(n=20, seed=1):
+    """x' = A x + forcing, eigenvalues -1 ... -1e9, exact solution."""
+    rng = np.random.default_rng(seed)
+    lam = -np.logspace(9.0, 0.0, n)
+    S = np.eye(n) + np.triu(rng.uniform(-0.5, 0.5, (n, n)), 1)
+    S_inv = np.linalg.inv(S)
+    A = S @ np.diag(lam) @ S_inv
+    b1, b2 = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
+    p = np.concatenate([A.ravel(), b1, b2])
+    c1, c2 = S_inv @ b1, S_inv @ b2
+
+    def z_forced(t, c, w):   # particular solution of z' = lam z + c sin(w t)
+        return c * (-lam * np.sin(w * t) - w * np.cos(w * t)) / (lam ** 2
+                                                                  + w ** 2)
+
+    def exact(x0, t_out):
+        zp0 = z_forced(0.0, c1, 2.0) + z_forced(0.0, c2, 1.0)
+        z0 = S_inv @ x0
+        return np.array([S @ ((z0 - zp0) * np.exp(lam * t)
+                              + z_forced(t, c1, 2.0) + z_forced(t, c2, 1.0))
+                         for t in t_out])
+
+    return p, exact
+
+
+@pytest.mark.parametrize("dense", [False, True])
+def test_stiff_linear_system_matches_analytic_solution_reusing_jacobians(
+        dense):
+    n = 20
+    p, exact = _linear_stiff_problem(n)
+    x0 = np.ones(n)                    # far from the slow manifold
+    t_out = np.linspace(0.0, 20.0, 201)
+    ref = exact(x0, t_out)
+    for rtol in (1e-6, 1e-8, 1e-10):
+        atol = np.full(n, 1e-3 * rtol)
+        X, status, t_stop, stats = integrate_dense(
+            rhs_linear, guard_none, x0, t_out, p, rtol, atol, 0.0, 0.0,
+            100000, dense)
+        assert status == SUCCESS and t_stop == 20.0
+        scaled = np.abs(X - ref) / (atol + rtol * np.abs(ref))
+        assert scaled.max() < 10.0, (rtol, scaled.max())
+        # explicit methods: ~1e10 steps; the order-3 error estimate makes
+        # rtol = 1e-10 cost ~8000 steps (Rodas5P's order-4 one: < 5000)
+        assert stats[0] + stats[1] < 10000, stats
+        assert stats[3] < 0.2 * stats[0], stats    # linear: J rarely redone
+
+
+def test_adaptive_error_decreases_with_rtol_against_scipy_radau():
+    t_out = np.linspace(0.0, 2.0, 21)
+    x0 = exact_nonstiff(0.0)
+
+    def f(t, x):
+        return [-x[0] ** 2 + np.cos(t) + (np.sin(t) + 2) ** 2, t * x[1]]
+
+    ref = solve_ivp(f, (0.0, 2.0), x0, method="Radau", rtol=1e-12,
+                    atol=1e-14, t_eval=t_out).y.T
+    assert np.abs(ref - exact_nonstiff(t_out)).max() < 1e-9
+    errors = []
+    for rtol in (1e-4, 1e-6, 1e-8, 1e-10):
+        X, status, _, _ = integrate(rhs_nonstiff, guard_none, x0, t_out,
+                                    np.zeros(1), rtol, np.full(2, rtol), 0.0,
+                                    0.0, 100000)
+        assert status == SUCCESS
+        errors.append(np.abs(X - ref).max())
+        assert errors[-1] < 100 * rtol, (rtol, errors[-1])
+    errors = np.array(errors)
+    assert np.all(errors[1:] < errors[:-1]), errors
+
+
+def test_dense_output_is_accurate_between_steps():
+    t_out = np.linspace(0.0, 2.0, 2001)
+    x0 = exact_nonstiff(0.0)
+    exact = exact_nonstiff(t_out)
+    for rtol in (1e-6, 1e-9):
+        atol = np.full(2, rtol)
+        X, status, t_stop, stats = integrate_dense(
+            rhs_nonstiff, guard_none, x0, t_out, np.zeros(1), rtol, atol,
+            0.0, 0.0, 100000, True)
+        assert status == SUCCESS and t_stop == 2.0
+        assert stats[0] < 0.2 * t_out.size, stats   # outputs are interpolated
+        scaled = np.abs(X - exact) / (atol + rtol * np.abs(exact))
+        assert scaled.max() < 20.0, (rtol, scaled.max())
+        Xl, status, _, stats_l = integrate_dense(
+            rhs_nonstiff, guard_none, x0, t_out, np.zeros(1), rtol, atol,
+            0.0, 0.0, 100000, False)
+        assert status == SUCCESS and stats_l[0] >= t_out.size - 1
+        assert np.abs(X[-1] - Xl[-1]).max() < 100 * rtol * np.abs(Xl[-1]).max()
+
+
+def test_default_output_mode_is_what_integrate_uses():
+    t_out = np.linspace(0.0, 1.0, 11)
+    args = (rhs_nonstiff, guard_none, exact_nonstiff(0.0), t_out,
+            np.zeros(1), 1e-8, np.full(2, 1e-8), 0.0, 0.0, 100000)
+    X, _, _, stats = integrate(*args)
+    Xd, _, _, stats_d = integrate_dense(*args, DENSE_DEFAULT)
+    assert np.array_equal(X, Xd) and np.array_equal(stats, stats_d)
+
+
+@pytest.mark.parametrize("dense", [False, True])
+def test_guard_stops_run_with_guard_code_at_crossing_time(dense):
+    t_out = np.linspace(0.0, 2.0, 5)
+    h_max = 1e-3
+    X, status, t_stop, stats = integrate_dense(
+        rhs_growth, guard_above_two, np.array([1.0]), t_out, np.zeros(1),
+        1e-8, np.array([1e-10]), 0.0, h_max, 100000, dense)
+    assert status == GUARD_BASE + 7
+    assert "7" in status_message(status)
+    assert np.log(2.0) < t_stop <= np.log(2.0) + h_max * (1 + 1e-9)
+    assert np.allclose(X[:2, 0], np.exp(t_out[:2]), rtol=1e-7)
+    assert np.all(np.isnan(X[t_out > t_stop]))
+
+
+def test_blow_up_fails_near_singularity_with_nan_rows_after_it():
+    t_out = np.array([0.0, 0.5, 0.9, 1.5, 2.0])
+    X, status, t_stop, stats = integrate(
+        rhs_square, guard_none, np.array([1.0]), t_out, np.zeros(1), 1e-8,
+        np.array([1e-10]), 0.0, 0.0, 100000)
+    assert status in (STEP_TOO_SMALL, NON_FINITE)
+    assert abs(t_stop - 1.0) < 1e-6
+    assert np.allclose(X[:3, 0], 1.0 / (1.0 - t_out[:3]), rtol=1e-6)
+    assert np.all(np.isnan(X[3:]))
+    assert stats[0] + stats[1] < 5000
+
+
+def test_non_finite_right_hand_side_stops_run_with_nan_rows_after_it():
+    t_out = np.array([0.0, 0.25, 0.75, 1.0])
+    X, status, t_stop, stats = integrate(
+        rhs_nan_after_half, guard_none, np.array([0.0]), t_out, np.zeros(1),
+        1e-6, np.array([1e-8]), 0.0, 0.0, 100000)
+    # f is finite up to t = 0.5: the steps approach it until too small
+    assert status in (NON_FINITE, STEP_TOO_SMALL)
+    assert abs(t_stop - 0.5) < 1e-6
+    assert abs(X[1, 0] - 0.25) < 1e-12 and np.all(np.isnan(X[2:, 0]))
+    assert stats[0] + stats[1] < 5000
+    X, status, t_stop, _ = integrate(
+        rhs_nan_after_half, guard_none, np.array([0.0]),
+        np.array([0.6, 1.0]), np.zeros(1), 1e-6, np.array([1e-8]), 0.0, 0.0,
+        100)
+    assert status == NON_FINITE and t_stop == 0.6 and np.isnan(X[1, 0])
+
+
+def test_max_steps_is_honoured():
+    max_steps = 50
+    t_out = np.linspace(0.0, 0.8, 3)
+    X, status, t_stop, stats = integrate(
+        rhs_vdp, guard_none, np.array([2.0, 0.0]), t_out, np.array([1e-6]),
+        1e-10, np.full(2, 1e-10), 0.0, 0.0, max_steps)
+    assert status == TOO_MANY_STEPS
+    assert stats[0] + stats[1] == max_steps
+    assert t_stop < 0.8 and np.all(np.isnan(X[t_out > t_stop]))
+
+
+def test_non_finite_initial_state_is_reported():
+    X, status, t_stop, _ = integrate(
+        rhs_growth, guard_none, np.array([np.nan]), np.array([0.0, 1.0]),
+        np.zeros(1), 1e-6, np.array([1e-8]), 0.0, 0.0, 100)
+    assert status == NON_FINITE and t_stop == 0.0
+
+
+def test_bad_arguments_raise_value_error():
+    with pytest.raises(ValueError):
+        integrate(rhs_growth, guard_none, np.array([1.0]),
+                  np.array([0.0, 1.0, 0.5]), np.zeros(1), 1e-6,
+                  np.array([1e-8]), 0.0, 0.0, 100)
+    with pytest.raises(ValueError):
+        integrate_interval(rhs_growth, guard_none, np.array([1.0]), 1.0, 0.0,
+                           np.zeros(1), 1e-6, np.array([1e-8]), 0.0, 0.0,
+                           100, np.zeros(4, dtype=np.int64))
+
+
+def test_repeated_short_intervals_match_one_integrate_call():
+    n = 20
+    p, _ = _linear_stiff_problem(n, seed=2)
+    x0 = np.ones(n)
+    t_grid = np.linspace(0.0, 1.0, 101)          # 10 ms intervals
+    rtol, atol = 1e-8, np.full(n, 1e-11)
+    X_loop, status, stats_loop = run_sampled(rhs_linear, guard_none, x0,
+                                             t_grid, p, rtol, atol)
+    assert status == SUCCESS
+    X_one, status, _, stats_one = integrate(rhs_linear, guard_none, x0,
+                                            t_grid, p, rtol, atol, 0.0, 0.0,
+                                            100000)
+    assert status == SUCCESS
+    scale = atol + rtol * np.abs(X_one)
+    assert (np.abs(X_loop - X_one) / scale).max() < 10.0
+    # h_next carries the step over: no restart of the step size per interval
+    assert stats_loop[0] <= 1.2 * stats_one[0], (stats_loop, stats_one)
