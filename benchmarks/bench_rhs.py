@@ -2,8 +2,8 @@
 
 Prints absolute numbers only (no baseline is kept; compare two runs of this script):
 
-1. per evaluation, each of the four paper closed loops ``dynamics.RHS[kind]`` and the held plant
-   ``dynamics.rhs_held`` of a realistic scenario (gusts, actuators), called from a compiled loop
+1. per evaluation, each of the four paper closed loops ``dynamics.rhs(kind)`` and the held plant
+   ``dynamics.held_rhs()`` of a realistic scenario (gusts, actuators), called from a compiled loop
    ``for i in range(n): s += f(t_i, x, p)[0]`` on a state near the initial one;
 2. with ``--components``, the same for the main pieces of the right-hand side (references,
    disturbance, attitude and position dynamics, controllers, the plant);
@@ -159,14 +159,14 @@ def main():
     for name in PAPER_SCENARIOS:
         run = build_run(load_scenario(name), vehicle)
         x = state_near_start(run)
-        us = per_call(_loop_rhs, (dynamics.RHS[run.kind], x, run.p), n, rep)
+        us = per_call(_loop_rhs, (dynamics.rhs(run.kind), x, run.p), n, rep)
         print(f"  RHS[{KIND_NAMES[run.kind]:18s}] {name:28s} {us:8.3f}")
     real = build_run(load_scenario("realistic-model-based"), vehicle)
     x = state_near_start(real)
     p_held = real.p.copy()
     u0, _ = control_module.control(real.kind, 0.0, x, x, p_held, np.zeros(x.size))
     p_held[P_HOLD:P_HOLD + 6] = u0
-    us = per_call(_loop_rhs, (dynamics.rhs_held, x, p_held), n, rep)
+    us = per_call(_loop_rhs, (dynamics.held_rhs(), x, p_held), n, rep)
     print(f"  rhs_held {'':12s} realistic-model-based        {us:8.3f}")
 
     if args.components:

@@ -44,13 +44,20 @@ def test_model_based_attitude_error_is_set_by_the_observer_lag(hummingbird):
     assert 1e-12 < err < 5e-11
 
 
-@pytest.mark.parametrize("name, bound", [("paper-nn-full-state", 1e-9),
-                                         # at its scenario rtol of 1e-6 (docs/paper-notes.md)
-                                         ("paper-nn-output-feedback", 1e-8)])
-def test_nn_controllers_converge_far_below_pd(hummingbird, name, bound):
+@pytest.mark.parametrize("name", ["paper-nn-full-state", "paper-nn-output-feedback"])
+def test_nn_controllers_converge_far_below_pd(hummingbird, name):
+    # Same observer-lag bound as the model-based loop; the network adds little on this vehicle.
     err = max_error(hummingbird[name], ATT, T_FROM)
-    assert err < bound
-    assert err < 1e-4 * max_error(hummingbird["paper-pd"], ATT, T_FROM)
+    assert 1e-12 < err < 5e-11
+    assert err < 1e-6 * max_error(hummingbird["paper-pd"], ATT, T_FROM)
+
+
+def test_output_feedback_is_slightly_worse_than_full_state_feedback(hummingbird):
+    # The paper's conclusion (Sec. V.D); both solved at rtol 1e-9, where the solver's part of
+    # the error is about 1 % (docs/paper-notes.md, "Engine").
+    full = max_error(hummingbird["paper-nn-full-state"], ATT, T_FROM)
+    output = max_error(hummingbird["paper-nn-output-feedback"], ATT, T_FROM)
+    assert full < output < 3 * full
 
 
 @pytest.mark.parametrize("name", ["paper-pd", "paper-model-based", "paper-nn-full-state",

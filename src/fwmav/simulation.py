@@ -16,7 +16,7 @@ from .closed_loop.layout import (DQ, DQT, HGO, KIND_NAMES, NN_FULL_STATE, NN_OUT
 from .closed_loop.sampled import run_sampled
 from .controllers.backstepping import tracking_errors
 from .disturbances import gust_table
-from .engine import integrate as engine
+from .engine import radau as engine
 from .engine.result import SimulationResult
 from .errors import ConfigError
 from .references import sinusoid
@@ -155,7 +155,7 @@ def simulate_sampled(run, rtol, callback=None):
     atol = absolute_tolerance(run.kind, run.x0.size, rtol)
     end = controller_state_end(run.kind, sc.network.nodes if sc.network else 0)
     states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
-        run.kind, dynamics.rhs_held, dynamics.guard, run.x0, run.p.copy(), 1.0 / sc.sample_rate, n_samples, per_output,
+        run.kind, dynamics.held_rhs(), dynamics.guard, run.x0, run.p.copy(), 1.0 / sc.sample_rate, n_samples, per_output,
         measurement_noise(sc, n_samples + 1), delay, end, rtol, atol, MAX_STEPS)
     if callback is not None:
         callback(t_stop)
@@ -190,7 +190,7 @@ def integrate_run(run, rtol, callback=None):
     status, t_stop = engine.SUCCESS, run.t[0]
     for start in range(0, run.t.size - 1, CHUNK):
         t_chunk = run.t[start:start + CHUNK + 1]
-        x, status, t_stop, s = engine.integrate(dynamics.RHS[run.kind], dynamics.guard,
+        x, status, t_stop, s = engine.integrate(dynamics.rhs(run.kind), dynamics.guard,
                                                 states[start].copy(), t_chunk, run.p, rtol,
                                                 atol, 0.0, np.inf, MAX_STEPS)
         states[start:start + t_chunk.size] = x
@@ -200,6 +200,43 @@ def integrate_run(run, rtol, callback=None):
         if status != engine.SUCCESS:
             break
     return states, status, t_stop, stats
+
+
+def _decay(t, x, p):
+    return -x
+
+
+PRECOMPILE_PARTS = ("engine", "loops", "sampled")
+
+
+def precompile(part):
+    """Compile (or load from numba's cache) one independent part of the simulation path.
+
+    ``"engine"``: the Radau integrator (on a trivial right-hand side); ``"loops"``: the
+    four continuous-time loops and their recorded signals; ``"sampled"``: the
+    sampled-data runner with the controllers and the held plant. The parts share no
+    compiled code, so processes that compile different parts at the same time and
+    write numba's cache split the cold-start cost (``fwmav reproduce`` does this).
+    """
+    from numba import cfunc
+
+    from .scenarios.model import PAPER_SCENARIOS, REALISTIC_SCENARIOS
+    vehicle = load_vehicle("hummingbird-robot")
+    if part == "engine":
+        run = build_run(load_scenario(PAPER_SCENARIOS[0]), vehicle)
+        decay = cfunc(dynamics.RHS_SIGNATURE, cache=True)(_decay)
+        x0 = np.zeros(run.x0.size)
+        engine.integrate(decay, dynamics.guard, x0, run.t[:2], run.p, 1e-6,
+                         absolute_tolerance(run.kind, x0.size, 1e-6), 0.0, np.inf, MAX_STEPS)
+    elif part == "loops":
+        for name in PAPER_SCENARIOS:
+            run = build_run(load_scenario(name), vehicle)
+            dynamics.rhs(run.kind)(0.0, run.x0, run.p)
+            dynamics.signals(run.kind, run.t[:1], run.x0[None, :], run.p)
+    elif part == "sampled":
+        simulate(REALISTIC_SCENARIOS[0], vehicle, duration=0.01)
+    else:
+        raise ValueError(f"unknown part {part!r}; expected one of {PRECOMPILE_PARTS}")
 
 
 def failure_message(status, t_stop):

@@ -25,7 +25,7 @@ def test_compiled_rhs_equals_evaluate(name, vehicle):
         x = run.x0 + rng.normal(scale=0.05, size=run.x0.size)
         dx = np.zeros_like(x)
         dynamics.evaluate(run.kind, 0.4, x, run.p, dx)
-        np.testing.assert_array_equal(dynamics.RHS[run.kind](0.4, x, run.p), dx)
+        np.testing.assert_array_equal(dynamics.rhs(run.kind)(0.4, x, run.p), dx)
 
 
 @pytest.mark.parametrize("name", REALISTIC_SCENARIOS)
@@ -37,7 +37,7 @@ def test_held_rhs_is_the_plant_under_the_held_command(name, vehicle):
     p[P_HOLD:P_HOLD + 6] = u_cmd
     dx = np.zeros_like(x)
     u, d = dynamics.plant(0.25, x, u_cmd, p, dx)
-    np.testing.assert_array_equal(dynamics.rhs_held(0.25, x, p), dx)
+    np.testing.assert_array_equal(dynamics.held_rhs()(0.25, x, p), dx)
     # the plant's accelerations are eqs. (5) and (63) with the applied inputs
     inertia = p[P_INERTIA:P_INERTIA + 9].reshape(3, 3)
     q = x[Q:Q + 3]

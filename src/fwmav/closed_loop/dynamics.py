@@ -4,10 +4,12 @@
 and position dynamics (eqs. 5, 63). In the paper's continuous-time loop
 (``evaluate_<kind>_into``) the controllers of :mod:`.control` read the true state and
 command the plant directly; the compiled right-hand sides handed to the integrator
-(:data:`RHS`) and the recorded signals (:func:`signals`) both call it, so what is
+(:func:`rhs`) and the recorded signals (:func:`signals`) both call it, so what is
 plotted is exactly what was integrated. In sampled-data runs the plant is driven by
-the held command instead (:data:`rhs_held`, :mod:`.sampled`).
+the held command instead (:func:`held_rhs`, :mod:`.sampled`).
 """
+import functools
+
 import numpy as np
 from numba import cfunc, njit
 
@@ -102,7 +104,7 @@ def plant(t, x, u_cmd, p, dx):
 # offsets of .control); the angles' sines and cosines are computed once for both, and
 # work has work_size(p) floats.
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def evaluate_pd_into(t, x, p, dx, sig, work):
     """PD attitude (81) + position (73); ``D̂`` is NaN on the attitude axes (no observer)."""
     trig = euler_trig(x[Q:Q + 3])
@@ -110,7 +112,7 @@ def evaluate_pd_into(t, x, p, dx, sig, work):
     plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def evaluate_model_based_into(t, x, p, dx, sig, work):
     """Model-based attitude (18) + observer (12) + position (73)."""
     trig = euler_trig(x[Q:Q + 3])
@@ -118,7 +120,7 @@ def evaluate_model_based_into(t, x, p, dx, sig, work):
     plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def evaluate_nn_full_state_into(t, x, p, dx, sig, work):
     """Full-state NN attitude (24), (26), (29) + position (73)."""
     trig = euler_trig(x[Q:Q + 3])
@@ -126,7 +128,7 @@ def evaluate_nn_full_state_into(t, x, p, dx, sig, work):
     plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def evaluate_nn_output_feedback_into(t, x, p, dx, sig, work):
     """Output-feedback NN attitude (42)–(50) + position (73).
 
@@ -139,50 +141,59 @@ def evaluate_nn_output_feedback_into(t, x, p, dx, sig, work):
 
 
 # The right-hand sides handed to the integrators: two allocations per evaluation, the
-# returned ẋ and one buffer for the signals (discarded) and the scratch.
+# returned ẋ and one buffer for the signals (discarded) and the scratch. They are
+# compiled (or loaded from numba's cache) on first use by rhs() and held_rhs(), so a
+# process pays only for the loops it runs.
 
-@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
-def rhs_pd(t, x, p):
+def _rhs_pd(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
     evaluate_pd_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
-def rhs_model_based(t, x, p):
+def _rhs_model_based(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
     evaluate_model_based_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
-def rhs_nn_full_state(t, x, p):
+def _rhs_nn_full_state(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
     evaluate_nn_full_state_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
-def rhs_nn_output_feedback(t, x, p):
+def _rhs_nn_output_feedback(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
     evaluate_nn_output_feedback_into(t, x, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
-RHS = (rhs_pd, rhs_model_based, rhs_nn_full_state, rhs_nn_output_feedback)
-
-
-@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
-def rhs_held(t, x, p):
-    """The plant under the command held in ``p[P_HOLD:P_HOLD+6]``; controller states frozen."""
+def _rhs_held(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + plant_work_size(p))
     plant_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
     return dx
+
+
+_RHS = (_rhs_pd, _rhs_model_based, _rhs_nn_full_state, _rhs_nn_output_feedback)
+
+
+@functools.cache
+def rhs(kind):
+    """The compiled continuous-time loop ``kind`` (:mod:`.layout` code), ``f(t, x, p) -> ẋ``."""
+    return cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")(_RHS[kind])
+
+
+@functools.cache
+def held_rhs():
+    """The compiled plant under the command held in ``p[P_HOLD:P_HOLD+6]``, controller
+    states frozen: ``f(t, x, p) -> ẋ`` for the sampled-data runs (:mod:`.sampled`)."""
+    return cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")(_rhs_held)
 
 
 @cfunc(GUARD_SIGNATURE, cache=True)
@@ -235,6 +246,7 @@ def signals(kind, t, states, p):
     for i in range(n):
         if np.all(np.isfinite(states[i])):
             evaluate_into(kind, t[i], states[i], p, dx, sig, work)
-            out[i] = sig
+            for j in range(SIGNALS):
+                out[i, j] = sig[j]
     return (out[:, SIG_U_CMD:SIG_U_CMD + 6].copy(), out[:, SIG_U:SIG_U + 6].copy(),
             out[:, SIG_D:SIG_D + 6].copy(), out[:, SIG_D_HAT:SIG_D_HAT + 6].copy())

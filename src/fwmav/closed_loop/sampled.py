@@ -6,7 +6,7 @@ plus seeded white noise — computes the command and the rates of its own states
 (observers, RBF weights, high-gain observer), and
 
 - the command is held (zero-order hold) until ``t_{k+1}``, while the plant and its
-  actuators are integrated in continuous time (:data:`.dynamics.rhs_held`, adaptive
+  actuators are integrated in continuous time (:func:`.dynamics.held_rhs`, adaptive
   Dormand–Prince, :mod:`fwmav.engine.explicit`);
 - the controller states advance by one forward-Euler step, ``x_c ← x_c + T ẋ_c``, the
   discretisation an embedded implementation of the paper's observers would run.
@@ -34,7 +34,7 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
     kind : int
         Attitude controller (:mod:`.layout`).
     rhs_held, guard : cfunc
-        :data:`.dynamics.rhs_held` and :data:`.dynamics.guard` (passed in, so that this
+        :func:`.dynamics.held_rhs` and :data:`.dynamics.guard` (passed in, so that this
         function can be cached by numba).
     x0 : ndarray (n,)
         Initial closed-loop state.

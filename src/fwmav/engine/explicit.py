@@ -40,8 +40,7 @@ _RESULT = types.Tuple((types.int64, types.float64, types.float64))
 WORK_ROWS = 9
 
 
-@njit(_RESULT(RHS_TYPE, VEC, types.float64, types.float64, VEC, types.float64, VEC, types.float64,
-              types.int64, IVEC, MAT), cache=True)
+@njit(cache=True)
 def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, work):
     """Advance ``x`` in place from `t0` to exactly `t1` with adaptive Dormand–Prince steps.
 
@@ -141,8 +140,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
             reject = True
 
 
-@njit(_RESULT(RHS_TYPE, VEC, types.float64, types.float64, VEC, types.float64, VEC, types.float64,
-              types.int64, IVEC), cache=True)
+@njit(cache=True)
 def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
     """:func:`dopri5_interval_work` with a work array of its own (same arguments, less ``work``)."""
     return dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats,

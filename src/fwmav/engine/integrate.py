@@ -84,8 +84,7 @@ def status_message(code):
     return f"unknown status {code}"
 
 
-@njit(types.float64(RHS_TYPE, types.float64, VEC, VEC, VEC, types.float64,
-                    VEC, types.float64, types.float64), cache=True)
+@njit(cache=True)
 def initial_step(rhs, t0, x0, f0, p, rtol, atol, h_max, span):
     """Initial step by Hairer's heuristic (Solving ODEs I, Sec. II.4).
 
@@ -259,9 +258,7 @@ def _work(atol, rtol):
 _RESULT = types.Tuple((types.int64, types.float64, types.float64))
 
 
-@njit(_RESULT(RHS_TYPE, GUARD_TYPE, VEC, types.float64, types.float64, VEC,
-              types.float64, VEC, types.float64, types.float64, types.int64,
-              IVEC), cache=True)
+@njit(cache=True)
 def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
                        max_steps, stats):
     """Advance ``x`` in place from `t0` to exactly `t1`.
@@ -324,9 +321,7 @@ def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
                     w[6], w[7], w[8], w[9])
 
 
-@njit(types.Tuple((MAT, types.int64, types.float64, IVEC))(
-    RHS_TYPE, GUARD_TYPE, VEC, VEC, VEC, types.float64, VEC, types.float64,
-    types.float64, types.int64), cache=True)
+@njit(cache=True)
 def integrate(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max, max_steps):
     """Integrate ``x' = f(t, x, p)`` and return the states at `t_out`.
 

@@ -278,9 +278,7 @@ def _run(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense, X,
 _RESULT = types.Tuple((types.int64, types.float64, types.float64))
 
 
-@njit(_RESULT(RHS_TYPE, GUARD_TYPE, VEC, types.float64, types.float64, VEC,
-              types.float64, VEC, types.float64, types.float64, types.int64,
-              IVEC), cache=True)
+@njit(cache=True)
 def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
                        max_steps, stats):
     """Advance ``x`` in place from `t0` to exactly `t1` with Radau IIA.
@@ -336,9 +334,7 @@ def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
 _INTEGRATED = types.Tuple((MAT, types.int64, types.float64, IVEC))
 
 
-@njit(_INTEGRATED(RHS_TYPE, GUARD_TYPE, VEC, VEC, VEC, types.float64, VEC,
-                  types.float64, types.float64, types.int64, types.boolean),
-      cache=True)
+@njit(cache=True)
 def integrate_dense(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max,
                     max_steps, dense):
     """:func:`integrate` with a choice of output mode.
@@ -383,8 +379,7 @@ def integrate_dense(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max,
     return X, status, t, stats
 
 
-@njit(_INTEGRATED(RHS_TYPE, GUARD_TYPE, VEC, VEC, VEC, types.float64, VEC,
-                  types.float64, types.float64, types.int64), cache=True)
+@njit(cache=True)
 def integrate(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max, max_steps):
     """Integrate ``x' = f(t, x, p)`` with Radau IIA and return the states at `t_out`.
 

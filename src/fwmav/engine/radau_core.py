@@ -100,7 +100,7 @@ STAGE_NON_FINITE = 3
 STAGNATED = 4     # stopped decreasing at a level <= fstag: accepted as is
 
 
-@njit(types.boolean(CMAT, IVEC), cache=True)
+@njit(cache=True)
 def lu_factor_complex(W, piv):
     """Complex counterpart of :func:`fwmav.engine.rosenbrock.lu_factor`.
 
@@ -143,7 +143,7 @@ def lu_factor_complex(W, piv):
     return True
 
 
-@njit(types.void(CMAT, IVEC, CVEC), cache=True)
+@njit(cache=True)
 def lu_solve_complex(LU, piv, b):
     """Solve ``W y = b`` in place with the factors of :func:`lu_factor_complex`.
 
@@ -173,7 +173,7 @@ def lu_solve_complex(LU, piv, b):
         b[i] = s / LU[i, i]
 
 
-@njit(types.boolean(MAT, types.float64, MAT, IVEC, CMAT, IVEC), cache=True)
+@njit(cache=True)
 def factorise(J, h, E1, piv1, E2, piv2):
     """LU factors of ``(gamma/h) I - J`` and ``((alpha + i beta)/h) I - J``.
 
@@ -203,9 +203,7 @@ def factorise(J, h, E1, piv1, E2, piv2):
     return lu_factor_complex(E2, piv2)
 
 
-@njit(types.float64(RHS_TYPE, types.float64, VEC, types.float64, VEC, MAT,
-                    MAT, MAT, VEC, VEC, MAT, IVEC, CMAT, IVEC, CVEC),
-      cache=True)
+@njit(cache=True)
 def newton_sweep(rhs, t, x, h, p, Z, W, F, xs, scal, E1, piv1, E2, piv2, cw):
     """One simplified Newton iteration on the transformed stage system.
 
@@ -272,10 +270,7 @@ _NEWTON = types.Tuple((types.int64, types.int64, types.float64, types.float64,
                        types.float64))
 
 
-@njit(_NEWTON(RHS_TYPE, types.float64, VEC, types.float64, VEC, MAT, MAT, MAT,
-              VEC, VEC, MAT, IVEC, CMAT, IVEC, CVEC, types.float64,
-              types.float64, types.float64, types.int64, types.float64),
-      cache=True)
+@njit(cache=True)
 def newton(rhs, t, x, h, p, Z, W, F, xs, scal, E1, piv1, E2, piv2, cw, fnewt,
            faccon, theta_min, nit, fstag):
     """Simplified Newton iteration with RADAU5's stopping and divergence tests.
@@ -354,7 +349,7 @@ def newton(rhs, t, x, h, p, Z, W, F, xs, scal, E1, piv1, E2, piv2, cw, fnewt,
 _TI_ROW = float(np.abs(_TI).sum(axis=1).max())
 
 
-@njit(types.float64(MAT, VEC, MAT, IVEC, VEC, VEC), cache=True)
+@njit(cache=True)
 def rounding_level(J, x, E1, piv1, scal, tmp):
     """Expected size of the rounding noise in a Newton correction.
 
@@ -396,9 +391,7 @@ def rounding_level(J, x, E1, piv1, scal, tmp):
     return _TI_ROW * np.sqrt(s2 / n)
 
 
-@njit(types.float64(RHS_TYPE, types.float64, VEC, types.float64, VEC, VEC,
-                    MAT, MAT, IVEC, VEC, VEC, VEC, VEC, VEC, types.float64,
-                    types.boolean, IVEC), cache=True)
+@njit(cache=True)
 def error_estimate(rhs, t, x, h, p, f0, Z, E1, piv1, x_new, err, tmp, xs,
                    atol, rtol, refine, stats):
     """Filtered error estimate of the step (Hairer & Wanner II, (8.20)).
@@ -451,7 +444,7 @@ def error_estimate(rhs, t, x, h, p, f0, Z, E1, piv1, x_new, err, tmp, xs,
     return max(errn, 1.0e-10)
 
 
-@njit(types.void(MAT, VEC, MAT), cache=True)
+@njit(cache=True)
 def dense_coefficients(Z, x_new, cont):
     """Newton form of the collocation polynomial of an accepted step.
 
@@ -479,7 +472,7 @@ def dense_coefficients(Z, x_new, cont):
         cont[3, i] = d2 - acont3
 
 
-@njit(types.void(MAT, types.float64, VEC), cache=True)
+@njit(cache=True)
 def dense_value(cont, s, out):
     """Evaluate the collocation polynomial of :func:`dense_coefficients`.
 
@@ -499,7 +492,7 @@ def dense_value(cont, s, out):
                                                      + b * cont[3, i]))
 
 
-@njit(types.void(MAT, types.float64, MAT, MAT), cache=True)
+@njit(cache=True)
 def starting_values(cont, ratio, Z, W):
     """Stage increments of the next step extrapolated from the last polynomial.
 
@@ -526,8 +519,7 @@ def starting_values(cont, ratio, Z, W):
         W[2, i] = _TI31 * z1 + _TI32 * z2 + _TI33 * z3
 
 
-@njit(types.Tuple((VEC, VEC))(RHS_TYPE, types.float64, VEC, types.float64,
-                              VEC), cache=True)
+@njit(cache=True)
 def radau_step(rhs, t, x, h, p):
     """One fixed Radau IIA step with the stage equations solved to round-off.
 

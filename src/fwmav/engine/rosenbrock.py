@@ -97,7 +97,7 @@ JAC_FLOOR = 1.0e-3
 DT_FLOOR = 1.0e-7
 
 
-@njit(types.void(VEC, types.float64, VEC), cache=True)
+@njit(cache=True)
 def jacobian_floor(atol, rtol, floor):
     """Increment floors for :func:`fd_jacobian` from the tolerances.
 
@@ -117,8 +117,7 @@ def jacobian_floor(atol, rtol, floor):
         floor[j] = max(atol[j] / r, 1e-30)
 
 
-@njit(types.void(RHS_TYPE, types.float64, VEC, VEC, VEC, MAT, VEC, VEC,
-                 types.boolean), cache=True)
+@njit(cache=True)
 def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
     """Finite-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
 
@@ -173,7 +172,7 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
         xwork[j] = xj
 
 
-@njit(types.void(RHS_TYPE, types.float64, VEC, VEC, VEC), cache=True)
+@njit(cache=True)
 def fd_time_derivative(rhs, t, x, p, ft):
     """Central-difference partial derivative ``df/dt`` at ``(t, x)``.
 
@@ -202,7 +201,7 @@ def fd_time_derivative(rhs, t, x, p, ft):
         ft[i] = (fp[i] - fm[i]) * inv
 
 
-@njit(types.boolean(MAT, IVEC), cache=True)
+@njit(cache=True)
 def lu_factor(W, piv):
     """In-place LU factorisation with partial pivoting (``P W = L U``).
 
@@ -245,7 +244,7 @@ def lu_factor(W, piv):
     return True
 
 
-@njit(types.void(MAT, IVEC, VEC), cache=True)
+@njit(cache=True)
 def lu_solve(LU, piv, b):
     """Solve ``W y = b`` in place from the output of :func:`lu_factor`.
 
@@ -275,8 +274,7 @@ def lu_solve(LU, piv, b):
         b[i] = s / LU[i, i]
 
 
-@njit(types.boolean(RHS_TYPE, types.float64, VEC, types.float64, VEC, VEC,
-                    MAT, VEC, MAT, IVEC, MAT, VEC, VEC, VEC), cache=True)
+@njit(cache=True)
 def rodas5p_stages(rhs, t, x, h, p, f0, J, ft, W, piv, K, xs, x_new, err):
     """One Rodas5P step from ``(t, x)`` with given ``f``, Jacobian and ``f_t``.
 
@@ -335,7 +333,7 @@ def rodas5p_stages(rhs, t, x, h, p, f0, J, ft, W, piv, K, xs, x_new, err):
     return True
 
 
-@njit(types.float64(VEC, VEC, VEC, VEC, types.float64), cache=True)
+@njit(cache=True)
 def error_norm(err, x, x_new, atol, rtol):
     """Weighted RMS norm of an error estimate (Hairer's norm).
 
@@ -365,8 +363,7 @@ def error_norm(err, x, x_new, atol, rtol):
     return r
 
 
-@njit(types.Tuple((VEC, VEC))(RHS_TYPE, types.float64, VEC, types.float64,
-                              VEC), cache=True)
+@njit(cache=True)
 def rosenbrock_step(rhs, t, x, h, p):
     """One fixed Rodas5P step, Jacobian and ``df/dt`` by finite differences.
 
