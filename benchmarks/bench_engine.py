@@ -28,7 +28,7 @@ from fwmav.simulation import simulate  # noqa: E402
 from fwmav.vehicle.model import load_vehicle  # noqa: E402
 
 ERRORS = ("e_roll", "e_pitch", "e_yaw", "e_x", "e_y", "e_z")
-LADDER = (1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 1e-8)
+LADDER = (1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9)
 
 
 def error_matrix_from_states(ref, y):

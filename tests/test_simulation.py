@@ -111,3 +111,27 @@ def test_engine_matches_independent_scipy_radau_solve():
     ours = simulate(sc, "unit", rtol=1e-10)
     np.testing.assert_allclose(ours["roll"], ref.y[0], rtol=0, atol=1e-9)
     np.testing.assert_allclose(ours["x"], ref.y[6], rtol=0, atol=1e-9)
+
+
+def test_radau_and_the_independent_rodas_engine_agree_on_the_paper_loop():
+    """Two independently written integrators give the same 1e-12 rad attitude errors."""
+    from fwmav.closed_loop import dynamics
+    from fwmav.engine import integrate as rodas
+    from fwmav.scenarios.model import load_scenario
+    from fwmav.simulation import absolute_tolerance, build_run
+    from fwmav.vehicle.model import load_vehicle
+    from dataclasses import replace
+    run = build_run(replace(load_scenario("paper-model-based"), duration=0.5),
+                    load_vehicle("hummingbird-robot"))
+    rtol = 1e-9
+    x, status, _, _ = rodas.integrate(dynamics.rhs(run.kind), dynamics.guard, run.x0, run.t,
+                                      run.p, rtol, absolute_tolerance(run.kind, run.x0.size, rtol),
+                                      0.0, np.inf, 10_000_000)
+    assert status == rodas.SUCCESS
+    ours = simulate("paper-model-based", duration=0.5, rtol=1e-10)
+    window = run.t >= 0.2
+    for j, name in enumerate(ATT):
+        e = ours[name][window]
+        other = x[window, j] - ours[name.replace("e_", "") + "_ref"][window]
+        assert np.abs(e).max() > 1e-12
+        assert np.abs(other - e).max() < 0.05 * np.abs(e).max()
