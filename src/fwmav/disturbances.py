@@ -135,6 +135,102 @@ def disturbance(t, table, step_time, step_size, gusts):
     return disturbance_into(t, v, 0, 24, 30, 36, n_gusts, np.empty(6), np.empty(12 * n_gusts))
 
 
+# Between two samples of a sampled-data run the smooth part of the disturbance (sinusoid
+# and gusts) is evaluated from its Taylor polynomial about the sample instant, exact to
+# rounding: a gust of G components costs 6 G sines per evaluation, the polynomial N
+# multiply-adds per axis (docs/paper-notes.md, "Realism options").
+
+def taylor_order(omega_max, interval, max_order):
+    """Smallest order ``N <= max_order`` at which the Taylor polynomial of a sum of sinusoids
+    with angular frequencies up to ``omega_max`` is exact to rounding over ``interval``.
+
+    The remainder of a sinusoid of amplitude ``a`` after the term of order ``N`` is at most
+    ``a (ω h)^(N+1) / (N+1)!``; ``N`` is the first order at which this is below ``2⁻⁵³ a``
+    for ``h = interval``. Returns -1 (evaluate exactly) if no order up to ``max_order`` is.
+    """
+    x = omega_max * interval
+    bound = x
+    for order in range(max_order + 1):
+        if bound <= 2.0 ** -53:
+            return order
+        bound *= x / (order + 2)
+    return -1
+
+
+def smooth_omega_max(table, gusts):
+    """Largest angular frequency (rad/s) of the sinusoid table (4, 6) and the gusts (G, 3, 6)
+    among the terms of non-zero amplitude; 0 if there are none."""
+    table, gusts = np.asarray(table).reshape(4, 6), np.asarray(gusts).reshape(-1, 3, 6)
+    omegas = np.concatenate([np.abs(table[1][table[0] != 0]),
+                             np.abs(gusts[:, 1][gusts[:, 0] != 0])])
+    return float(omegas.max()) if omegas.size else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def taylor_coefficients_into(t0, v, table, gusts, n_gusts, order, out, work):
+    """Taylor coefficients about ``t0`` of the smooth disturbance, sinusoid plus gusts.
+
+    ``out[6 m + j] = D_j^(m)(t0) / m!`` for ``m = 0 … order`` (the step is not smooth and
+    is left to :func:`taylor_disturbance_into`). Parameters are read from ``v`` as in
+    :func:`disturbance_into`; ``work`` has at least ``30 n_gusts`` floats. The derivatives
+    of ``a sin(ωt + φ)`` are ``a ω^m sin(ωt + φ + mπ/2)``: the terms cycle through
+    ``sin, cos, −sin, −cos``. ``out`` must not overlap the tables in ``v``.
+    """
+    n = 6 * n_gusts
+    phase, sines, cosines = work[:n], work[n:2 * n], work[2 * n:3 * n]
+    factor, omega = work[3 * n:4 * n], work[4 * n:5 * n]
+    for k in range(n_gusts):
+        row = gusts + 18 * k
+        for j in range(6):
+            factor[6 * k + j] = v[row + j]
+            omega[6 * k + j] = v[row + 6 + j]
+            phase[6 * k + j] = v[row + 6 + j] * t0 + v[row + 12 + j]
+    vector_sin_into(phase, sines)
+    for i in range(n):
+        phase[i] += 0.5 * np.pi
+    vector_sin_into(phase, cosines)
+    s0, c0, f0, w0 = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
+    for j in range(6):                      # the sinusoid of each axis, with libm
+        w0[j] = v[table + 6 + j]
+        x = w0[j] * t0 + v[table + 12 + j]
+        s0[j], c0[j], f0[j] = np.sin(x), np.cos(x), v[table + j]
+    acc = np.empty(6)
+    for m in range(order + 1):
+        q = m & 3
+        trig = sines if q % 2 == 0 else cosines
+        direct = s0 if q % 2 == 0 else c0
+        sign = 1.0 if q < 2 else -1.0
+        for j in range(6):
+            acc[j] = f0[j] * direct[j]
+            f0[j] *= w0[j] / (m + 1)
+        for k in range(n_gusts):            # the six sums side by side
+            for j in range(6):
+                acc[j] += factor[6 * k + j] * trig[6 * k + j]
+        for j in range(6):
+            out[6 * m + j] = sign * acc[j]
+        scale = 1.0 / (m + 1)
+        for i in range(n):
+            factor[i] *= omega[i] * scale
+    for j in range(6):
+        out[j] += v[table + 18 + j]          # the offset
+    return out
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def taylor_disturbance_into(t, v, coefficients, t0, order, step_time, step_size, out):
+    """The disturbance at ``t`` from the Taylor polynomial at ``v[coefficients:]`` about
+    ``t0`` (:func:`taylor_coefficients_into`), plus the steps at ``v[step_time:]``."""
+    tau = t - t0
+    for j in range(6):
+        d = v[coefficients + 6 * order + j]
+        for m in range(order - 1, -1, -1):
+            d = d * tau + v[coefficients + 6 * m + j]
+        if t >= v[step_time + j]:
+            d += v[step_size + j]
+        out[j] = d
+    return out
+
+
 def gust_table(std, band_hz, components, seed):
     """Random gust components whose sum has standard deviation ``std`` per axis.
 

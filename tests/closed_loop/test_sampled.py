@@ -124,3 +124,17 @@ def test_disturbance_step_and_gust_reach_the_plant_in_the_continuous_loop():
     assert 0.05 < gust.std() < 1.0
     # the observer follows the step: D̂ ends within a few percent of D
     assert abs(r["d_hat_roll"][-1] - r["d_roll"][-1]) < 0.05 * abs(r["d_roll"][-1])
+
+
+def test_taylor_disturbance_between_samples_gives_the_run_of_the_exact_disturbance(monkeypatch):
+    """The polynomial of the gusts and sinusoid about each sample changes nothing but cost."""
+    import fwmav.simulation as simulation
+    sc = load_scenario("realistic-model-based", {"scenario.duration": 2.0})
+    taylor = simulate(sc)
+    monkeypatch.setattr(simulation, "taylor_order", lambda *args: -1)
+    exact = simulate(sc)
+    assert taylor.succeeded and exact.succeeded
+    for name in ("roll", "yaw", "x", "z", "d_roll", "d_z", "u_pitch", "d_hat_roll"):
+        scale = np.abs(exact[name]).max()
+        assert scale > 0
+        np.testing.assert_allclose(taylor[name], exact[name], rtol=0, atol=1e-13 * scale)

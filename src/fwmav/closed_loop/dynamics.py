@@ -13,7 +13,7 @@ import functools
 import numpy as np
 from numba import cfunc, njit
 
-from ..disturbances import disturbance_into
+from ..disturbances import disturbance_into, taylor_disturbance_into
 from ..engine.integrate import GUARD_SIGNATURE, RHS_SIGNATURE
 from ..linalg3 import load3, load33, store3
 from ..vehicle.actuators import actuator_1
@@ -25,7 +25,8 @@ from .control import (SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_model
                       control_pd_into, control_work_size)
 from .layout import (DQ, DQT, MODEL_BASED, NN_FULL_STATE, P_ACTUATOR, P_DEAD_ZONE,
                      P_DISTURBANCE, P_GRAVITY, P_GUSTS, P_HOLD, P_INERTIA, P_LAG, P_LIMIT,
-                     P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT, P_STEP_SIZE, P_STEP_TIME, PD,
+                     P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT, P_STEP_SIZE, P_STEP_TIME, P_TAYLOR,
+                     P_TAYLOR_ORDER, P_TAYLOR_T0, PD,
                      PLANT_SIZE, Q, QT, gust_offset)
 
 # reasons the guard stops a run (the integrator reports GUARD_BASE + reason)
@@ -36,8 +37,10 @@ CONTROLLER_DIVERGED = 3  # a controller state became non-finite (sampled-data ru
 
 @njit(cache=True, error_model="numpy")
 def plant_work_size(p):
-    """Floats of scratch of :func:`plant_into`: the gusts' phases and sines, 12 per component."""
-    return max(1, 12 * int(p[P_GUSTS]))
+    """Floats of scratch of :func:`plant_into` and of the Taylor coefficients of the
+    disturbance (:func:`fwmav.disturbances.taylor_coefficients_into`): 30 per gust
+    component."""
+    return max(1, 30 * int(p[P_GUSTS]))
 
 
 @njit(cache=True, error_model="numpy")
@@ -50,8 +53,14 @@ def work_size(p):
 def disturbance_at_into(t, p, out, work):
     """The true disturbance ``[D_r, D_t]`` at ``t`` (80), with the scenario's steps and gusts.
 
-    ``work``: scratch of :func:`plant_work_size` floats.
+    Evaluated exactly, or from the Taylor polynomial set by a sampled-data run
+    (``p[P_TAYLOR_ORDER] >= 0``, :mod:`.sampled`). ``work``: scratch of
+    :func:`plant_work_size` floats.
     """
+    order = int(p[P_TAYLOR_ORDER])
+    if order >= 0:      # sampled-data runs: the polynomial about the last sample
+        return taylor_disturbance_into(t, p, P_TAYLOR, p[P_TAYLOR_T0], order, P_STEP_TIME,
+                                       P_STEP_SIZE, out)
     return disturbance_into(t, p, P_DISTURBANCE, P_STEP_TIME, P_STEP_SIZE, gust_offset(p),
                             int(p[P_GUSTS]), out, work)
 

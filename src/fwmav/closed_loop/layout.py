@@ -73,8 +73,12 @@ P_GUSTS = 175          # number G of gust components per axis (table after the c
 P_HOLD = 176           # 6 commanded inputs held by a sampled-data controller
 P_WEIGHT_R = 182       # weight P of −P e_r1 in (18), (24), (46) (the paper: I)
 P_WEIGHT_T = 191       # weight P_t of −P_t e_t1 in (73) (the paper: I)
-P_CENTRES = 200        # (N, 12) RBF centres, then the gust table (G, 3, 6)
-P_FIXED_SIZE = 200
+P_TAYLOR_ORDER = 200   # order of the Taylor polynomial of the smooth disturbance, -1: exact
+P_TAYLOR_T0 = 201      # its expansion time (s), a sample instant of a sampled-data run
+P_TAYLOR = 202         # its coefficients (TAYLOR_MAX_ORDER + 1, 6), row m = D^(m)(t0) / m!
+TAYLOR_MAX_ORDER = 11
+P_CENTRES = 274        # (N, 12) RBF centres, then the gust table (G, 3, 6)
+P_FIXED_SIZE = 274
 
 
 @njit(cache=True)
@@ -154,6 +158,7 @@ def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r
     put(P_GUSTS, gusts.shape[0])
     put(P_WEIGHT_R, np.eye(3) if weight_r is None else weight_r)
     put(P_WEIGHT_T, np.eye(3) if weight_t is None else weight_t)
+    put(P_TAYLOR_ORDER, -1)
     put(P_CENTRES, centres)
     put(P_CENTRES + centres.size, gusts)
     return p

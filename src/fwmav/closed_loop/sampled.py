@@ -21,7 +21,9 @@ from ..engine.integrate import GUARD_BASE, SUCCESS
 from ..vehicle.kinematics import euler_trig
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_into
 from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size
-from .layout import OBS_T, P_HOLD, PLANT_SIZE, Q
+from ..disturbances import taylor_coefficients_into
+from .layout import (OBS_T, P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
+                     PLANT_SIZE, Q, gust_offset)
 
 
 @njit(cache=True, error_model="numpy")
@@ -39,7 +41,10 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
     x0 : ndarray (n,)
         Initial closed-loop state.
     p : ndarray
-        Parameters; its hold entries ``p[P_HOLD:P_HOLD+6]`` are overwritten.
+        Parameters; its hold entries ``p[P_HOLD:P_HOLD+6]`` are overwritten, and so is
+        the Taylor polynomial of the disturbance if ``p[P_TAYLOR_ORDER] >= 0`` (it is
+        then re-expanded about each sample instant, see
+        :func:`fwmav.disturbances.taylor_order`).
     period : float
         Sample period ``T``, s.
     n_samples, per_output : int
@@ -76,8 +81,14 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
     work = np.empty(work_size(p))
     step_work = np.empty((WORK_ROWS, n))
     h = 0.0
+    order = int(p[P_TAYLOR_ORDER])
+    n_gusts = int(p[P_GUSTS])
     for k in range(n_samples + 1):
         t = k * period
+        if order >= 0:      # the smooth disturbance over [t, t + T] as a polynomial
+            p[P_TAYLOR_T0] = t
+            taylor_coefficients_into(t, p, P_DISTURBANCE, gust_offset(p), n_gusts, order,
+                                     p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], work)
         history[k % (delay + 1)] = x[:PLANT_SIZE]
         measured = history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
         for i in range(PLANT_SIZE):
