@@ -8,18 +8,22 @@ mass ±10 %) and the sensor-noise seed of ``realistic-model-based`` (1 kHz contr
    the runs and stores their rows;
 2. the single-run path, ``fwmav.simulate`` in a plain Python loop, runs the first
    ``--loop-runs`` of the same runs; its time is scaled to all the runs;
-3. optionally (``--cli-runs``) a shell-style loop of ``fwmav simulate`` processes.
+3. optionally (``--cli-runs``) a shell-style loop of ``fwmav simulate`` processes, each
+   given its run's parameters with ``--param``.
 
 Prints the wall times and the ratios. Usage::
 
     python benchmarks/bench_monte_carlo.py [--runs 1000] [--loop-runs 100] [--jobs 2]
 """
 import argparse
+import json
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 from fwmav.scenarios.model import load_scenario
 from fwmav.simulation import simulate
@@ -74,9 +78,11 @@ def main():
     if args.cli_runs:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            for i in range(args.cli_runs):
+            for i, run in enumerate(runs[:args.cli_runs]):
+                params = [f"--param={name}={json.dumps(np.asarray(value).tolist())}"
+                          for name, value in run.scenario_overrides().items()]
                 subprocess.run([sys.executable, "-m", "fwmav.cli", "simulate", args.scenario,
-                                "--out", str(Path(tmp) / str(i))] +
+                                "--out", str(Path(tmp) / str(i)), *params] +
                                (["--duration", str(args.duration)] if args.duration else []),
                                check=True, capture_output=True)
             t_cli = (time.perf_counter() - t0) * len(runs) / args.cli_runs

@@ -114,3 +114,24 @@ def test_reproduce_realistic_set_writes_figures_and_metrics_of_the_realistic_run
     metrics = pd.read_csv(tmp_path / "metrics.csv")
     assert set(metrics["scenario"]) == {"realistic-pd", "realistic-model-based",
                                         "realistic-nn-full-state", "realistic-nn-output-feedback"}
+
+
+def test_simulate_param_sets_a_scenario_field_by_its_dotted_name(tmp_path):
+    base, changed = tmp_path / "base", tmp_path / "changed"
+    args = ["simulate", "realistic-model-based", "--duration", "0.3"]
+    assert main([*args, "--out", str(base)]) == 0
+    assert main([*args, "--out", str(changed), "--param", "model_error.inertia_scale=[1.2, 0.8, 1.0]",
+                 "--param", "sensors.seed = 5"]) == 0
+    a, b = pd.read_csv(base / "timeseries.csv"), pd.read_csv(changed / "timeseries.csv")
+    assert (a["roll"] != b["roll"]).any()
+
+
+@pytest.mark.parametrize("param, message", [
+    ("sensors.sed=5", "no field 'sensors.sed'"),
+    ("sensors.seed", "--param needs NAME=VALUE"),
+    ("sensors.seed=[1,", "is not a TOML value"),
+])
+def test_simulate_bad_param_ends_with_one_message(tmp_path, capsys, param, message):
+    assert main(["simulate", "realistic-pd", "--param", param, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err

@@ -135,3 +135,14 @@ def test_radau_and_the_independent_rodas_engine_agree_on_the_paper_loop():
         other = x[window, j] - ours[name.replace("e_", "") + "_ref"][window]
         assert np.abs(e).max() > 1e-12
         assert np.abs(other - e).max() < 0.05 * np.abs(e).max()
+
+
+def test_recorded_references_are_the_sinusoids_78_79_at_the_samples():
+    from fwmav.references import sinusoid
+    r = simulate("paper-pd", duration=0.3)
+    from fwmav.scenarios.model import load_scenario
+    table = load_scenario("paper-pd").reference
+    for i in (0, 7, 30):
+        expected = sinusoid(r.t[i], table)[0]
+        got = [r[f"{a}_ref"][i] for a in ("roll", "pitch", "yaw", "x", "y", "z")]
+        np.testing.assert_array_equal(got, expected)

@@ -25,8 +25,8 @@ def _progress(desc, total):
 
 def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
     from .simulation import simulate
-    from .scenarios.model import load_scenario
-    sc = load_scenario(scenario)
+    from .scenarios.model import Scenario, load_scenario
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     horizon = sc.duration if duration is None else duration
     with _progress(sc.name, horizon) as bar:
         def tick(t):
@@ -53,15 +53,33 @@ def cmd_check(args):
     return 0 if not report.violated else EXIT_RUN_FAILED
 
 
+def _parameters(pairs):
+    """``NAME=VALUE`` pairs of ``--param`` as overrides; VALUE is a TOML value."""
+    import tomllib
+    overrides = {}
+    for pair in pairs:
+        name, sep, text = pair.partition("=")
+        if not sep or not name.strip():
+            raise ConfigError(f"--param needs NAME=VALUE, got {pair!r}")
+        try:
+            overrides[name.strip()] = tomllib.loads(f"value = {text.strip()}")["value"]
+        except tomllib.TOMLDecodeError:
+            raise ConfigError(f"--param {name.strip()}: {text.strip()!r} is not a TOML value "
+                              f"(e.g. 1.5, [0.9, 1.0, 1.1], true, \"text\")") from None
+    return overrides
+
+
 def cmd_simulate(args):
     from .analysis.metrics import default_window, metrics_table, write_metrics
+    from .scenarios.model import load_scenario
     from .vehicle.model import load_vehicle
     vehicle = load_vehicle(args.vehicle)
-    _warn_if_unstable(args.scenario, vehicle)
+    scenario = load_scenario(args.scenario, _parameters(args.param))
+    _warn_if_unstable(scenario, vehicle)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    result = _simulate_with_progress(args.scenario, vehicle, args.rtol, args.duration)
+    result = _simulate_with_progress(scenario, vehicle, args.rtol, args.duration)
     result.to_csv(out / "timeseries.csv")
     write_metrics(metrics_table([result], *default_window(result.t[-1])), out / "metrics.csv")
     print(f"{result.scenario} on {result.vehicle}: {result.message} "
@@ -196,6 +214,9 @@ def build_parser():
     p = sub.add_parser("simulate", parents=[common], help="run one scenario")
     p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
     p.add_argument("--out", default="out", help="output directory (default: out)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a scenario field by its dotted name, e.g. "
+                        "--param model_error.mass_scale=1.1 (repeatable; VALUE is TOML)")
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", parents=[common],
                        help="run the paper's four scenarios; write Figures 4-27 and metrics")

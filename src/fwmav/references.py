@@ -56,3 +56,14 @@ def sinusoid(t, table):
         value[j], rate[j], acceleration[j] = sinusoid_1(t, table[0, j], table[1, j], table[2, j],
                                                         table[3, j])
     return value, rate, acceleration
+
+
+@njit(cache=True, error_model="numpy")
+def sinusoid_values(times, table):
+    """The values of :func:`sinusoid` at each of ``times``, shape ``(len(times), n)``."""
+    out = np.empty((times.shape[0], table.shape[1]))
+    for i in range(times.shape[0]):
+        for j in range(table.shape[1]):
+            out[i, j] = sinusoid_1(times[i], table[0, j], table[1, j], table[2, j],
+                                   table[3, j])[0]
+    return out

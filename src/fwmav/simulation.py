@@ -20,7 +20,7 @@ from .disturbances import gust_table, smooth_omega_max, taylor_order
 from .engine import radau as engine
 from .engine.result import SimulationResult
 from .errors import ConfigError
-from .references import sinusoid
+from .references import sinusoid, sinusoid_values
 from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
 from .vehicle.model import Vehicle, load_vehicle
@@ -266,7 +266,7 @@ def record(run, states, status, t_stop, stats, inputs=None):
     """
     u_cmd, u, d, d_hat = dynamics.signals(run.kind, run.t, states, run.p) if inputs is None \
         else inputs
-    ref = np.array([sinusoid(ti, run.scenario.reference)[0] for ti in run.t])
+    ref = sinusoid_values(run.t, np.ascontiguousarray(run.scenario.reference, dtype=float))
     ref[~np.isfinite(states[:, 0])] = np.nan
     pose = np.concatenate([states[:, Q:Q + 3], states[:, QT:QT + 3]], axis=1)
     rates = np.concatenate([states[:, DQ:DQ + 3], states[:, DQT:DQT + 3]], axis=1)
