@@ -1,41 +1,20 @@
 """The explicit Dormand–Prince 5(4) integrator used between controller samples."""
 import numpy as np
-from numba import cfunc
 
+from fwmav.engine.common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
 from fwmav.engine.explicit import ORDER, dopri5_interval
-from fwmav.engine.integrate import (NON_FINITE, RHS_SIGNATURE, STEP_TOO_SMALL, SUCCESS,
-                                    TOO_MANY_STEPS)
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_smooth(t, x, p):
-    # exact solution x0 = sin t + 2, x1 = exp(t^2 / 2)
-    out = np.empty(2)
-    out[0] = -x[0] * x[0] + np.cos(t) + (np.sin(t) + 2.0) ** 2
-    out[1] = t * x[1]
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_blow_up(t, x, p):
-    out = np.empty(1)
-    out[0] = x[0] * x[0]          # x = 1 / (1 - t) from x(0) = 1: infinite at t = 1
-    return out
-
-
-def exact(t):
-    return np.array([np.sin(t) + 2.0, np.exp(t * t / 2.0)])
+from problems import exact_nonstiff, rhs_nonstiff, rhs_square
 
 
 def fixed_step_error(n_steps, t1=1.5):
-    x = exact(0.0)
+    x = exact_nonstiff(0.0)
     stats = np.zeros(4, dtype=np.int64)
     grid = np.linspace(0.0, t1, n_steps + 1)
     for a, b in zip(grid[:-1], grid[1:]):
         # a huge tolerance accepts the first trial step, which is the whole interval
-        dopri5_interval(rhs_smooth, x, a, b, np.zeros(1), 1e30, np.full(2, 1e30), 0.0, 10, stats)
+        dopri5_interval(rhs_nonstiff, x, a, b, np.zeros(1), 1e30, np.full(2, 1e30), 0.0, 10, stats)
     assert stats[0] == n_steps and stats[1] == 0
-    return np.abs(x - exact(t1)).max()
+    return np.abs(x - exact_nonstiff(t1)).max()
 
 
 def test_fixed_steps_converge_with_order_five():
@@ -47,26 +26,26 @@ def test_fixed_steps_converge_with_order_five():
 def test_adaptive_error_shrinks_with_the_tolerance_and_meets_it():
     previous = np.inf
     for rtol in (1e-4, 1e-7, 1e-10):
-        x = exact(0.0)
+        x = exact_nonstiff(0.0)
         stats = np.zeros(4, dtype=np.int64)
-        status, t, _ = dopri5_interval(rhs_smooth, x, 0.0, 2.0, np.zeros(1), rtol,
+        status, t, _ = dopri5_interval(rhs_nonstiff, x, 0.0, 2.0, np.zeros(1), rtol,
                                        np.full(2, rtol), 0.0, 100_000, stats)
         assert status == SUCCESS and t == 2.0
-        err = np.abs(x - exact(2.0)).max()
-        assert err < previous and err < 100 * rtol * np.abs(exact(2.0)).max()
+        err = np.abs(x - exact_nonstiff(2.0)).max()
+        assert err < previous and err < 100 * rtol * np.abs(exact_nonstiff(2.0)).max()
         previous = err
 
 
 def test_step_budget_exhaustion_is_reported():
-    x = exact(0.0)
-    status, t, _ = dopri5_interval(rhs_smooth, x, 0.0, 2.0, np.zeros(1), 1e-12,
+    x = exact_nonstiff(0.0)
+    status, t, _ = dopri5_interval(rhs_nonstiff, x, 0.0, 2.0, np.zeros(1), 1e-12,
                                    np.full(2, 1e-12), 0.0, 5, np.zeros(4, dtype=np.int64))
     assert status == TOO_MANY_STEPS and 0.0 < t < 2.0
 
 
 def test_solution_that_becomes_infinite_is_reported_not_returned():
     x = np.ones(1)
-    status, t, _ = dopri5_interval(rhs_blow_up, x, 0.0, 2.0, np.zeros(1), 1e-6,
+    status, t, _ = dopri5_interval(rhs_square, x, 0.0, 2.0, np.zeros(1), 1e-6,
                                    np.full(1, 1e-6), 0.0, 100_000,
                                    np.zeros(4, dtype=np.int64))
     assert status in (NON_FINITE, STEP_TOO_SMALL, TOO_MANY_STEPS)
@@ -77,9 +56,9 @@ def test_work_array_variant_is_the_same_integration():
     from fwmav.engine.explicit import WORK_ROWS, dopri5_interval_work
     runs = []
     for with_work in (False, True):
-        x = exact(0.0)
+        x = exact_nonstiff(0.0)
         stats = np.zeros(4, dtype=np.int64)
-        args = (rhs_smooth, x, 0.0, 2.0, np.zeros(1), 1e-8, np.full(2, 1e-8), 0.0, 100_000, stats)
+        args = (rhs_nonstiff, x, 0.0, 2.0, np.zeros(1), 1e-8, np.full(2, 1e-8), 0.0, 100_000, stats)
         if with_work:
             out = dopri5_interval_work(*args, np.full((WORK_ROWS, 2), np.nan))
         else:

@@ -1,105 +1,23 @@
-"""Tests of the Radau IIA integrator (fwmav.engine.radau / .radau_core)."""
+"""Tests of the Radau IIA integrator (fwmav.engine.radau / .radau_core / .radau_dense)."""
 
 import numpy as np
 import pytest
-from numba import cfunc, njit, types
+from numba import njit, types
 from scipy.integrate import solve_ivp
 
-from fwmav.engine.integrate import (
+from fwmav.engine.common import (
     GUARD_BASE, GUARD_SIGNATURE, NON_FINITE, RHS_SIGNATURE, STEP_TOO_SMALL,
-    SUCCESS, TOO_MANY_STEPS)
+    SUCCESS, TOO_MANY_STEPS, VEC)
 from fwmav.engine.radau import (
     DENSE_DEFAULT, integrate, integrate_dense, integrate_interval,
     status_message)
-from fwmav.engine.radau_core import ORDER, radau_step
-
-VEC = types.float64[::1]
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_nonstiff(t, x, p):
-    # exact solution x0 = sin t + 2, x1 = exp(t^2 / 2)
-    out = np.empty(2)
-    out[0] = -x[0] * x[0] + np.cos(t) + (np.sin(t) + 2.0) ** 2
-    out[1] = t * x[1]
-    return out
-
-
-def exact_nonstiff(t):
-    t = np.asarray(t)
-    return np.stack([np.sin(t) + 2.0, np.exp(t ** 2 / 2.0)], axis=-1)
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_prothero_robinson(t, x, p):
-    out = np.empty(1)
-    out[0] = p[0] * (x[0] - np.sin(t)) + np.cos(t)
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_vdp(t, x, p):
-    out = np.empty(2)
-    out[0] = x[1]
-    out[1] = ((1.0 - x[0] * x[0]) * x[1] - x[0]) / p[0]
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_robertson(t, y, p):
-    out = np.empty(3)
-    out[0] = -0.04 * y[0] + 1e4 * y[1] * y[2]
-    out[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1]
-    out[2] = 3e7 * y[1] * y[1]
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_linear(t, x, p):
-    # x' = A x + b1 sin(2 t) + b2 sin(t), p = [A.ravel(), b1, b2]
-    n = x.size
-    out = np.empty(n)
-    s1 = np.sin(2.0 * t)
-    s2 = np.sin(t)
-    for i in range(n):
-        acc = p[n * n + i] * s1 + p[n * n + n + i] * s2
-        for j in range(n):
-            acc += p[i * n + j] * x[j]
-        out[i] = acc
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_square(t, x, p):
-    out = np.empty(1)
-    out[0] = x[0] * x[0]
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_growth(t, x, p):
-    out = np.empty(1)
-    out[0] = x[0]
-    return out
-
-
-@cfunc(RHS_SIGNATURE, cache=True)
-def rhs_nan_after_half(t, x, p):
-    out = np.empty(1)
-    out[0] = np.nan if t > 0.5 else 1.0
-    return out
-
-
-@cfunc(GUARD_SIGNATURE, cache=True)
-def guard_none(t, x, p):
-    return 0
-
-
-@cfunc(GUARD_SIGNATURE, cache=True)
-def guard_above_two(t, x, p):
-    if x[0] > 2.0:
-        return 7
-    return 0
+from fwmav.engine.radau_core import ORDER
+from fwmav.engine.radau_dense import radau_step
+from problems import (
+    exact_nonstiff, guard_above_two, guard_none, linear_stiff_problem,
+    rhs_growth, rhs_linear, rhs_nan_after_half, rhs_nonstiff,
+    rhs_prothero_robinson, rhs_robertson, rhs_square, rhs_vdp,
+    robertson_reference, vdp_reference)
 
 
 @njit(types.Tuple((types.float64[:, ::1], types.int64, types.int64[::1]))(
@@ -178,16 +96,7 @@ def test_error_on_stiff_van_der_pol_follows_rtol():
     eps = 1e-6
     x0 = np.array([2.0, 0.0])          # off the slow manifold
     t_out = np.linspace(0.0, 0.8, 9)   # ends just before the jump
-
-    def f(t, x):
-        return [x[1], ((1 - x[0] ** 2) * x[1] - x[0]) / eps]
-
-    def jac(t, x):
-        return [[0.0, 1.0],
-                [(-2 * x[0] * x[1] - 1) / eps, (1 - x[0] ** 2) / eps]]
-
-    ref = solve_ivp(f, (0.0, 0.8), x0, method="Radau", rtol=1e-12,
-                    atol=1e-12, jac=jac, t_eval=t_out).y.T
+    ref = vdp_reference(eps, x0, t_out)
     errors = []
     for rtol in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9):
         atol = np.full(2, rtol)
@@ -205,20 +114,9 @@ def test_error_on_stiff_van_der_pol_follows_rtol():
 
 
 def test_robertson_tiny_component_follows_rtol_in_few_steps():
-    def f(t, y):
-        return [-0.04 * y[0] + 1e4 * y[1] * y[2],
-                0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
-                3e7 * y[1] ** 2]
-
-    def jac(t, y):
-        return [[-0.04, 1e4 * y[2], 1e4 * y[1]],
-                [0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1]],
-                [0.0, 6e7 * y[1], 0.0]]
-
     y0 = np.array([1.0, 0.0, 0.0])
     t_out = np.array([0.0, 1e-3, 1.0, 1e3, 1e5])
-    ref = solve_ivp(f, (0.0, 1e5), y0, method="Radau", rtol=1e-12,
-                    atol=1e-20, jac=jac, t_eval=t_out).y.T
+    ref = robertson_reference(y0, t_out)
     for rtol in (1e-6, 1e-10):
         atol = np.array([1e-4, 1e-10, 1e-4]) * rtol   # y2 ~ 1e-5 ... 1e-8
         X, status, _, stats = integrate(rhs_robertson, guard_none, y0, t_out,
@@ -231,36 +129,11 @@ def test_robertson_tiny_component_follows_rtol_in_few_steps():
         assert stats[0] + stats[1] < 5000, stats
 
 
-def _linear_stiff_problem(n=20, seed=1):
-    """x' = A x + forcing, eigenvalues -1 ... -1e9, exact solution."""
-    rng = np.random.default_rng(seed)
-    lam = -np.logspace(9.0, 0.0, n)
-    S = np.eye(n) + np.triu(rng.uniform(-0.5, 0.5, (n, n)), 1)
-    S_inv = np.linalg.inv(S)
-    A = S @ np.diag(lam) @ S_inv
-    b1, b2 = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
-    p = np.concatenate([A.ravel(), b1, b2])
-    c1, c2 = S_inv @ b1, S_inv @ b2
-
-    def z_forced(t, c, w):   # particular solution of z' = lam z + c sin(w t)
-        return c * (-lam * np.sin(w * t) - w * np.cos(w * t)) / (lam ** 2
-                                                                  + w ** 2)
-
-    def exact(x0, t_out):
-        zp0 = z_forced(0.0, c1, 2.0) + z_forced(0.0, c2, 1.0)
-        z0 = S_inv @ x0
-        return np.array([S @ ((z0 - zp0) * np.exp(lam * t)
-                              + z_forced(t, c1, 2.0) + z_forced(t, c2, 1.0))
-                         for t in t_out])
-
-    return p, exact
-
-
 @pytest.mark.parametrize("dense", [False, True])
 def test_stiff_linear_system_matches_analytic_solution_reusing_jacobians(
         dense):
     n = 20
-    p, exact = _linear_stiff_problem(n)
+    p, exact = linear_stiff_problem(n)
     x0 = np.ones(n)                    # far from the slow manifold
     t_out = np.linspace(0.0, 20.0, 201)
     ref = exact(x0, t_out)
@@ -403,7 +276,7 @@ def test_bad_arguments_raise_value_error():
 
 def test_repeated_short_intervals_match_one_integrate_call():
     n = 20
-    p, _ = _linear_stiff_problem(n, seed=2)
+    p, _ = linear_stiff_problem(n, seed=2)
     x0 = np.ones(n)
     t_grid = np.linspace(0.0, 1.0, 101)          # 10 ms intervals
     rtol, atol = 1e-8, np.full(n, 1e-11)

@@ -14,7 +14,7 @@ import numpy as np
 from numba import cfunc, njit
 
 from ..disturbances import disturbance_into, taylor_disturbance_into
-from ..engine.integrate import GUARD_SIGNATURE, RHS_SIGNATURE
+from ..engine.common import GUARD_SIGNATURE, RHS_SIGNATURE
 from ..linalg3 import load3, load33, store3
 from ..vehicle.actuators import actuator_1
 from ..vehicle.attitude import attitude_acceleration_t

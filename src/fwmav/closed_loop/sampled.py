@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
-from ..engine.integrate import GUARD_BASE, SUCCESS
+from ..engine.common import GUARD_BASE, SUCCESS
 from ..vehicle.kinematics import euler_trig
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_into
 from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size

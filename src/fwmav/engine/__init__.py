@@ -1,7 +1,7 @@
 """The integrators and the result object.
 
 The integrators take the right-hand side as a first-class function (a ``numba.cfunc``
-of :data:`fwmav.engine.integrate.RHS_SIGNATURE`). numba calls that feature experimental
+of :data:`fwmav.engine.common.RHS_SIGNATURE`). numba calls that feature experimental
 and warns each time it compiles a caller; fwmav depends on it by design (its use is
 covered by ``tests/engine``), so the warning is silenced here, for that message only.
 """

@@ -14,8 +14,8 @@ ODEs I, Sec. II.4 (Hairer's RMS norm, safety 0.9, ratio in [0.2, 10]).
 import numpy as np
 from numba import njit, types
 
-from .integrate import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
-from .rosenbrock import IVEC, MAT, RHS_TYPE, VEC, error_norm
+from .common import (IVEC, MAT, NON_FINITE, RHS_TYPE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS,
+                     VEC, error_norm)
 
 ORDER = 5
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -55,7 +55,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     p : ndarray
         Parameters passed to `rhs`.
     rtol, atol : float, ndarray (n,)
-        Tolerances (Hairer's RMS norm, as in :func:`fwmav.engine.rosenbrock.error_norm`).
+        Tolerances (Hairer's RMS norm, as in :func:`fwmav.engine.common.error_norm`).
     h : float
         Trial step; ``h <= 0`` starts from the whole interval.
     max_steps : int

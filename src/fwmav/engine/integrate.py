@@ -15,28 +15,28 @@ rejection.  The Jacobian is recomputed at every accepted state (kept after
 a rejection, when only the factorisation of ``I/(gamma h) - J`` is redone),
 by central differences for ``rtol < CENTRAL_JACOBIAN_RTOL`` (always, by
 default) and forward ones otherwise, with increments
-``c max(|x_j|, atol_j / rtol)`` (see :mod:`fwmav.engine.rosenbrock`). The
-error estimate is filtered through ``(I - gamma h J)^-1`` as in Radau5.
+``c max(|x_j|, atol_j / rtol)`` (see :func:`fwmav.engine.common.fd_jacobian`).
+The error estimate is filtered through ``(I - gamma h J)^-1`` as in Radau5.
 Both choices and their measurements: docs/paper-notes.md, "Engine".
+
+The method is in :mod:`fwmav.engine.rosenbrock`; the types, signatures,
+status codes, first step and the other pieces shared with Radau IIA are in
+:mod:`fwmav.engine.common` and re-exported here under their old names.
 """
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
+from fwmav.engine.common import (  # noqa: F401 (re-exported old names)
+    GUARD_BASE, GUARD_SIGNATURE, GUARD_TYPE, IVEC, MAT, NON_FINITE, RHS_SIGNATURE,
+    RHS_TYPE, SINGULAR, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS, VEC, all_finite,
+    check_interval, error_norm, fd_jacobian, initial_step, jacobian_floor, lu_solve,
+    start_run, status_message)
 from fwmav.engine.rosenbrock import (
-    EMBEDDED_ORDER, IVEC, MAT, NSTAGES, RHS_SIGNATURE, RHS_TYPE, VEC,
-    GAMMA, error_norm, fd_jacobian, fd_time_derivative, jacobian_floor, lu_solve,
-    rodas5p_stages)
+    EMBEDDED_ORDER, GAMMA, NSTAGES, fd_time_derivative, rodas5p_stages)
 
-GUARD_SIGNATURE = types.int64(types.float64, VEC, VEC)
-GUARD_TYPE = types.FunctionType(GUARD_SIGNATURE)
-
-SUCCESS = 0
-NON_FINITE = 1
-STEP_TOO_SMALL = 2
-TOO_MANY_STEPS = 3
-SINGULAR = 4
-GUARD_BASE = 100
+#: Old name of :func:`fwmav.engine.common.all_finite`.
+_all_finite = all_finite
 
 __all__ = ["RHS_SIGNATURE", "GUARD_SIGNATURE", "SUCCESS", "NON_FINITE",
            "STEP_TOO_SMALL", "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE",
@@ -54,94 +54,9 @@ _STRETCH = 1.05         # stretch a step by up to 5 % to land on t1
 _MAX_RETRIES = 10       # consecutive singular / non-finite trials allowed
 _EPS = 2.220446049250313e-16
 #: Below this rtol the Jacobian is taken by central differences (see
-#: :func:`fwmav.engine.rosenbrock.fd_jacobian`), above by forward ones; 1.0
+#: :func:`fwmav.engine.common.fd_jacobian`), above by forward ones; 1.0
 #: means always central (see the module docstring for the measurements).
 CENTRAL_JACOBIAN_RTOL = 1.0
-
-
-def status_message(code):
-    """Human-readable description of a status code.
-
-    Parameters
-    ----------
-    code : int
-        Status returned by :func:`integrate` or :func:`integrate_interval`.
-
-    Returns
-    -------
-    str
-    """
-    code = int(code)
-    messages = {SUCCESS: "success",
-                NON_FINITE: "state or its derivative became non-finite",
-                STEP_TOO_SMALL: "step size fell below the minimum",
-                TOO_MANY_STEPS: "maximum number of steps reached",
-                SINGULAR: "stage matrix I/(gamma h) - J is singular"}
-    if code in messages:
-        return messages[code]
-    if code > GUARD_BASE:
-        return f"stopped by guard, reason code {code - GUARD_BASE}"
-    return f"unknown status {code}"
-
-
-@njit(cache=True)
-def initial_step(rhs, t0, x0, f0, p, rtol, atol, h_max, span):
-    """Initial step by Hairer's heuristic (Solving ODEs I, Sec. II.4).
-
-    Parameters
-    ----------
-    rhs : FunctionType(RHS_SIGNATURE)
-        Right-hand side.
-    t0, x0, f0, p : float, ndarray (n,), ndarray (n,), ndarray
-        Initial time and state, ``f(t0, x0, p)``, parameters.
-    rtol, atol : float, ndarray (n,)
-        Tolerances.
-    h_max, span : float
-        Largest step allowed, length of the interval to integrate (> 0).
-
-    Returns
-    -------
-    float
-        Proposed first step (one extra evaluation of `rhs`).  Too large a
-        proposal on a stiff problem is cut back by the first rejections.
-    """
-    n = x0.size
-    d0 = 0.0
-    d1 = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * abs(x0[i])
-        d0 += (x0[i] / sc) ** 2
-        d1 += (f0[i] / sc) ** 2
-    d0 = np.sqrt(d0 / n)
-    d1 = np.sqrt(d1 / n)
-    if d0 < 1e-5 or d1 < 1e-5 or not d1 < np.inf:
-        h0 = 1e-6
-    else:
-        h0 = 0.01 * d0 / d1
-    h0 = min(h0, h_max, span)
-    x1 = x0 + h0 * f0
-    f1 = rhs(t0 + h0, x1, p)
-    d2 = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * abs(x0[i])
-        d2 += ((f1[i] - f0[i]) / sc) ** 2
-    d2 = np.sqrt(d2 / n) / h0
-    dm = max(d1, d2)
-    if not dm < np.inf:
-        h1 = h0 * 1e-3
-    elif dm <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / dm) ** (1.0 / (EMBEDDED_ORDER + 2))
-    return min(100.0 * h0, h1, h_max, span)
-
-
-@njit(cache=True)
-def _all_finite(v):
-    for i in range(v.size):
-        if not np.isfinite(v[i]):
-            return False
-    return True
 
 
 @njit(cache=True)
@@ -156,7 +71,7 @@ def _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max, max_steps,
     t = t0
     f0[:] = rhs(t, x, p)
     stats[2] += 1
-    if not (_all_finite(x) and _all_finite(f0)):
+    if not (all_finite(x) and all_finite(f0)):
         return NON_FINITE, t, h
     if not h > 0.0:
         h = initial_step(rhs, t, x, f0, p, rtol, atol, hmax, t1 - t0)
@@ -172,7 +87,7 @@ def _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max, max_steps,
         if need_f0:
             f0[:] = rhs(t, x, p)
             stats[2] += 1
-            if not _all_finite(f0):
+            if not all_finite(f0):
                 return NON_FINITE, t, h
             need_f0 = False
         if h < max(_HMIN_REL * abs(t), _HMIN_ABS):
@@ -205,7 +120,7 @@ def _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max, max_steps,
             for i in range(n):
                 err[i] *= scale
             errn = error_norm(err, x, x_new, atol, rtol)
-        if not (errn < np.inf and _all_finite(x_new)):
+        if not (errn < np.inf and all_finite(x_new)):
             # singular stage matrix or overflow: retry with a smaller step
             stats[1] += 1
             retries += 1
@@ -253,9 +168,6 @@ def _work(atol, rtol):
     return (np.empty(n), np.empty((n, n)), np.empty(n), np.empty((n, n)),
             np.empty(n, dtype=np.int64), np.empty((NSTAGES, n)),
             np.empty(n), np.empty(n), np.empty(n), floor)
-
-
-_RESULT = types.Tuple((types.int64, types.float64, types.float64))
 
 
 @njit(cache=True)
@@ -311,10 +223,7 @@ def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
     Work arrays (``2 n**2 + 15 n`` numbers) are allocated per call;
     :func:`integrate` allocates them once for all its output intervals.
     """
-    if not t1 >= t0:
-        raise ValueError("integrate_interval needs t1 >= t0")
-    if atol.size != x.size or stats.size < 4:
-        raise ValueError("atol must match x and stats have 4 entries")
+    check_interval(x, t0, t1, atol, stats)
     w = _work(atol, rtol)
     return _advance(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
                     max_steps, stats, w[0], w[1], w[2], w[3], w[4], w[5],
@@ -358,28 +267,13 @@ def integrate(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max, max_steps):
     ValueError
         If `t_out` is empty or decreasing, or `atol` does not match `x0`.
     """
-    n = x0.size
-    m = t_out.size
-    if m < 1:
-        raise ValueError("t_out must not be empty")
-    if atol.size != n:
-        raise ValueError("atol must have the size of x0")
-    for k in range(1, m):
-        if not t_out[k] >= t_out[k - 1]:
-            raise ValueError("t_out must be non-decreasing")
-    stats = np.zeros(4, dtype=np.int64)
-    X = np.full((m, n), np.nan)
-    x = x0.copy()
+    X, x, stats, status = start_run(guard, x0, t_out, p, atol)
     t = t_out[0]
-    X[0] = x
-    if not _all_finite(x):
-        return X, NON_FINITE, t, stats
-    g = guard(t, x, p)
-    if g != 0:
-        return X, GUARD_BASE + g, t, stats
+    if status != SUCCESS:
+        return X, status, t, stats
     f0, J, ft, W, piv, K, xs, x_new, err, floor = _work(atol, rtol)
     h = h0
-    for k in range(1, m):
+    for k in range(1, t_out.size):
         used = stats[0] + stats[1]
         status, t, h = _advance(rhs, guard, x, t, t_out[k], p, rtol, atol, h,
                                 h_max, max_steps - used, stats, f0, J, ft, W,

@@ -4,8 +4,11 @@ A second engine beside :mod:`fwmav.engine.integrate` (Rodas5P) with the same
 interface, status codes and conventions, so the project switches with one
 import.  Method and step control follow Hairer & Wanner (Solving ODEs II,
 Sec. IV.8, the code RADAU5); the pieces of a step are in
-:mod:`fwmav.engine.radau_core`.  Radau IIA has stage order 3, so unlike the
-Rosenbrock method (stage order 1) it keeps its order on the stiff loops.
+:mod:`fwmav.engine.radau_core` (coefficients, LUs, Newton iteration) and
+:mod:`fwmav.engine.radau_dense` (error estimate, collocation polynomial),
+those shared with Rodas5P in :mod:`fwmav.engine.common`.  Radau IIA has
+stage order 3, so unlike the Rosenbrock method (stage order 1) it keeps its
+order on the stiff loops.
 
 * Simplified Newton iteration with RADAU5's stopping test
   (``fnewt = max(10 eps / rtol, min(0.03, sqrt(rtol)))``), contraction
@@ -40,17 +43,18 @@ the small loops, up to 50 % slower on the NN ones); docs/paper-notes.md,
 """
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
-from fwmav.engine.integrate import (
-    GUARD_BASE, GUARD_TYPE, NON_FINITE, SINGULAR, STEP_TOO_SMALL, SUCCESS,
-    TOO_MANY_STEPS, _all_finite, initial_step, status_message)
+from fwmav.engine.common import (
+    GUARD_BASE, NON_FINITE, RHS_SIGNATURE, SINGULAR, STEP_TOO_SMALL, SUCCESS,
+    TOO_MANY_STEPS, all_finite, check_interval, fd_jacobian, initial_step,
+    jacobian_floor, start_run, status_message)
 from fwmav.engine.radau_core import (
-    CONVERGED, SLOW, STAGE_NON_FINITE, STAGNATED, dense_coefficients,
-    dense_value, error_estimate, factorise, newton, radau_step, rounding_level,
+    CONVERGED, SLOW, STAGE_NON_FINITE, STAGNATED, factorise, newton,
+    rounding_level)
+from fwmav.engine.radau_dense import (
+    dense_coefficients, dense_value, error_estimate, radau_step,
     starting_values)
-from fwmav.engine.rosenbrock import (
-    IVEC, MAT, RHS_SIGNATURE, RHS_TYPE, VEC, fd_jacobian, jacobian_floor)
 
 __all__ = ["RHS_SIGNATURE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
@@ -116,7 +120,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
     fnewt = max(10.0 * _EPS / rtol, min(0.03, np.sqrt(rtol)))
     f0[:] = rhs(t, x, p)
     stats[2] += 1
-    if not (_all_finite(x) and _all_finite(f0)):
+    if not (all_finite(x) and all_finite(f0)):
         return NON_FINITE, t, h
     if not h > 0.0:
         h = initial_step(rhs, t, x, f0, p, rtol, atol, hmax, t_end - t)
@@ -191,7 +195,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
             x_new[i] = x[i] + Z[2, i]
         errn = error_estimate(rhs, t, x, h, p, f0, Z, E1, piv1, x_new, err,
                               tmp, xs, atol_eff, rtol, first or reject, stats)
-        if not (errn < np.inf and _all_finite(x_new)):
+        if not (errn < np.inf and all_finite(x_new)):
             stats[1] += 1
             retries += 1
             if retries > _MAX_RETRIES:
@@ -241,7 +245,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
                 return SUCCESS, t, h_new
             f0[:] = rhs(t, x, p)
             stats[2] += 1
-            if not _all_finite(f0):
+            if not all_finite(f0):
                 return NON_FINITE, t, h_new
             jac_current = False
             if theta > THETA_JACOBIAN:
@@ -275,9 +279,6 @@ def _run(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense, X,
                   np.empty(n))
 
 
-_RESULT = types.Tuple((types.int64, types.float64, types.float64))
-
-
 @njit(cache=True)
 def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
                        max_steps, stats):
@@ -304,7 +305,7 @@ def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
     Returns
     -------
     status : int
-        ``SUCCESS`` or a failure code of :mod:`fwmav.engine.integrate`.
+        ``SUCCESS`` or a failure code of :mod:`fwmav.engine.common`.
     t_reached : float
         Time of `x` on return.
     h_next : float
@@ -321,17 +322,11 @@ def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
     to the next (each call starts with a new Jacobian); :func:`integrate`
     keeps them over all its output times.
     """
-    if not t1 >= t0:
-        raise ValueError("integrate_interval needs t1 >= t0")
-    if atol.size != x.size or stats.size < 4:
-        raise ValueError("atol must match x and stats have 4 entries")
+    check_interval(x, t0, t1, atol, stats)
     t_out = np.array([t0, t1])
     X = np.empty((2, x.size))
     return _run(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps,
                 False, X, stats)
-
-
-_INTEGRATED = types.Tuple((MAT, types.int64, types.float64, IVEC))
 
 
 @njit(cache=True)
@@ -355,25 +350,9 @@ def integrate_dense(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max,
     X, status, t_stop, stats
         As for :func:`integrate`.
     """
-    n = x0.size
-    m = t_out.size
-    if m < 1:
-        raise ValueError("t_out must not be empty")
-    if atol.size != n:
-        raise ValueError("atol must have the size of x0")
-    for k in range(1, m):
-        if not t_out[k] >= t_out[k - 1]:
-            raise ValueError("t_out must be non-decreasing")
-    stats = np.zeros(4, dtype=np.int64)
-    X = np.full((m, n), np.nan)
-    x = x0.copy()
-    t = t_out[0]
-    X[0] = x
-    if not _all_finite(x):
-        return X, NON_FINITE, t, stats
-    g = guard(t, x, p)
-    if g != 0:
-        return X, GUARD_BASE + g, t, stats
+    X, x, stats, status = start_run(guard, x0, t_out, p, atol)
+    if status != SUCCESS:
+        return X, status, t_out[0], stats
     status, t, _ = _run(rhs, guard, x, t_out, p, rtol, atol, h0, h_max,
                         max_steps, dense, X, stats)
     return X, status, t, stats

@@ -1,8 +1,9 @@
 """Rodas5P: an L-stable, stiffly accurate Rosenbrock method of order 5(4).
 
-The method itself (coefficients, one step, finite-difference Jacobian and
-``df/dt``, a dense LU for the stage systems, the error norm); the adaptive
-driver is :mod:`fwmav.engine.integrate`.
+The method itself (coefficients, one step, the finite-difference ``df/dt``);
+the adaptive driver is :mod:`fwmav.engine.integrate`.  The finite-difference
+Jacobian, the dense LU of the stage systems and the error norm are shared
+with Radau IIA and live in :mod:`fwmav.engine.common`.
 
 Rodas5P (Steinebach 2023) has 8 stages, order 5 with an embedded order-4
 solution, is L-stable (``R(z) ~ 12.5/z`` for ``z -> -inf``) and stiffly
@@ -33,13 +34,9 @@ Springer 1996, Sec. IV.7.
 """
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
-VEC = types.float64[::1]
-MAT = types.float64[:, ::1]
-IVEC = types.int64[::1]
-RHS_SIGNATURE = VEC(types.float64, VEC, VEC)
-RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
+from fwmav.engine.common import JAC_FLOOR, fd_jacobian, lu_factor, lu_solve
 
 #: Classical order of the main solution.
 ORDER = 5
@@ -80,96 +77,8 @@ _CT = np.array([0.0, 0.6358126895828704, 0.4095798393397535,
 _D = np.array([0.21193756319429014, -0.42387512638858027, -0.3384627126235924,
                1.8046452872882734, 2.325825639765069, 0.0, 0.0, 0.0])
 
-#: Relative increment of the forward-difference Jacobian, larger than
-#: sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding noise ~eps/JAC_REL
-#: of sqrt(eps) alone exceeded rtol = 1e-8 on the stiff linear test problem;
-#: 1e-6 cuts it ~70x and stays harmless on Van der Pol (eps = 1e-6).
-JAC_REL = 1.0e-6
-#: Relative increment of the central-difference Jacobian (~ eps**(1/3)),
-#: whose error ~eps/JAC_REL_CENTRAL + JAC_REL_CENTRAL**2 is far below any
-#: forward-difference choice; see `fd_jacobian`.
-JAC_REL_CENTRAL = 6.0e-6
-#: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
-#: floor_j), used by `rosenbrock_step`; the driver uses floor_j from the
-#: tolerances (`jacobian_floor`).
-JAC_FLOOR = 1.0e-3
 #: Smallest half-width of the central difference in t.
 DT_FLOOR = 1.0e-7
-
-
-@njit(cache=True)
-def jacobian_floor(atol, rtol, floor):
-    """Increment floors for :func:`fd_jacobian` from the tolerances.
-
-    Parameters
-    ----------
-    atol, rtol : ndarray (n,), float
-        Tolerances.
-    floor : ndarray, shape (n,)
-        Output: ``max(atol_j / max(rtol, 1e-10), 1e-30)``, the magnitude
-        below which the error control of component ``j`` is absolute, taken
-        as its scale (tolerance-based floors as in CVODE and MATLAB numjac).
-        A fixed floor (1e-3) made Robertson at rtol = 1e-10 take 9x more
-        steps (truncation error in the tiny, quadratic ``y2``).
-    """
-    r = max(rtol, 1e-10)
-    for j in range(floor.size):
-        floor[j] = max(atol[j] / r, 1e-30)
-
-
-@njit(cache=True)
-def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
-    """Finite-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
-
-    Parameters
-    ----------
-    rhs : FunctionType(RHS_SIGNATURE)
-        Right-hand side ``f(t, x, p)``.
-    t, x, p : float, ndarray (n,), ndarray
-        Time, state (not modified), parameters.
-    f0 : ndarray, shape (n,)
-        ``f(t, x, p)``, already evaluated.
-    J : ndarray, shape (n, n)
-        Output, overwritten.
-    xwork : ndarray, shape (n,)
-        Work array.
-    floor : ndarray, shape (n,)
-        Increment floors, e.g. from :func:`jacobian_floor`.
-    central : bool
-        False: forward differences (``n`` evaluations of `rhs`), increment
-        ``JAC_REL max(|x_j|, floor_j)``.  True: central differences (``2 n``
-        evaluations), increment ``JAC_REL_CENTRAL max(|x_j|, floor_j)``.
-
-    Notes
-    -----
-    Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
-    is exact.  The driver uses central differences by default: forward
-    ones made the paper's closed loops take up to 35x more steps
-    (docs/paper-notes.md, "Engine").
-    """
-    n = x.size
-    rel = JAC_REL_CENTRAL if central else JAC_REL
-    for j in range(n):
-        xwork[j] = x[j]
-    for j in range(n):
-        xj = x[j]
-        delta = rel * max(abs(xj), floor[j])
-        if xj < 0.0:
-            delta = -delta
-        xwork[j] = xj + delta
-        delta = xwork[j] - xj
-        fj = rhs(t, xwork, p)
-        if central:
-            xwork[j] = xj - delta
-            fm = rhs(t, xwork, p)
-            inv = 0.5 / delta
-            for i in range(n):
-                J[i, j] = (fj[i] - fm[i]) * inv
-        else:
-            inv = 1.0 / delta
-            for i in range(n):
-                J[i, j] = (fj[i] - f0[i]) * inv
-        xwork[j] = xj
 
 
 @njit(cache=True)
@@ -199,79 +108,6 @@ def fd_time_derivative(rhs, t, x, p, ft):
     inv = 1.0 / (tp - tm)
     for i in range(x.size):
         ft[i] = (fp[i] - fm[i]) * inv
-
-
-@njit(cache=True)
-def lu_factor(W, piv):
-    """In-place LU factorisation with partial pivoting (``P W = L U``).
-
-    Parameters
-    ----------
-    W : ndarray, shape (n, n)
-        Overwritten by ``L`` (unit lower, below the diagonal) and ``U``.
-    piv : ndarray of int64, shape (n,)
-        Output: at step ``k`` rows ``k`` and ``piv[k]`` were swapped.
-
-    Returns
-    -------
-    bool
-        False if a pivot is zero or not finite (singular matrix).
-    """
-    n = W.shape[0]
-    for k in range(n):
-        pk = k
-        amax = abs(W[k, k])
-        for i in range(k + 1, n):
-            a = abs(W[i, k])
-            if a > amax:
-                amax = a
-                pk = i
-        if not (amax > 0.0 and amax < np.inf):
-            return False
-        piv[k] = pk
-        if pk != k:
-            for j in range(n):
-                tmp = W[k, j]
-                W[k, j] = W[pk, j]
-                W[pk, j] = tmp
-        inv = 1.0 / W[k, k]
-        for i in range(k + 1, n):
-            lik = W[i, k] * inv
-            W[i, k] = lik
-            if lik != 0.0:
-                for j in range(k + 1, n):
-                    W[i, j] -= lik * W[k, j]
-    return True
-
-
-@njit(cache=True)
-def lu_solve(LU, piv, b):
-    """Solve ``W y = b`` in place from the output of :func:`lu_factor`.
-
-    Parameters
-    ----------
-    LU, piv : ndarray, shapes (n, n) and (n,) int64
-        Factors and pivots from :func:`lu_factor`.
-    b : ndarray, shape (n,)
-        Right-hand side, overwritten by the solution.
-    """
-    n = b.size
-    for k in range(n):
-        pk = piv[k]
-        if pk != k:
-            tmp = b[k]
-            b[k] = b[pk]
-            b[pk] = tmp
-    for i in range(1, n):
-        s = b[i]
-        for j in range(i):
-            s -= LU[i, j] * b[j]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= LU[i, j] * b[j]
-        b[i] = s / LU[i, i]
 
 
 @njit(cache=True)
@@ -331,36 +167,6 @@ def rodas5p_stages(rhs, t, x, h, p, f0, J, ft, W, piv, K, xs, x_new, err):
         err[i] = K[NSTAGES - 1, i]
         x_new[i] = xs[i] + err[i]
     return True
-
-
-@njit(cache=True)
-def error_norm(err, x, x_new, atol, rtol):
-    """Weighted RMS norm of an error estimate (Hairer's norm).
-
-    Parameters
-    ----------
-    err, x, x_new, atol : ndarray, shape (n,)
-        Error estimate, states at the start and end of the step, absolute
-        tolerances.
-    rtol : float
-        Relative tolerance.
-
-    Returns
-    -------
-    float
-        ``sqrt(mean((err_i / (atol_i + rtol max(|x_i|, |x_new_i|)))**2))``;
-        ``inf`` if it is not finite.
-    """
-    n = err.size
-    s = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * max(abs(x[i]), abs(x_new[i]))
-        q = err[i] / sc
-        s += q * q
-    r = np.sqrt(s / n)
-    if not r < np.inf:
-        return np.inf
-    return r
 
 
 @njit(cache=True)

@@ -1,0 +1,393 @@
+"""What the integrators share (compiled with numba).
+
+Both stiff engines, Radau IIA (:mod:`fwmav.engine.radau`, the default) and
+Rodas5P (:mod:`fwmav.engine.integrate`), and the explicit Dormand–Prince
+method (:mod:`fwmav.engine.explicit`) are built on the pieces here:
+
+* the numba types of vectors and matrices and the signatures of right-hand
+  sides (``f(t, x, p) -> dx/dt``) and guards (``g(t, x, p) -> int``);
+* the status codes and :func:`status_message`;
+* the checks of the arguments and of the initial state common to the
+  drivers (:func:`check_interval`, :func:`start_run`), :func:`all_finite`
+  and the first step (:func:`initial_step`);
+* the finite-difference Jacobian (:func:`fd_jacobian`,
+  :func:`jacobian_floor`), a small dense real LU (:func:`lu_factor`,
+  :func:`lu_solve`) and Hairer's error norm (:func:`error_norm`).
+
+What is specific to a method lives beside it: :mod:`fwmav.engine.rosenbrock`
+(Rodas5P coefficients and step) and :mod:`fwmav.engine.integrate` (its
+driver); :mod:`fwmav.engine.radau_core` (Radau IIA coefficients, complex LU,
+Newton iteration), :mod:`fwmav.engine.radau_dense` (error estimate,
+collocation polynomial) and :mod:`fwmav.engine.radau` (its driver).
+"""
+
+import numpy as np
+from numba import njit, types
+
+VEC = types.float64[::1]
+MAT = types.float64[:, ::1]
+IVEC = types.int64[::1]
+RHS_SIGNATURE = VEC(types.float64, VEC, VEC)
+RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
+GUARD_SIGNATURE = types.int64(types.float64, VEC, VEC)
+GUARD_TYPE = types.FunctionType(GUARD_SIGNATURE)
+
+SUCCESS = 0
+NON_FINITE = 1
+STEP_TOO_SMALL = 2
+TOO_MANY_STEPS = 3
+SINGULAR = 4
+GUARD_BASE = 100
+
+__all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
+           "GUARD_TYPE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
+           "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
+           "all_finite", "check_interval", "start_run", "initial_step",
+           "JAC_REL", "JAC_REL_CENTRAL", "JAC_FLOOR", "jacobian_floor",
+           "fd_jacobian", "lu_factor", "lu_solve", "error_norm"]
+
+#: Order ``p`` of the methods in Hairer's first-step formula
+#: ``h1 = (0.01 / max(d1, d2))**(1 / (p + 1))`` (both stiff engines: 5).
+_INITIAL_STEP_ORDER = 5
+
+#: Relative increment of the forward-difference Jacobian, larger than
+#: sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding noise ~eps/JAC_REL
+#: of sqrt(eps) alone exceeded rtol = 1e-8 on the stiff linear test problem;
+#: 1e-6 cuts it ~70x and stays harmless on Van der Pol (eps = 1e-6).
+JAC_REL = 1.0e-6
+#: Relative increment of the central-difference Jacobian (~ eps**(1/3)),
+#: whose error ~eps/JAC_REL_CENTRAL + JAC_REL_CENTRAL**2 is far below any
+#: forward-difference choice; see `fd_jacobian`.
+JAC_REL_CENTRAL = 6.0e-6
+#: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
+#: floor_j), used by the fixed test steps (`rosenbrock_step`, `radau_step`);
+#: the drivers use floor_j from the tolerances (`jacobian_floor`).
+JAC_FLOOR = 1.0e-3
+
+
+def status_message(code):
+    """Human-readable description of a status code.
+
+    Parameters
+    ----------
+    code : int
+        Status returned by an ``integrate`` or ``integrate_interval``.
+
+    Returns
+    -------
+    str
+    """
+    code = int(code)
+    messages = {SUCCESS: "success",
+                NON_FINITE: "state or its derivative became non-finite",
+                STEP_TOO_SMALL: "step size fell below the minimum",
+                TOO_MANY_STEPS: "maximum number of steps reached",
+                SINGULAR: "stage matrix I/(gamma h) - J is singular"}
+    if code in messages:
+        return messages[code]
+    if code > GUARD_BASE:
+        return f"stopped by guard, reason code {code - GUARD_BASE}"
+    return f"unknown status {code}"
+
+
+@njit(cache=True)
+def all_finite(v):
+    """True if every entry of the vector `v` is finite."""
+    for i in range(v.size):
+        if not np.isfinite(v[i]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def check_interval(x, t0, t1, atol, stats):
+    """Argument checks of ``integrate_interval``.
+
+    Raises
+    ------
+    ValueError
+        If ``t1 < t0``, `atol` does not match `x` or `stats` is too short.
+    """
+    if not t1 >= t0:
+        raise ValueError("integrate_interval needs t1 >= t0")
+    if atol.size != x.size or stats.size < 4:
+        raise ValueError("atol must match x and stats have 4 entries")
+
+
+@njit(cache=True)
+def start_run(guard, x0, t_out, p, atol):
+    """Argument checks and outputs of ``integrate`` before the first step.
+
+    Parameters
+    ----------
+    guard, x0, t_out, p, atol
+        As for ``integrate``.
+
+    Returns
+    -------
+    X : ndarray, shape (m, n)
+        NaN but for ``X[0] = x0``.
+    x : ndarray, shape (n,)
+        A copy of `x0`.
+    stats : ndarray of int64, shape (4,)
+        Zeros.
+    status : int
+        ``SUCCESS`` to go on, else ``NON_FINITE`` (`x0` not finite) or
+        ``GUARD_BASE + k`` (the guard refuses `x0` at ``t_out[0]``).
+
+    Raises
+    ------
+    ValueError
+        If `t_out` is empty or decreasing, or `atol` does not match `x0`.
+    """
+    n = x0.size
+    m = t_out.size
+    if m < 1:
+        raise ValueError("t_out must not be empty")
+    if atol.size != n:
+        raise ValueError("atol must have the size of x0")
+    for k in range(1, m):
+        if not t_out[k] >= t_out[k - 1]:
+            raise ValueError("t_out must be non-decreasing")
+    stats = np.zeros(4, dtype=np.int64)
+    X = np.full((m, n), np.nan)
+    x = x0.copy()
+    t = t_out[0]
+    X[0] = x
+    if not all_finite(x):
+        return X, x, stats, NON_FINITE
+    g = guard(t, x, p)
+    if g != 0:
+        return X, x, stats, GUARD_BASE + g
+    return X, x, stats, SUCCESS
+
+
+@njit(cache=True)
+def initial_step(rhs, t0, x0, f0, p, rtol, atol, h_max, span):
+    """Initial step by Hairer's heuristic (Solving ODEs I, Sec. II.4).
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side.
+    t0, x0, f0, p : float, ndarray (n,), ndarray (n,), ndarray
+        Initial time and state, ``f(t0, x0, p)``, parameters.
+    rtol, atol : float, ndarray (n,)
+        Tolerances.
+    h_max, span : float
+        Largest step allowed, length of the interval to integrate (> 0).
+
+    Returns
+    -------
+    float
+        Proposed first step (one extra evaluation of `rhs`).  Too large a
+        proposal on a stiff problem is cut back by the first rejections.
+    """
+    n = x0.size
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * abs(x0[i])
+        d0 += (x0[i] / sc) ** 2
+        d1 += (f0[i] / sc) ** 2
+    d0 = np.sqrt(d0 / n)
+    d1 = np.sqrt(d1 / n)
+    if d0 < 1e-5 or d1 < 1e-5 or not d1 < np.inf:
+        h0 = 1e-6
+    else:
+        h0 = 0.01 * d0 / d1
+    h0 = min(h0, h_max, span)
+    x1 = x0 + h0 * f0
+    f1 = rhs(t0 + h0, x1, p)
+    d2 = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * abs(x0[i])
+        d2 += ((f1[i] - f0[i]) / sc) ** 2
+    d2 = np.sqrt(d2 / n) / h0
+    dm = max(d1, d2)
+    if not dm < np.inf:
+        h1 = h0 * 1e-3
+    elif dm <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / dm) ** (1.0 / (_INITIAL_STEP_ORDER + 1))
+    return min(100.0 * h0, h1, h_max, span)
+
+
+@njit(cache=True)
+def jacobian_floor(atol, rtol, floor):
+    """Increment floors for :func:`fd_jacobian` from the tolerances.
+
+    Parameters
+    ----------
+    atol, rtol : ndarray (n,), float
+        Tolerances.
+    floor : ndarray, shape (n,)
+        Output: ``max(atol_j / max(rtol, 1e-10), 1e-30)``, the magnitude
+        below which the error control of component ``j`` is absolute, taken
+        as its scale (tolerance-based floors as in CVODE and MATLAB numjac).
+        A fixed floor (1e-3) made Robertson at rtol = 1e-10 take 9x more
+        steps (truncation error in the tiny, quadratic ``y2``).
+    """
+    r = max(rtol, 1e-10)
+    for j in range(floor.size):
+        floor[j] = max(atol[j] / r, 1e-30)
+
+
+@njit(cache=True)
+def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
+    """Finite-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
+
+    Parameters
+    ----------
+    rhs : FunctionType(RHS_SIGNATURE)
+        Right-hand side ``f(t, x, p)``.
+    t, x, p : float, ndarray (n,), ndarray
+        Time, state (not modified), parameters.
+    f0 : ndarray, shape (n,)
+        ``f(t, x, p)``, already evaluated.
+    J : ndarray, shape (n, n)
+        Output, overwritten.
+    xwork : ndarray, shape (n,)
+        Work array.
+    floor : ndarray, shape (n,)
+        Increment floors, e.g. from :func:`jacobian_floor`.
+    central : bool
+        False: forward differences (``n`` evaluations of `rhs`), increment
+        ``JAC_REL max(|x_j|, floor_j)``.  True: central differences (``2 n``
+        evaluations), increment ``JAC_REL_CENTRAL max(|x_j|, floor_j)``.
+
+    Notes
+    -----
+    Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
+    is exact.  The Rodas5P driver uses central differences by default:
+    forward ones made the paper's closed loops take up to 35x more steps
+    (docs/paper-notes.md, "Engine").  The Radau driver uses forward ones
+    (see :data:`fwmav.engine.radau.CENTRAL_JACOBIAN`).
+    """
+    n = x.size
+    rel = JAC_REL_CENTRAL if central else JAC_REL
+    for j in range(n):
+        xwork[j] = x[j]
+    for j in range(n):
+        xj = x[j]
+        delta = rel * max(abs(xj), floor[j])
+        if xj < 0.0:
+            delta = -delta
+        xwork[j] = xj + delta
+        delta = xwork[j] - xj
+        fj = rhs(t, xwork, p)
+        if central:
+            xwork[j] = xj - delta
+            fm = rhs(t, xwork, p)
+            inv = 0.5 / delta
+            for i in range(n):
+                J[i, j] = (fj[i] - fm[i]) * inv
+        else:
+            inv = 1.0 / delta
+            for i in range(n):
+                J[i, j] = (fj[i] - f0[i]) * inv
+        xwork[j] = xj
+
+
+@njit(cache=True)
+def lu_factor(W, piv):
+    """In-place LU factorisation with partial pivoting (``P W = L U``).
+
+    Parameters
+    ----------
+    W : ndarray, shape (n, n)
+        Overwritten by ``L`` (unit lower, below the diagonal) and ``U``.
+    piv : ndarray of int64, shape (n,)
+        Output: at step ``k`` rows ``k`` and ``piv[k]`` were swapped.
+
+    Returns
+    -------
+    bool
+        False if a pivot is zero or not finite (singular matrix).
+    """
+    n = W.shape[0]
+    for k in range(n):
+        pk = k
+        amax = abs(W[k, k])
+        for i in range(k + 1, n):
+            a = abs(W[i, k])
+            if a > amax:
+                amax = a
+                pk = i
+        if not (amax > 0.0 and amax < np.inf):
+            return False
+        piv[k] = pk
+        if pk != k:
+            for j in range(n):
+                tmp = W[k, j]
+                W[k, j] = W[pk, j]
+                W[pk, j] = tmp
+        inv = 1.0 / W[k, k]
+        for i in range(k + 1, n):
+            lik = W[i, k] * inv
+            W[i, k] = lik
+            if lik != 0.0:
+                for j in range(k + 1, n):
+                    W[i, j] -= lik * W[k, j]
+    return True
+
+
+@njit(cache=True)
+def lu_solve(LU, piv, b):
+    """Solve ``W y = b`` in place from the output of :func:`lu_factor`.
+
+    Parameters
+    ----------
+    LU, piv : ndarray, shapes (n, n) and (n,) int64
+        Factors and pivots from :func:`lu_factor`.
+    b : ndarray, shape (n,)
+        Right-hand side, overwritten by the solution.
+    """
+    n = b.size
+    for k in range(n):
+        pk = piv[k]
+        if pk != k:
+            tmp = b[k]
+            b[k] = b[pk]
+            b[pk] = tmp
+    for i in range(1, n):
+        s = b[i]
+        for j in range(i):
+            s -= LU[i, j] * b[j]
+        b[i] = s
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= LU[i, j] * b[j]
+        b[i] = s / LU[i, i]
+
+
+@njit(cache=True)
+def error_norm(err, x, x_new, atol, rtol):
+    """Weighted RMS norm of an error estimate (Hairer's norm).
+
+    Parameters
+    ----------
+    err, x, x_new, atol : ndarray, shape (n,)
+        Error estimate, states at the start and end of the step, absolute
+        tolerances.
+    rtol : float
+        Relative tolerance.
+
+    Returns
+    -------
+    float
+        ``sqrt(mean((err_i / (atol_i + rtol max(|x_i|, |x_new_i|)))**2))``;
+        ``inf`` if it is not finite.
+    """
+    n = err.size
+    s = 0.0
+    for i in range(n):
+        sc = atol[i] + rtol * max(abs(x[i]), abs(x_new[i]))
+        q = err[i] / sc
+        s += q * q
+    r = np.sqrt(s / n)
+    if not r < np.inf:
+        return np.inf
+    return r
