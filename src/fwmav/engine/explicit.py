@@ -4,7 +4,8 @@ In a sampled-data run the controller, with all its high gains, acts only at the
 sample instants; between two samples the plant is driven by a held command and is
 not stiff (its own time scales are the rigid-body ones, far slower than a 1 ms
 sample). There an explicit method costs six evaluations per step and no Jacobian,
-against about ``2n + 10`` for the Rosenbrock engine of :mod:`.integrate`.
+against a Jacobian (``n`` evaluations) and LU factorisations for the implicit
+engines (:mod:`.radau`, :mod:`.integrate`).
 
 Coefficients: J. R. Dormand and P. J. Prince, "A family of embedded Runge–Kutta
 formulae", J. Comput. Appl. Math. 6, 19 (1980); order 5 with an embedded order-4

@@ -1,5 +1,9 @@
 """Adaptive driver for the Rodas5P Rosenbrock method (compiled with numba).
 
+The second engine, kept as an independent cross-check of the default Radau IIA
+(:mod:`fwmav.engine.radau`): on the stiff loops this stage-order-1 method loses
+order at tight tolerances (docs/paper-notes.md, "Engine").
+
 Right-hand sides and guards are numba first-class functions (e.g.
 ``@numba.cfunc(RHS_SIGNATURE, cache=True)`` and
 ``@numba.cfunc(GUARD_SIGNATURE, cache=True)`` objects), so that everything

@@ -1,8 +1,9 @@
 """Adaptive driver for the Radau IIA method of order 5 (compiled with numba).
 
-A second engine beside :mod:`fwmav.engine.integrate` (Rodas5P) with the same
-interface, status codes and conventions, so the project switches with one
-import.  Method and step control follow Hairer & Wanner (Solving ODEs II,
+The default engine of :func:`fwmav.simulate` for continuous-time runs. It has
+the interface, status codes and conventions of the second engine,
+:mod:`fwmav.engine.integrate` (Rodas5P), kept as an independent cross-check;
+docs/paper-notes.md, "Engine", says why Radau is the default.  Method and step control follow Hairer & Wanner (Solving ODEs II,
 Sec. IV.8, the code RADAU5); the pieces of a step are in
 :mod:`fwmav.engine.radau_core` (coefficients, LUs, Newton iteration) and
 :mod:`fwmav.engine.radau_dense` (error estimate, collocation polynomial),
