@@ -5,6 +5,7 @@ import pytest
 
 from fwmav.disturbances import (disturbance, gust_table, smooth_omega_max,
                                 taylor_coefficients_into, taylor_disturbance_into, taylor_order,
+                                taylor_span,
                                 vector_sin_into)
 
 PAPER = np.zeros((4, 6))
@@ -91,6 +92,15 @@ def test_taylor_order_is_the_first_whose_remainder_is_below_rounding(omega, inte
         x = omega * interval
         assert x ** (order + 1) / np.prod(np.arange(1.0, order + 2)) <= 2.0 ** -53
         assert x ** order / np.prod(np.arange(1.0, order + 1)) > 2.0 ** -53
+
+
+def test_taylor_span_is_the_longest_run_of_samples_one_polynomial_covers():
+    samples, order = taylor_span(12.6, 1e-3, 11)      # 2 Hz gusts at 1 kHz
+    assert 1 < samples < 64 and order == 11
+    assert taylor_order(12.6, samples * 1e-3, 11) == order
+    assert taylor_order(12.6, (samples + 1) * 1e-3, 11) == -1
+    assert taylor_span(0.0, 1e-3, 11) == (64, 0)
+    assert taylor_span(1e4, 1e-3, 11) == (1, -1)
 
 
 def test_smooth_omega_max_ignores_terms_of_zero_amplitude():

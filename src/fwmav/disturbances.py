@@ -157,6 +157,21 @@ def taylor_order(omega_max, interval, max_order):
     return -1
 
 
+def taylor_span(omega_max, period, max_order, max_samples=64):
+    """How many sample periods one Taylor polynomial covers, and its order.
+
+    The largest ``M <= max_samples`` for which :func:`taylor_order` over ``M·period`` is an
+    order (the polynomial is then re-expanded every ``M`` samples, which costs 6 G sines
+    and cosines, while evaluating it costs ``N`` multiply-adds per axis), and that order:
+    ``(M, N)``. ``(1, -1)`` if even one period needs exact evaluation.
+    """
+    for samples in range(max_samples, 0, -1):
+        order = taylor_order(omega_max, samples * period, max_order)
+        if order >= 0:
+            return samples, order
+    return 1, -1
+
+
 def smooth_omega_max(table, gusts):
     """Largest angular frequency (rad/s) of the sinusoid table (4, 6) and the gusts (G, 3, 6)
     among the terms of non-zero amplitude; 0 if there are none."""

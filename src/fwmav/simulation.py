@@ -11,12 +11,12 @@ import numpy as np
 from .closed_loop import dynamics
 from .closed_loop.control import control
 from .closed_loop.layout import (DQ, DQT, HGO, KIND_NAMES, NN_FULL_STATE, NN_OUTPUT_FEEDBACK,
-                                 OBS_R, OBS_T, P_DISTURBANCE, P_TAYLOR_ORDER, PD, PLANT_SIZE, Q,
-                                 QT, TAYLOR_MAX_ORDER, controller_state_end, gust_offset,
-                                 parameter_vector, state_size, weights_offset)
+                                 OBS_R, OBS_T, P_DISTURBANCE, P_TAYLOR_EVERY, P_TAYLOR_ORDER, PD,
+                                 PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER, controller_state_end,
+                                 gust_offset, parameter_vector, state_size, weights_offset)
 from .closed_loop.sampled import run_sampled
 from .controllers.backstepping import tracking_errors
-from .disturbances import gust_table, smooth_omega_max, taylor_order
+from .disturbances import gust_table, smooth_omega_max, taylor_span
 from .engine import radau as engine
 from .engine.result import SimulationResult
 from .errors import ConfigError
@@ -156,7 +156,7 @@ def simulate_sampled(run, rtol, callback=None):
     atol = absolute_tolerance(run.kind, run.x0.size, rtol)
     end = controller_state_end(run.kind, sc.network.nodes if sc.network else 0)
     p = run.p.copy()
-    p[P_TAYLOR_ORDER] = taylor_order(
+    p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
         smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24], p[gust_offset(p):]),
         1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
     states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(

@@ -131,7 +131,7 @@ def test_taylor_disturbance_between_samples_gives_the_run_of_the_exact_disturban
     import fwmav.simulation as simulation
     sc = load_scenario("realistic-model-based", {"scenario.duration": 2.0})
     taylor = simulate(sc)
-    monkeypatch.setattr(simulation, "taylor_order", lambda *args: -1)
+    monkeypatch.setattr(simulation, "taylor_span", lambda *args: (1, -1))
     exact = simulate(sc)
     assert taylor.succeeded and exact.succeeded
     for name in ("roll", "yaw", "x", "z", "d_roll", "d_z", "u_pitch", "d_hat_roll"):

@@ -77,8 +77,9 @@ P_TAYLOR_ORDER = 200   # order of the Taylor polynomial of the smooth disturbanc
 P_TAYLOR_T0 = 201      # its expansion time (s), a sample instant of a sampled-data run
 P_TAYLOR = 202         # its coefficients (TAYLOR_MAX_ORDER + 1, 6), row m = D^(m)(t0) / m!
 TAYLOR_MAX_ORDER = 11
-P_CENTRES = 274        # (N, 12) RBF centres, then the gust table (G, 3, 6)
-P_FIXED_SIZE = 274
+P_TAYLOR_EVERY = 274   # samples between two expansions of the polynomial
+P_CENTRES = 275        # (N, 12) RBF centres, then the gust table (G, 3, 6)
+P_FIXED_SIZE = 275
 
 
 @njit(cache=True)
@@ -159,6 +160,7 @@ def parameter_vector(*, inertia, inertia0, mass, gravity, mass0, k1, k2, k_obs_r
     put(P_WEIGHT_R, np.eye(3) if weight_r is None else weight_r)
     put(P_WEIGHT_T, np.eye(3) if weight_t is None else weight_t)
     put(P_TAYLOR_ORDER, -1)
+    put(P_TAYLOR_EVERY, 1)
     put(P_CENTRES, centres)
     put(P_CENTRES + centres.size, gusts)
     return p

@@ -19,11 +19,11 @@ from numba import njit
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from ..engine.common import GUARD_BASE, SUCCESS
 from ..vehicle.kinematics import euler_trig
+from ..disturbances import taylor_coefficients_into
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_into
 from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size
-from ..disturbances import taylor_coefficients_into
-from .layout import (OBS_T, P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
-                     PLANT_SIZE, Q, gust_offset)
+from .layout import (OBS_T, P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
+                     P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, Q, gust_offset)
 
 
 @njit(cache=True, error_model="numpy")
@@ -43,8 +43,8 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
     p : ndarray
         Parameters; its hold entries ``p[P_HOLD:P_HOLD+6]`` are overwritten, and so is
         the Taylor polynomial of the disturbance if ``p[P_TAYLOR_ORDER] >= 0`` (it is
-        then re-expanded about each sample instant, see
-        :func:`fwmav.disturbances.taylor_order`).
+        then re-expanded about every ``p[P_TAYLOR_EVERY]``-th sample instant, see
+        :func:`fwmav.disturbances.taylor_span`).
     period : float
         Sample period ``T``, s.
     n_samples, per_output : int
@@ -82,10 +82,12 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
     step_work = np.empty((WORK_ROWS, n))
     h = 0.0
     order = int(p[P_TAYLOR_ORDER])
+    every = int(p[P_TAYLOR_EVERY])
     n_gusts = int(p[P_GUSTS])
     for k in range(n_samples + 1):
         t = k * period
-        if order >= 0:      # the smooth disturbance over [t, t + T] as a polynomial
+        if order >= 0 and k % every == 0:   # the smooth disturbance over the next
+            # `every` periods as a polynomial about t
             p[P_TAYLOR_T0] = t
             taylor_coefficients_into(t, p, P_DISTURBANCE, gust_offset(p), n_gusts, order,
                                      p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], work)
