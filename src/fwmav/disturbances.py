@@ -135,9 +135,9 @@ def disturbance(t, table, step_time, step_size, gusts):
     return disturbance_into(t, v, 0, 24, 30, 36, n_gusts, np.empty(6), np.empty(12 * n_gusts))
 
 
-# Between two samples of a sampled-data run the smooth part of the disturbance (sinusoid
-# and gusts) is evaluated from its Taylor polynomial about the sample instant, exact to
-# rounding: a gust of G components costs 6 G sines per evaluation, the polynomial N
+# In a sampled-data run the smooth part of the disturbance (sinusoid and gusts) is
+# evaluated from its Taylor polynomial about a sample instant, exact to rounding over the
+# span of samples it serves (taylor_span): a gust of G components costs 6 G sines per evaluation, the polynomial N
 # multiply-adds per axis (docs/paper-notes.md, "Realism options").
 
 def taylor_order(omega_max, interval, max_order):

@@ -18,6 +18,7 @@ from .closed_loop.sampled import run_sampled
 from .controllers.backstepping import tracking_errors
 from .disturbances import gust_table, smooth_omega_max, taylor_span
 from .engine import radau as engine
+from .engine.common import RHS_SIGNATURE
 from .engine.result import SimulationResult
 from .errors import ConfigError
 from .references import sinusoid, sinusoid_values
@@ -230,7 +231,7 @@ def precompile(part):
     vehicle = load_vehicle("hummingbird-robot")
     if part == "engine":
         run = build_run(load_scenario(PAPER_SCENARIOS[0]), vehicle)
-        decay = cfunc(dynamics.RHS_SIGNATURE, cache=True)(_decay)
+        decay = cfunc(RHS_SIGNATURE, cache=True)(_decay)
         x0 = np.zeros(run.x0.size)
         engine.integrate(decay, dynamics.guard, x0, run.t[:2], run.p, 1e-6,
                          absolute_tolerance(run.kind, x0.size, 1e-6), 0.0, np.inf, MAX_STEPS)

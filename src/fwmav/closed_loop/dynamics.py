@@ -58,7 +58,7 @@ def disturbance_at_into(t, p, out, work):
     :func:`plant_work_size` floats.
     """
     order = int(p[P_TAYLOR_ORDER])
-    if order >= 0:      # sampled-data runs: the polynomial about the last sample
+    if order >= 0:      # sampled-data runs: the polynomial about a recent sample instant
         return taylor_disturbance_into(t, p, P_TAYLOR, p[P_TAYLOR_T0], order, P_STEP_TIME,
                                        P_STEP_SIZE, out)
     return disturbance_into(t, p, P_DISTURBANCE, P_STEP_TIME, P_STEP_SIZE, gust_offset(p),

@@ -16,10 +16,10 @@ The output-feedback controller still receives the (measured) angles only.
 import numpy as np
 from numba import njit
 
-from ..engine.explicit import WORK_ROWS, dopri5_interval_work
-from ..engine.common import GUARD_BASE, SUCCESS
-from ..vehicle.kinematics import euler_trig
 from ..disturbances import taylor_coefficients_into
+from ..engine.common import GUARD_BASE, SUCCESS
+from ..engine.explicit import WORK_ROWS, dopri5_interval_work
+from ..vehicle.kinematics import euler_trig
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_into
 from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size
 from .layout import (OBS_T, P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
