@@ -99,6 +99,12 @@ def test_check_reports_a_violated_condition_with_a_failing_exit_code(tmp_path, c
     assert "VIOLATED" in capsys.readouterr().out
 
 
+def test_check_param_weakens_the_observer_into_a_violation(capsys):
+    assert main(["check", "paper-model-based", "--vehicle", "unit",
+                 "--param", "attitude.observer_gain=0.5"]) == 1
+    assert "VIOLATED" in capsys.readouterr().out
+
+
 def test_simulate_warns_but_runs_when_a_condition_is_violated(tmp_path, capsys):
     code = main(["simulate", str(_weak_observer_scenario(tmp_path)), "--vehicle", "unit",
                  "--duration", "0.2", "--out", str(tmp_path / "out")])

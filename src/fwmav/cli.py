@@ -48,7 +48,8 @@ def _warn_if_unstable(scenario, vehicle):
 
 def cmd_check(args):
     from .analysis.stability import check
-    report = check(args.scenario, args.vehicle)
+    from .scenarios.model import load_scenario
+    report = check(load_scenario(args.scenario, _parameters(args.param)), args.vehicle)
     print(report.format())
     return 0 if not report.violated else EXIT_RUN_FAILED
 
@@ -233,6 +234,8 @@ def build_parser():
     p.add_argument("--vehicle", default="hummingbird-robot",
                    help="shipped vehicle name or path to a vehicle TOML file "
                         "(default: hummingbird-robot)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a scenario field by its dotted name (repeatable; VALUE is TOML)")
     p.set_defaults(func=cmd_check)
     p = sub.add_parser("sweep", help="run a grid or random sample of scenario fields; "
                                      "resumable, local or on a Dask cluster")
