@@ -99,17 +99,13 @@ def _simulate_all(names, vehicle, rtol, duration, jobs):
     """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from .scenarios.model import load_scenario
-    from .simulation import precompile
+    from .simulation import precompile_on, precompile_parts
     results = {}
-    sampled = [load_scenario(n).sample_rate is not None for n in names]
-    parts = (["engine", "loops"] if not all(sampled) else []) + (["sampled"] if any(sampled) else [])
     with ProcessPoolExecutor(max_workers=jobs) as pool, \
             tqdm(total=len(names), desc="scenarios", unit="scenario", file=sys.stderr) as bar:
         # A cold start compiles the parts of the simulation path on different processes
         # at once; the scenarios then load them from numba's cache.
-        if jobs > 1 and len(parts) > 1:
-            for future in [pool.submit(precompile, part) for part in parts]:
-                future.result()
+        precompile_on(pool, precompile_parts([load_scenario(n) for n in names]))
         # The NN scenarios are the slowest: start from the end of the list.
         futures = {pool.submit(_run_scenario, n, vehicle, rtol, duration): n
                    for n in reversed(names)}

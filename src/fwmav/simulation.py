@@ -246,6 +246,22 @@ def precompile(part):
         raise ValueError(f"unknown part {part!r}; expected one of {PRECOMPILE_PARTS}")
 
 
+def precompile_parts(scenarios):
+    """The parts of :func:`precompile` that runs of ``scenarios`` (Scenario objects) use."""
+    sampled = [sc.sample_rate is not None for sc in scenarios]
+    return (["engine", "loops"] if not all(sampled) else []) + (["sampled"] if any(sampled) else [])
+
+
+def precompile_on(pool, parts):
+    """Compile ``parts`` on the workers of a ``concurrent.futures`` pool at once, and wait.
+
+    Does nothing for a single part: there is nothing to share out.
+    """
+    if len(parts) > 1:
+        for future in [pool.submit(precompile, part) for part in parts]:
+            future.result()
+
+
 def failure_message(status, t_stop):
     """Human-readable reason a run stopped."""
     if status == engine.SUCCESS:

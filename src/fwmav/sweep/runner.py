@@ -141,8 +141,17 @@ def execute(runs, store, *, jobs=2, scheduler=None, batch=2, progress=None,
 
 def _on_processes(todo, jobs, batch, collect):
     from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from ..scenarios.model import load_scenario
+    from ..simulation import precompile_on, precompile_parts
     pool = ProcessPoolExecutor(max_workers=jobs)
     try:
+        # a cold start: compile the independent parts on different workers at once
+        scenarios = [load_scenario(name) for name in sorted({r.scenario for r in todo})]
+        parts = precompile_parts(scenarios)
+        if any("control.sample_rate" in r.overrides for r in todo) and "sampled" not in parts:
+            parts.append("sampled")
+        precompile_on(pool, parts)
         futures = [pool.submit(run_batch, chunk) for chunk in batches(todo, batch)]
         for future in as_completed(futures):
             collect(future.result())
