@@ -11,7 +11,7 @@ the held command instead (:func:`held_rhs`, :mod:`.sampled`).
 import functools
 
 import numpy as np
-from numba import cfunc, njit
+from numba import cfunc, njit, types
 
 from ..disturbances import disturbance_into, taylor_disturbance_into
 from ..engine.common import GUARD_SIGNATURE, RHS_SIGNATURE
@@ -241,12 +241,51 @@ def evaluate(kind, t, x, p, dx):
             sig[SIG_D_HAT:SIG_D_HAT + 6])
 
 
-@njit(cache=True, error_model="numpy")
+# The loops as first-class functions for the signal recorder: numba caches a compiled
+# function that takes a cfunc (typed by its signature) but not one that takes a
+# dispatcher, and one recorder then serves every loop.
+EVALUATE_SIGNATURE = types.void(types.float64, types.float64[::1], types.float64[::1],
+                                types.float64[::1], types.float64[::1], types.float64[::1])
+
+
+def _evaluate_pd(t, x, p, dx, sig, work):
+    evaluate_pd_into(t, x, p, dx, sig, work)
+
+
+def _evaluate_model_based(t, x, p, dx, sig, work):
+    evaluate_model_based_into(t, x, p, dx, sig, work)
+
+
+def _evaluate_nn_full_state(t, x, p, dx, sig, work):
+    evaluate_nn_full_state_into(t, x, p, dx, sig, work)
+
+
+def _evaluate_nn_output_feedback(t, x, p, dx, sig, work):
+    evaluate_nn_output_feedback_into(t, x, p, dx, sig, work)
+
+
+_EVALUATE = (_evaluate_pd, _evaluate_model_based, _evaluate_nn_full_state,
+             _evaluate_nn_output_feedback)
+
+
+@functools.cache
+def evaluate_compiled(kind):
+    """``evaluate_<kind>_into`` as a compiled first-class function (signature
+    :data:`EVALUATE_SIGNATURE`), compiled or loaded from numba's cache on first use."""
+    return cfunc(EVALUATE_SIGNATURE, cache=True, error_model="numpy")(_EVALUATE[kind])
+
+
 def signals(kind, t, states, p):
     """Commanded and applied inputs, disturbances and estimates at each sample.
 
-    Four arrays of shape ``(len(t), 6)``, NaN where the state is not finite.
+    Four arrays of shape ``(len(t), 6)``, NaN where the state is not finite. Only the
+    loop ``kind`` is compiled.
     """
+    return _signals(evaluate_compiled(kind), t, np.ascontiguousarray(states), p)
+
+
+@njit(cache=True, error_model="numpy")
+def _signals(evaluate_into_kind, t, states, p):
     n = t.shape[0]
     out = np.full((n, SIGNALS), np.nan)
     dx = np.zeros(states.shape[1])
@@ -254,7 +293,7 @@ def signals(kind, t, states, p):
     work = np.empty(work_size(p))
     for i in range(n):
         if np.all(np.isfinite(states[i])):
-            evaluate_into(kind, t[i], states[i], p, dx, sig, work)
+            evaluate_into_kind(t[i], states[i], p, dx, sig, work)
             for j in range(SIGNALS):
                 out[i, j] = sig[j]
     return (out[:, SIG_U_CMD:SIG_U_CMD + 6].copy(), out[:, SIG_U:SIG_U + 6].copy(),
