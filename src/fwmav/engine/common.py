@@ -11,12 +11,12 @@ method (:mod:`fwmav.engine.explicit`) are built on the pieces here:
   drivers (:func:`check_interval`, :func:`start_run`), :func:`all_finite`
   and the first step (:func:`initial_step`);
 * the finite-difference Jacobian (:func:`fd_jacobian`,
-  :func:`jacobian_floor`), a small dense real LU (:func:`lu_factor`,
+  :func:`jacobian_floor`), a small dense LU, real or complex (:func:`lu_factor`,
   :func:`lu_solve`) and Hairer's error norm (:func:`error_norm`).
 
 What is specific to a method lives beside it: :mod:`fwmav.engine.rosenbrock`
 (Rodas5P coefficients and step) and :mod:`fwmav.engine.integrate` (its
-driver); :mod:`fwmav.engine.radau_core` (Radau IIA coefficients, complex LU,
+driver); :mod:`fwmav.engine.radau_core` (Radau IIA coefficients, the
 Newton iteration), :mod:`fwmav.engine.radau_dense` (error estimate,
 collocation polynomial) and :mod:`fwmav.engine.radau` (its driver).
 """
@@ -292,11 +292,11 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
 
 @njit(cache=True)
 def lu_factor(W, piv):
-    """In-place LU factorisation with partial pivoting (``P W = L U``).
+    """In-place LU factorisation with partial pivoting (``P W = L U``), real or complex.
 
     Parameters
     ----------
-    W : ndarray, shape (n, n)
+    W : ndarray of float64 or complex128, shape (n, n)
         Overwritten by ``L`` (unit lower, below the diagonal) and ``U``.
     piv : ndarray of int64, shape (n,)
         Output: at step ``k`` rows ``k`` and ``piv[k]`` were swapped.
@@ -304,14 +304,16 @@ def lu_factor(W, piv):
     Returns
     -------
     bool
-        False if a pivot is zero or not finite (singular matrix).
+        False if a pivot is zero or not finite (singular matrix). Pivots are chosen
+        by ``|Re| + |Im|`` (for a real matrix ``|w|``), as RADAU5 does for its
+        complex system.
     """
     n = W.shape[0]
     for k in range(n):
         pk = k
-        amax = abs(W[k, k])
+        amax = abs(W[k, k].real) + abs(W[k, k].imag)
         for i in range(k + 1, n):
-            a = abs(W[i, k])
+            a = abs(W[i, k].real) + abs(W[i, k].imag)
             if a > amax:
                 amax = a
                 pk = i
@@ -335,13 +337,13 @@ def lu_factor(W, piv):
 
 @njit(cache=True)
 def lu_solve(LU, piv, b):
-    """Solve ``W y = b`` in place from the output of :func:`lu_factor`.
+    """Solve ``W y = b`` in place from the output of :func:`lu_factor` (real or complex).
 
     Parameters
     ----------
     LU, piv : ndarray, shapes (n, n) and (n,) int64
         Factors and pivots from :func:`lu_factor`.
-    b : ndarray, shape (n,)
+    b : ndarray, shape (n,), of the dtype of ``LU``
         Right-hand side, overwritten by the solution.
     """
     n = b.size

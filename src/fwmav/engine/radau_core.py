@@ -13,9 +13,9 @@ modules.  This one holds
   checked at import);
 * the simplified Newton iteration on the transformed stage system, which
   needs one real LU of ``(gamma/h) I - J`` and one complex LU of
-  ``((alpha + i beta)/h) I - J`` (small dense LUs: the complex one here,
-  the real one in :mod:`fwmav.engine.common`; numba's ``np.linalg`` costs
-  too much per call for n = 15-80), and the estimate of its rounding noise
+  ``((alpha + i beta)/h) I - J`` (both by the small dense LU of
+  :mod:`fwmav.engine.common`; numba's ``np.linalg`` costs too much per call
+  for n = 15-80), and the estimate of its rounding noise
   (:func:`rounding_level`).
 
 What is made of the converged stages (the filtered error estimate, the
@@ -102,79 +102,6 @@ STAGNATED = 4     # stopped decreasing at a level <= fstag: accepted as is
 
 
 @njit(cache=True)
-def lu_factor_complex(W, piv):
-    """Complex counterpart of :func:`fwmav.engine.common.lu_factor`.
-
-    Parameters
-    ----------
-    W : ndarray of complex128, shape (n, n)
-        Overwritten by ``L`` (unit lower) and ``U``.
-    piv : ndarray of int64, shape (n,)
-        Output: at step ``k`` rows ``k`` and ``piv[k]`` were swapped.
-
-    Returns
-    -------
-    bool
-        False if a pivot (chosen by ``|Re| + |Im|``) is zero or not finite.
-    """
-    n = W.shape[0]
-    for k in range(n):
-        pk = k
-        amax = abs(W[k, k].real) + abs(W[k, k].imag)
-        for i in range(k + 1, n):
-            a = abs(W[i, k].real) + abs(W[i, k].imag)
-            if a > amax:
-                amax = a
-                pk = i
-        if not (amax > 0.0 and amax < np.inf):
-            return False
-        piv[k] = pk
-        if pk != k:
-            for j in range(n):
-                tmp = W[k, j]
-                W[k, j] = W[pk, j]
-                W[pk, j] = tmp
-        inv = 1.0 / W[k, k]
-        for i in range(k + 1, n):
-            lik = W[i, k] * inv
-            W[i, k] = lik
-            if lik != 0.0:
-                for j in range(k + 1, n):
-                    W[i, j] -= lik * W[k, j]
-    return True
-
-
-@njit(cache=True)
-def lu_solve_complex(LU, piv, b):
-    """Solve ``W y = b`` in place with the factors of :func:`lu_factor_complex`.
-
-    Parameters
-    ----------
-    LU, piv : ndarray, shapes (n, n) complex128 and (n,) int64
-        Factors and pivots.
-    b : ndarray of complex128, shape (n,)
-        Right-hand side, overwritten by the solution.
-    """
-    n = b.size
-    for k in range(n):
-        pk = piv[k]
-        if pk != k:
-            tmp = b[k]
-            b[k] = b[pk]
-            b[pk] = tmp
-    for i in range(1, n):
-        s = b[i]
-        for j in range(i):
-            s -= LU[i, j] * b[j]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= LU[i, j] * b[j]
-        b[i] = s / LU[i, i]
-
-
-@njit(cache=True)
 def factorise(J, h, E1, piv1, E2, piv2):
     """LU factors of ``(gamma/h) I - J`` and ``((alpha + i beta)/h) I - J``.
 
@@ -201,7 +128,7 @@ def factorise(J, h, E1, piv1, E2, piv2):
         E2[i, i] += ca
     if not lu_factor(E1, piv1):
         return False
-    return lu_factor_complex(E2, piv2)
+    return lu_factor(E2, piv2)
 
 
 @njit(cache=True)
@@ -248,7 +175,7 @@ def newton_sweep(rhs, t, x, h, p, Z, W, F, xs, scal, E1, piv1, E2, piv2, cw):
         cw[i] = complex(g2 - alphn * W[1, i] + betan * W[2, i],
                         g3 - betan * W[1, i] - alphn * W[2, i])
     lu_solve(E1, piv1, F[0])
-    lu_solve_complex(E2, piv2, cw)
+    lu_solve(E2, piv2, cw)
     s2 = 0.0
     for i in range(n):
         d1, d2, d3 = F[0, i], cw[i].real, cw[i].imag
