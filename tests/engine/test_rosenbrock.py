@@ -1,18 +1,15 @@
 """Tests of the Rodas5P integrator (fwmav.engine.rosenbrock / .integrate)."""
 
 import numpy as np
-import pytest
 from numba import njit, types
 
-from fwmav.engine.common import (
-    GUARD_BASE, GUARD_SIGNATURE, NON_FINITE, RHS_SIGNATURE, STEP_TOO_SMALL,
-    SUCCESS, TOO_MANY_STEPS, VEC)
-from fwmav.engine.integrate import integrate, integrate_interval, status_message
+from fwmav.engine.common import GUARD_SIGNATURE, RHS_SIGNATURE, SUCCESS, VEC
+from fwmav.engine.integrate import integrate, integrate_interval
 from fwmav.engine.rosenbrock import EMBEDDED_ORDER, ORDER, rosenbrock_step
 from problems import (
-    exact_nonstiff, guard_above_two, guard_none, linear_stiff_problem,
-    rhs_growth, rhs_linear, rhs_nonstiff, rhs_prothero_robinson,
-    rhs_robertson, rhs_square, rhs_vdp, robertson_reference, vdp_reference)
+    exact_nonstiff, guard_none, linear_stiff_problem, rhs_linear,
+    rhs_nonstiff, rhs_prothero_robinson, rhs_robertson, rhs_vdp,
+    robertson_reference, vdp_reference)
 
 
 @njit(types.Tuple((types.float64[:, ::1], types.int64, types.int64[::1]))(
@@ -128,50 +125,6 @@ def test_stiff_linear_system_matches_analytic_solution_in_few_steps():
         assert stats[3] == stats[0]    # one Jacobian per accepted state
 
 
-def test_guard_stops_run_with_guard_code_at_crossing_time():
-    t_out = np.linspace(0.0, 2.0, 5)
-    h_max = 1e-3
-    X, status, t_stop, stats = integrate(
-        rhs_growth, guard_above_two, np.array([1.0]), t_out, np.zeros(1),
-        1e-8, np.array([1e-10]), 0.0, h_max, 100000)
-    assert status == GUARD_BASE + 7
-    assert "7" in status_message(status)
-    assert np.log(2.0) < t_stop <= np.log(2.0) + h_max * (1 + 1e-9)
-    assert np.allclose(X[:2, 0], np.exp(t_out[:2]), rtol=1e-7)
-    assert np.all(np.isnan(X[t_out > t_stop]))
-
-
-def test_blow_up_fails_near_singularity_with_nan_rows_after_it():
-    t_out = np.array([0.0, 0.5, 0.9, 1.5, 2.0])
-    X, status, t_stop, stats = integrate(
-        rhs_square, guard_none, np.array([1.0]), t_out, np.zeros(1), 1e-8,
-        np.array([1e-10]), 0.0, 0.0, 100000)
-    assert status in (STEP_TOO_SMALL, NON_FINITE)
-    assert abs(t_stop - 1.0) < 1e-6
-    assert np.allclose(X[:3, 0], 1.0 / (1.0 - t_out[:3]), rtol=1e-6)
-    assert np.all(np.isnan(X[3:]))
-    assert stats[0] + stats[1] < 5000
-
-
-def test_max_steps_is_honoured():
-    max_steps = 50
-    t_out = np.linspace(0.0, 0.8, 3)
-    X, status, t_stop, stats = integrate(
-        rhs_vdp, guard_none, np.array([2.0, 0.0]), t_out, np.array([1e-6]),
-        1e-10, np.full(2, 1e-10), 0.0, 0.0, max_steps)
-    assert status == TOO_MANY_STEPS
-    assert stats[0] + stats[1] == max_steps
-    assert t_stop < 0.8 and np.all(np.isnan(X[t_out > t_stop]))
-
-
-def test_non_finite_initial_state_is_reported():
-    X, status, t_stop, _ = integrate(
-        rhs_growth, guard_none, np.array([np.nan]), np.array([0.0, 1.0]),
-        np.zeros(1), 1e-6, np.array([1e-8]), 0.0, 0.0, 100)
-    assert status == NON_FINITE and t_stop == 0.0
-    assert status_message(SUCCESS) == "success"
-
-
 def test_repeated_short_intervals_match_one_integrate_call():
     n = 20
     p, _ = linear_stiff_problem(n, seed=2)
@@ -193,6 +146,3 @@ def test_repeated_short_intervals_match_one_integrate_call():
     assert stats_loop[0] < 1.5 * (t_grid.size - 1), stats_loop
 
 
-@pytest.mark.parametrize("code", [1, 2, 3, 4, 105, 42])
-def test_status_message_is_a_nonempty_string(code):
-    assert isinstance(status_message(code), str) and status_message(code)

@@ -15,8 +15,7 @@ ODEs I, Sec. II.4 (Hairer's RMS norm, safety 0.9, ratio in [0.2, 10]).
 import numpy as np
 from numba import njit, types
 
-from .common import (IVEC, MAT, NON_FINITE, RHS_TYPE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS,
-                     VEC, error_norm)
+from .common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS, error_norm
 
 ORDER = 5
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])

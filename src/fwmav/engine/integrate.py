@@ -31,16 +31,12 @@ status codes, first step and the other pieces shared with Radau IIA are in
 import numpy as np
 from numba import njit
 
-from fwmav.engine.common import (  # noqa: F401 (re-exported old names)
-    GUARD_BASE, GUARD_SIGNATURE, GUARD_TYPE, IVEC, MAT, NON_FINITE, RHS_SIGNATURE,
-    RHS_TYPE, SINGULAR, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS, VEC, all_finite,
-    check_interval, error_norm, fd_jacobian, initial_step, jacobian_floor, lu_solve,
-    start_run, status_message)
+from fwmav.engine.common import (
+    GUARD_BASE, GUARD_SIGNATURE, NON_FINITE, RHS_SIGNATURE, SINGULAR, STEP_TOO_SMALL,
+    SUCCESS, TOO_MANY_STEPS, all_finite, check_interval, error_norm, fd_jacobian,
+    initial_step, jacobian_floor, lu_solve, start_run, status_message)
 from fwmav.engine.rosenbrock import (
     EMBEDDED_ORDER, GAMMA, NSTAGES, fd_time_derivative, rodas5p_stages)
-
-#: Old name of :func:`fwmav.engine.common.all_finite`.
-_all_finite = all_finite
 
 __all__ = ["RHS_SIGNATURE", "GUARD_SIGNATURE", "SUCCESS", "NON_FINITE",
            "STEP_TOO_SMALL", "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE",
