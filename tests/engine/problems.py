@@ -8,10 +8,10 @@ directory on ``sys.path`` before importing a test file from it.
 """
 
 import numpy as np
-from numba import cfunc
+from numba import cfunc, njit
 from scipy.integrate import solve_ivp
 
-from fwmav.engine.common import GUARD_SIGNATURE, RHS_SIGNATURE
+from fwmav.engine.common import GUARD_SIGNATURE, RHS_SIGNATURE, SUCCESS
 
 
 @cfunc(RHS_SIGNATURE, cache=True)
@@ -163,3 +163,27 @@ def linear_stiff_problem(n=20, seed=1):
                          for t in t_out])
 
     return p, exact
+
+
+def interval_runner(integrate_interval):
+    """A compiled loop that calls an engine's ``integrate_interval`` once per grid interval,
+    carrying the proposed step over, as the sampled-data runner does.
+
+    Returns ``run(rhs, guard, x0, t_grid, p, rtol, atol) -> (X, status, stats)``.
+    """
+    @njit
+    def run(rhs, guard, x0, t_grid, p, rtol, atol):
+        x = x0.copy()
+        X = np.empty((t_grid.size, x.size))
+        X[0] = x
+        stats = np.zeros(4, dtype=np.int64)
+        h = 0.0
+        for k in range(1, t_grid.size):
+            status, t, h = integrate_interval(rhs, guard, x, t_grid[k - 1], t_grid[k], p,
+                                              rtol, atol, h, 0.0, 10000, stats)
+            if status != SUCCESS:
+                return X[:k], status, stats
+            X[k] = x
+        return X, SUCCESS, stats
+    return run
+

@@ -2,40 +2,22 @@
 
 import numpy as np
 import pytest
-from numba import njit, types
 from scipy.integrate import solve_ivp
 
-from fwmav.engine.common import GUARD_BASE, GUARD_SIGNATURE, RHS_SIGNATURE, SUCCESS, VEC
+from fwmav.engine.common import GUARD_BASE, SUCCESS
 from fwmav.engine.radau import (
     DENSE_DEFAULT, integrate, integrate_dense, integrate_interval,
     status_message)
 from fwmav.engine.radau_core import ORDER
 from fwmav.engine.radau_dense import radau_step
 from problems import (
-    exact_nonstiff, guard_above_two, guard_none, linear_stiff_problem,
+    exact_nonstiff, guard_above_two, guard_none, interval_runner, linear_stiff_problem,
     rhs_growth, rhs_linear, rhs_nonstiff,
     rhs_prothero_robinson, rhs_robertson, rhs_vdp,
     robertson_reference, vdp_reference)
 
 
-@njit(types.Tuple((types.float64[:, ::1], types.int64, types.int64[::1]))(
-    types.FunctionType(RHS_SIGNATURE), types.FunctionType(GUARD_SIGNATURE),
-    VEC, VEC, VEC, types.float64, VEC), cache=True)
-def run_sampled(rhs, guard, x0, t_grid, p, rtol, atol):
-    """Call integrate_interval once per grid interval from compiled code."""
-    x = x0.copy()
-    X = np.empty((t_grid.size, x.size))
-    X[0] = x
-    stats = np.zeros(4, dtype=np.int64)
-    h = 0.0
-    for k in range(1, t_grid.size):
-        status, t, h = integrate_interval(rhs, guard, x, t_grid[k - 1],
-                                          t_grid[k], p, rtol, atol, h, 0.0,
-                                          10000, stats)
-        if status != SUCCESS:
-            return X[:k], status, stats
-        X[k] = x
-    return X, SUCCESS, stats
+run_sampled = interval_runner(integrate_interval)
 
 
 def test_fixed_steps_converge_with_order_5():
