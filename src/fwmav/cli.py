@@ -208,12 +208,13 @@ def build_parser():
                         help="relative tolerance of the integrator (default: the scenario's)")
     common.add_argument("--duration", type=_positive_float, default=None,
                         help="override the scenario horizon, s")
-    p = sub.add_parser("simulate", parents=[common], help="run one scenario")
+    params = argparse.ArgumentParser(add_help=False)
+    params.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                        help="set a scenario field by its dotted name, e.g. "
+                             "--param model_error.mass_scale=1.1 (repeatable; VALUE is TOML)")
+    p = sub.add_parser("simulate", parents=[common, params], help="run one scenario")
     p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
     p.add_argument("--out", default="out", help="output directory (default: out)")
-    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
-                   help="set a scenario field by its dotted name, e.g. "
-                        "--param model_error.mass_scale=1.1 (repeatable; VALUE is TOML)")
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", parents=[common],
                        help="run the paper's four scenarios; write Figures 4-27 and metrics")
@@ -224,14 +225,12 @@ def build_parser():
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                    help="scenarios simulated in parallel (default: 2)")
     p.set_defaults(func=cmd_reproduce)
-    p = sub.add_parser("check", help="evaluate the paper's stability conditions (23), (37), "
+    p = sub.add_parser("check", parents=[params], help="evaluate the paper's stability conditions (23), (37), "
                                      "(60), (77) for a scenario on a vehicle")
     p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
     p.add_argument("--vehicle", default="hummingbird-robot",
                    help="shipped vehicle name or path to a vehicle TOML file "
                         "(default: hummingbird-robot)")
-    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
-                   help="set a scenario field by its dotted name (repeatable; VALUE is TOML)")
     p.set_defaults(func=cmd_check)
     p = sub.add_parser("sweep", help="run a grid or random sample of scenario fields; "
                                      "resumable, local or on a Dask cluster")
