@@ -24,6 +24,7 @@ from .errors import ConfigError
 from .references import sinusoid, sinusoid_values
 from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
+from .status import Outcome, describe
 from .vehicle.model import Vehicle, load_vehicle
 
 ATOL_PER_RTOL = 1e-3     # absolute tolerance = ATOL_PER_RTOL * rtol on every state ...
@@ -263,15 +264,12 @@ def precompile_on(pool, parts):
 
 
 def failure_message(status, t_stop):
-    """Human-readable reason a run stopped."""
-    if status == engine.SUCCESS:
-        return "ok"
-    if status == engine.GUARD_BASE + dynamics.PITCH_SINGULAR:
-        why = "|pitch| reached the limit (T(q) is singular at 90 deg)"
-    elif status == engine.GUARD_BASE + dynamics.BLOW_UP:
-        why = f"a state exceeded {STATE_LIMIT:g}"
-    else:
-        why = engine.status_message(status)
+    """Human-readable reason a run stopped (:mod:`fwmav.status`)."""
+    if status == Outcome.OK:
+        return Outcome.OK.message
+    why = describe(status)
+    if status == Outcome.STATE_LIMIT:
+        why += f" ({STATE_LIMIT:g})"
     return f"diverged at t = {t_stop:.6g} s: {why}"
 
 
@@ -303,4 +301,4 @@ def record(run, states, status, t_stop, stats, inputs=None):
         attitude_controller=KIND_NAMES[run.kind], t=run.t, signals=sig, status=int(status),
         message=failure_message(status, t_stop), t_stop=float(t_stop),
         stats=dict(zip(("steps", "rejected", "rhs_evaluations", "jacobians"),
-                       (int(s) for s in stats))))
+                       (int(s) for s in stats))), label=run.scenario.label)

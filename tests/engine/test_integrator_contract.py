@@ -76,7 +76,7 @@ def test_non_finite_initial_state_is_reported(engine):
         rhs_growth, guard_none, np.array([np.nan]), np.array([0.0, 1.0]),
         np.zeros(1), 1e-6, np.array([1e-8]), 0.0, 0.0, 100)
     assert status == NON_FINITE and t_stop == 0.0
-    assert engine.status_message(SUCCESS) == "success"
+    assert engine.status_message(SUCCESS) == "ok"
 
 
 @ENGINES

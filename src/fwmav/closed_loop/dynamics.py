@@ -16,6 +16,7 @@ from numba import cfunc, njit, types
 from ..disturbances import disturbance_into, taylor_disturbance_into
 from ..engine.common import GUARD_SIGNATURE, RHS_SIGNATURE
 from ..linalg3 import load3, load33, store3
+from ..status import GUARD_BASE, Outcome
 from ..vehicle.actuators import actuator_1
 from ..vehicle.attitude import attitude_acceleration_t
 from ..vehicle.kinematics import euler_trig
@@ -29,10 +30,12 @@ from .layout import (DQ, DQT, MODEL_BASED, NN_FULL_STATE, P_ACTUATOR, P_DEAD_ZON
                      P_TAYLOR_ORDER, P_TAYLOR_T0, PD,
                      PLANT_SIZE, Q, QT, gust_offset)
 
-# reasons the guard stops a run (the integrator reports GUARD_BASE + reason)
-PITCH_SINGULAR = 1     # |pitch| reached the limit: T(q) of eq. (1) is singular at ±90°
-BLOW_UP = 2            # a plant state left the plausible range
-CONTROLLER_DIVERGED = 3  # a controller state became non-finite (sampled-data runs)
+# reasons the guard stops a run (the integrator reports GUARD_BASE + reason; fwmav.status)
+PITCH_SINGULAR = Outcome.PITCH_LIMIT - GUARD_BASE   # |pitch| reached the limit: T(q) of (1)
+                                                   # is singular at ±90°
+BLOW_UP = Outcome.STATE_LIMIT - GUARD_BASE          # a plant state left the plausible range
+CONTROLLER_DIVERGED = Outcome.CONTROLLER_DIVERGED - GUARD_BASE   # a controller state became
+                                                   # non-finite (sampled-data runs)
 
 
 @njit(cache=True, error_model="numpy")

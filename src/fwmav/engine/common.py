@@ -24,6 +24,9 @@ collocation polynomial) and :mod:`fwmav.engine.radau` (its driver).
 import numpy as np
 from numba import njit, types
 
+from .. import status as _status
+from ..status import Outcome, describe
+
 VEC = types.float64[::1]
 MAT = types.float64[:, ::1]
 IVEC = types.int64[::1]
@@ -32,12 +35,13 @@ RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
 GUARD_SIGNATURE = types.int64(types.float64, VEC, VEC)
 GUARD_TYPE = types.FunctionType(GUARD_SIGNATURE)
 
-SUCCESS = 0
-NON_FINITE = 1
-STEP_TOO_SMALL = 2
-TOO_MANY_STEPS = 3
-SINGULAR = 4
-GUARD_BASE = 100
+# The integrators' status codes, from the one vocabulary of outcomes (fwmav.status).
+SUCCESS = int(Outcome.OK)
+NON_FINITE = int(Outcome.NON_FINITE)
+STEP_TOO_SMALL = int(Outcome.STEP_TOO_SMALL)
+TOO_MANY_STEPS = int(Outcome.TOO_MANY_STEPS)
+SINGULAR = int(Outcome.SINGULAR)
+GUARD_BASE = _status.GUARD_BASE
 
 __all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
            "GUARD_TYPE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
@@ -66,7 +70,7 @@ JAC_FLOOR = 1.0e-3
 
 
 def status_message(code):
-    """Human-readable description of a status code.
+    """Human-readable description of a status code (:mod:`fwmav.status`).
 
     Parameters
     ----------
@@ -77,17 +81,7 @@ def status_message(code):
     -------
     str
     """
-    code = int(code)
-    messages = {SUCCESS: "success",
-                NON_FINITE: "state or its derivative became non-finite",
-                STEP_TOO_SMALL: "step size fell below the minimum",
-                TOO_MANY_STEPS: "maximum number of steps reached",
-                SINGULAR: "stage matrix I/(gamma h) - J is singular"}
-    if code in messages:
-        return messages[code]
-    if code > GUARD_BASE:
-        return f"stopped by guard, reason code {code - GUARD_BASE}"
-    return f"unknown status {code}"
+    return describe(code)
 
 
 @njit(cache=True)

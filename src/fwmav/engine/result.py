@@ -110,6 +110,9 @@ class SimulationResult:
         Time reached; defaults to the last sample time (NaN if there is none).
     stats : Mapping[str, int], optional
         Solver counters (steps, right-hand-side evaluations, ...), free-form.
+    label : str, optional
+        How figures and tables name the run: the scenario and the fields set on it
+        (:attr:`fwmav.scenarios.model.Scenario.label`); defaults to ``scenario``.
 
     Raises
     ------
@@ -131,12 +134,13 @@ class SimulationResult:
     message: str = "ok"
     t_stop: float | None = None
     stats: Mapping[str, int] = field(default_factory=dict)
+    label: str = ""
 
     def __reduce__(self):
         # Read-only mappings do not pickle; rebuild from plain dicts (results cross processes).
         return (type(self), (self.scenario, self.vehicle, self.attitude_controller, self.t,
                              dict(self.signals), self.status, self.message, self.t_stop,
-                             dict(self.stats)))
+                             dict(self.stats), self.label))
 
     def __post_init__(self) -> None:
         t = _frozen_array(self.t, "t")
@@ -164,6 +168,7 @@ class SimulationResult:
         object.__setattr__(self, "status", int(self.status))
         object.__setattr__(self, "t_stop", float(t_stop))
         object.__setattr__(self, "stats", MappingProxyType(dict(self.stats)))
+        object.__setattr__(self, "label", str(self.label or self.scenario))
 
     def __getitem__(self, name: str) -> np.ndarray:
         """Return the signal ``name`` (``"t"`` gives the sample times)."""

@@ -77,6 +77,8 @@ class Scenario:
         Sampled-data controller rate (Hz); None for the paper's continuous-time loop.
     sensors, actuators, model_error, disturbance_extras
         The realism options of :mod:`fwmav.scenarios.realism`, "off" by default.
+    overrides : tuple of (str, value)
+        The fields set on the file by dotted name (``--param``, a sweep), in order.
     """
     name: str
     description: str
@@ -100,11 +102,32 @@ class Scenario:
     actuators: Actuators = field(default_factory=Actuators)
     model_error: ModelError = field(default_factory=ModelError)
     disturbance_extras: DisturbanceExtras = field(default_factory=DisturbanceExtras)
+    overrides: tuple = ()
+
+    @property
+    def label(self):
+        """The name and the fields set on the file, e.g. ``paper-pd [attitude.Kp=1e4]``.
+
+        Figures and tables tell runs apart by it: two runs of one scenario with
+        different ``--param`` values get different labels.
+        """
+        if not self.overrides:
+            return self.name
+        return f"{self.name} [{', '.join(f'{k}={_short(v)}' for k, v in self.overrides)}]"
 
     @property
     def kind(self):
         """Integer code of the attitude controller (see :mod:`fwmav.closed_loop.layout`)."""
         return KIND_NAMES.index(self.attitude_controller)
+
+
+def _short(value):
+    """A compact text of a TOML value for labels (``1e+04``, ``[0.9, 1, 1.1]``)."""
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_short(v) for v in value) + "]"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
 
 
 #: Optional gains with their defaults: the weight ``P`` of ``−P e_1`` in (18), (24), (46),
@@ -281,7 +304,11 @@ def load_scenario(name_or_path, overrides=None):
         if unknown:
             raise ConfigError(f"{path}: no field {', '.join(map(repr, unknown))} for a "
                               f"{controller} scenario (a misspelt name would change nothing)")
-    return scenario_from_dict(data, source=str(path))
+    scenario = scenario_from_dict(data, source=str(path))
+    if overrides:
+        from dataclasses import replace
+        scenario = replace(scenario, overrides=tuple((str(k), v) for k, v in overrides.items()))
+    return scenario
 
 
 def shipped_scenarios():

@@ -15,11 +15,12 @@ import numpy as np
 
 from ..analysis.metrics import LOOPS, default_window, metrics_table
 from ..errors import ConfigError
+from ..status import Outcome
 
 #: ``status`` of a run whose inputs were rejected (e.g. a sampled gain that is negative).
-INVALID = -1
+INVALID = int(Outcome.INVALID_INPUT)
 #: ``status`` of a run that raised an unexpected error.
-CRASHED = -2
+CRASHED = int(Outcome.CRASHED)
 
 
 def flatten(overrides):
