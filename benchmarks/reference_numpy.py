@@ -6,10 +6,10 @@ with fwmav's compiled core (only the data: scenario and vehicle files through fw
 the parameter choices of docs/paper-notes.md), so it doubles as an independent check of the
 equations: ``tests/closed_loop/test_reference.py`` compares the two right-hand sides.
 """
+from types import SimpleNamespace
+
 import numpy as np
 from scipy.integrate import solve_ivp
-
-from fwmav.simulation import build_run
 
 
 def T(q):
@@ -40,8 +40,10 @@ def skew(v):
 class Reference:
     """The closed loop of one scenario on one vehicle as a NumPy right-hand side."""
 
-    def __init__(self, scenario, vehicle):
-        run = build_run(scenario, vehicle)   # only for x0 and the nominal/HGO parameters
+    def __init__(self, scenario, vehicle, run=None):
+        if run is None:
+            from fwmav.simulation import build_run
+            run = build_run(scenario, vehicle)   # only for x0 and the nominal/HGO parameters
         self.run, self.sc, self.v = run, scenario, vehicle
         g, gp = scenario.attitude_gains, scenario.position_gains
         self.kind = scenario.attitude_controller
@@ -55,6 +57,37 @@ class Reference:
         if scenario.network is not None:
             self.centres, self.width = scenario.network.centres(), scenario.network.width
             self.gamma, self.sigma = scenario.network.gamma, scenario.network.sigma
+
+    def to_arrays(self):
+        """Everything :meth:`from_arrays` needs, as plain arrays (for ``np.savez``)."""
+        sc, v, net = self.sc, self.v, self.sc.network
+        out = dict(kind=self.kind, reference=sc.reference, disturbance=sc.disturbance,
+                   gains=np.stack([self.k1, self.k2, np.eye(3) if self.k is None else self.k,
+                                   self.k3, self.k4, self.kd]),
+                   inertia=v.inertia, mass=v.mass, gravity=v.gravity, p=self.run.p,
+                   x0=self.run.x0, t=self.run.t)
+        if net is not None:
+            out.update(centres=net.centres(), width=net.width, gamma=net.gamma,
+                       sigma=net.sigma)
+        return out
+
+    @classmethod
+    def from_arrays(cls, a):
+        """The reference rebuilt from :meth:`to_arrays`, without importing fwmav."""
+        g = a["gains"]
+        kind = str(a["kind"])
+        gains = {"Kp": g[0], "Kd": g[1]} if kind == "pd" else \
+            {"K1": g[0], "K2": g[1], "observer_gain": g[2]}
+        network = None if "centres" not in a else SimpleNamespace(
+            centres=lambda: a["centres"], width=float(a["width"]), gamma=a["gamma"],
+            sigma=a["sigma"])
+        sc = SimpleNamespace(attitude_controller=kind, attitude_gains=gains,
+                             position_gains={"K3": g[3], "K4": g[4], "observer_gain": g[5]},
+                             reference=a["reference"], disturbance=a["disturbance"],
+                             network=network)
+        v = SimpleNamespace(inertia=a["inertia"], mass=float(a["mass"]),
+                            gravity=float(a["gravity"]))
+        return cls(sc, v, SimpleNamespace(p=a["p"], x0=a["x0"], t=a["t"]))
 
     def ref(self, t):
         a, w, ph, c = self.sc.reference
@@ -121,3 +154,23 @@ class Reference:
         t_eval = self.run.t if t_eval is None else t_eval
         return solve_ivp(self.rhs, (t_eval[0], t_eval[-1]), self.run.x0, method="Radau",
                          t_eval=t_eval, rtol=rtol, atol=rtol * atol_per_rtol)
+
+
+def main(argv=None):
+    """``python reference_numpy.py RUN.npz OUT.csv RTOL``: one whole reference process.
+
+    Loads a run saved with :meth:`Reference.to_arrays`, integrates it and writes the states
+    at the output times as CSV, importing only NumPy and SciPy (``benchmarks/bench_startup.py``).
+    """
+    import sys
+    arrays_path, out, rtol = (argv or sys.argv[1:])[:3]
+    with np.load(arrays_path) as f:
+        ref = Reference.from_arrays({k: f[k] for k in f.files})
+    sol = ref.solve(float(rtol))
+    np.savetxt(out, np.column_stack([sol.t, sol.y.T]), delimiter=",", fmt="%.17g")
+    assert "numba" not in sys.modules and "fwmav" not in sys.modules, "reference imported fwmav"
+    return 0 if sol.success else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
