@@ -56,7 +56,7 @@ def cmd_check(args):
 
 def _parameters(pairs):
     """``NAME=VALUE`` pairs of ``--param`` as overrides; VALUE is a TOML value."""
-    import tomllib
+    from .config import tomllib         # tomli before Python 3.11
     overrides = {}
     for pair in pairs:
         name, sep, text = pair.partition("=")

@@ -51,11 +51,13 @@ def test_fingerprint_changes_with_what_defines_the_runs():
 
 @pytest.mark.parametrize("parameters, sweep, message", [
     ({"attitude.Kp": {"uniform": [1.0, 2.0]}}, {}, "grid sweep needs"),
-    ({"attitude.Kp": {"gamma": [1.0, 2.0]}}, {"mode": "random"}, "exactly one of"),
+    ({"attitude.Kp": {"gamma": [1.0, 2.0]}}, {"mode": "random"}, "unknown key 'gamma'"),
+    ({"attitude.Kp": {"uniform": [1.0, 2.0], "normal": [1.0, 0.1]}}, {"mode": "random"},
+     "exactly one of"),
     ({"attitude.Kp": {"uniform": [2.0, 1.0]}}, {"mode": "random"}, "low < high"),
     ({"attitude.Kp": {"loguniform": [0.0, 1.0]}}, {"mode": "random"}, "0 < low"),
-    ({"attitude.Kp": {"values": []}}, {}, "non-empty"),
-    ({"attitude.Kp": 3.0}, {}, "give a table"),
+    ({"attitude.Kp": {"values": []}}, {}, "at least 1 item"),
+    ({"attitude.Kp": 3.0}, {}, "must be a table"),
     ({}, {"mode": "latin"}, "mode must be"),
     ({}, {"mode": "random", "samples": 0}, "samples"),
 ])

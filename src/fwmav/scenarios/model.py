@@ -1,10 +1,11 @@
-"""Scenarios as data: the TOML schema, its validation and the :class:`Scenario` record.
+"""Scenarios as data: the :class:`Scenario` record, built from a validated scenario file.
 
 A scenario fixes everything of a run except the vehicle: the attitude and
 position controllers with their gains, references, disturbances, initial
 conditions and horizon. The paper's four simulations (Sec. V) are shipped as
 ``paper-pd``, ``paper-model-based``, ``paper-nn-full-state`` and
-``paper-nn-output-feedback``; any scenario runs on any vehicle.
+``paper-nn-output-feedback``; any scenario runs on any vehicle. The file format is
+declared once in :mod:`fwmav.schema.scenario` (docs/file-formats.md).
 """
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,19 +14,29 @@ from types import MappingProxyType
 import numpy as np
 
 from ..closed_loop.layout import KIND_NAMES
-from ..config import (as_float, as_spd_matrix, as_vector, read_toml, require,
-                      resolve_data_file)
+from ..config import read_toml, resolve_data_file
 from ..errors import ConfigError
+from ..schema import scenario as schema
+from ..schema.base import matrix, vector
+from ..schema.fields import (ATTITUDE_CONTROLLERS, nearest_field, scenario_fields,
+                             scenario_tables)
+from ..schema.messages import validate
+from ..schema.scenario import ScenarioFile
+from ..schema.tree import is_table, keys
 from .realism import (Actuators, DisturbanceExtras, ModelError, Sensors, actuators_from,
-                      disturbance_extras_from, model_error_from, sample_rate_from, sensors_from)
+                      disturbance_extras_from, model_error_from, sensors_from)
 
 DATA_DIR = Path(__file__).parent / "data"
 
-ATTITUDE_GAINS = {"pd": ("Kp", "Kd"),
-                  "model-based": ("K1", "K2", "observer_gain"),
-                  "nn-full-state": ("K1", "K2", "observer_gain"),
-                  "nn-output-feedback": ("K1", "K2", "observer_gain")}
-POSITION_GAINS = ("K3", "K4", "observer_gain")
+
+def _gain_names(table):
+    return tuple(k for k, f in keys(table).items() if k != "controller" and not is_table(f))
+
+
+#: The gains of each attitude controller and of the position controller (the value keys of
+#: their tables): symmetric positive-definite 3×3 matrices in :attr:`Scenario.attitude_gains`.
+ATTITUDE_GAINS = {c: _gain_names(t) for c, t in zip(ATTITUDE_CONTROLLERS, schema.ATTITUDE_TABLES)}
+POSITION_GAINS = _gain_names(schema.Position)
 
 
 @dataclass(frozen=True)
@@ -130,109 +141,54 @@ def _short(value):
     return str(value)
 
 
-#: Optional gains with their defaults: the weight ``P`` of ``−P e_1`` in (18), (24), (46),
-#: (73); the paper's laws have ``P = I`` (see fwmav.controllers.model_based).
-OPTIONAL_GAINS = {"e1_weight": 1.0}
+def _gains(table, names):
+    return MappingProxyType({n: matrix(getattr(table, n)) for n in names})
 
 
-def _gains(table, names, where, optional=()):
-    out = {}
-    for n in names:
-        out[n] = as_spd_matrix(require(table, n, where), f"{where} {n}")
-    for n in optional:
-        out[n] = as_spd_matrix(table.get(n, OPTIONAL_GAINS[n]), f"{where} {n}")
-    return MappingProxyType(out)
-
-
-def _sinusoids(data, section, source):
-    table = np.zeros((4, 6))
-    for j, (loop, cols) in enumerate((("attitude", slice(0, 3)), ("position", slice(3, 6)))):
-        sub = data.get(section, {}).get(loop, {})
-        where = f"{source} [{section}.{loop}]"
-        for i, key in enumerate(("amplitude", "frequency", "phase", "offset")):
-            table[i, cols] = as_vector(sub.get(key, 0.0), f"{where} {key}")
-    return table
+def _sinusoids(table):
+    """The (4, 6) table of rows amplitude, frequency, phase, offset for roll … z."""
+    return np.array([np.concatenate([vector(getattr(getattr(table, loop), key))
+                                     for loop in ("attitude", "position")])
+                     for key in ("amplitude", "frequency", "phase", "offset")])
 
 
 def scenario_from_dict(data, source="scenario"):
-    """Build and validate a :class:`Scenario` from parsed TOML."""
-    meta = require(data, "scenario", source)
-    att = require(data, "attitude", source)
-    pos = require(data, "position", source)
-    kind = require(att, "controller", f"{source} [attitude]")
-    if kind not in ATTITUDE_GAINS:
-        raise ConfigError(f"{source} [attitude] controller must be one of "
-                          f"{', '.join(ATTITUDE_GAINS)}; got {kind!r}")
-    if pos.get("controller", "model-based") != "model-based":
-        raise ConfigError(f"{source} [position] controller must be 'model-based'")
+    """Validate parsed TOML against :class:`fwmav.schema.scenario.ScenarioFile` and build
+    the :class:`Scenario`; :class:`ConfigError` naming ``source``, the table and the key."""
+    file = validate(ScenarioFile, data, source)
+    meta, att, pos = file.scenario, file.attitude, file.position
     network = None
-    if kind.startswith("nn-"):
-        net = att.get("network", {})
-        where = f"{source} [attitude.network]"
-        nodes = net.get("nodes", 16)
-        if not isinstance(nodes, int) or nodes < 1:
-            raise ConfigError(f"{where} nodes must be a positive integer, got {nodes!r}")
-        lo, hi = (as_float(v, f"{where} centre_range") for v in net.get("centre_range", [-1.0, 1.0]))
-        if not lo < hi:
-            raise ConfigError(f"{where} centre_range must be increasing")
-        gamma = as_vector(net.get("gamma", 100.0), f"{where} gamma")
-        sigma = as_vector(net.get("sigma", 0.02), f"{where} sigma")
-        if np.any(gamma <= 0) or np.any(sigma <= 0):
-            raise ConfigError(f"{where} gamma and sigma must be positive")
-        network = Network(nodes, (lo, hi), as_float(net.get("width", 2.0), f"{where} width",
-                                                    positive=True), gamma, sigma)
-    nominal = att.get("nominal_model", {})
-    where = f"{source} [attitude.nominal_model]"
-    nominal_inertia = nominal.get("inertia", "principal")
-    if isinstance(nominal_inertia, str):
-        if nominal_inertia not in ("principal", "true"):
-            raise ConfigError(f"{where} inertia must be 'principal', 'true' or a 3x3 matrix")
-    else:
-        nominal_inertia = as_spd_matrix(nominal_inertia, f"{where} inertia")
-    hgo = att.get("high_gain_observer", {})
-    where = f"{source} [attitude.high_gain_observer]"
-    eps = hgo.get("epsilon", "auto")
-    if eps != "auto":
-        eps = as_float(eps, f"{where} epsilon", positive=True)
-    init = data.get("initial", {})
-    initial = np.concatenate([as_vector(init.get(k, 0.0), f"{source} [initial] {k}")
-                              for k in ("attitude", "attitude_rate", "position", "velocity")])
-    duration = as_float(meta.get("duration", 20.0), f"{source} duration", positive=True)
-    step = as_float(meta.get("output_step", 0.01), f"{source} output_step", positive=True)
-    if step > duration:
-        raise ConfigError(f"{source} output_step must not exceed duration")
-    sample_rate = sample_rate_from(data, source)
-    if sample_rate is not None:
-        per_output = step * sample_rate
-        if per_output < 1 - 1e-9 or abs(per_output - round(per_output)) > 1e-6:
-            raise ConfigError(f"{source} output_step ({step:g} s) must be a whole number of "
-                              f"controller sample periods (1/{sample_rate:g} s)")
+    if isinstance(att, schema.NNFullState):
+        net = att.network
+        network = Network(net.nodes, tuple(float(c) for c in net.centre_range),
+                          float(net.width), vector(net.gamma), vector(net.sigma))
+    nominal = getattr(att, "nominal_model", None) or schema.NominalModel()
+    hgo = getattr(att, "high_gain_observer", None) or schema.HighGainObserver()
+    rate = file.control.sample_rate
     return Scenario(
-        name=str(meta.get("name", Path(str(source)).stem)),
-        description=str(meta.get("description", "")),
-        duration=duration, output_step=step,
-        rtol=as_float(meta.get("rtol", 1e-8), f"{source} rtol", positive=True),
-        attitude_controller=kind,
-        attitude_gains=_gains(att, ATTITUDE_GAINS[kind], f"{source} [attitude]",
-                              () if kind == "pd" else ("e1_weight",)),
-        position_gains=_gains(pos, POSITION_GAINS, f"{source} [position]", ("e1_weight",)),
+        name=meta.name if meta.name is not None else Path(str(source)).stem,
+        description=meta.description,
+        duration=float(meta.duration), output_step=float(meta.output_step),
+        rtol=float(meta.rtol),
+        attitude_controller=att.controller,
+        attitude_gains=_gains(att, ATTITUDE_GAINS[att.controller]),
+        position_gains=_gains(pos, POSITION_GAINS),
         network=network,
-        nominal_inertia=nominal_inertia,
-        nominal_inertia_scale=as_float(nominal.get("inertia_scale", 1.0),
-                                       f"{source} [attitude.nominal_model] inertia_scale",
-                                       positive=True),
-        hgo_epsilon=eps,
-        hgo_lambda=as_float(hgo.get("lambda", 2.0), f"{where} lambda", positive=True),
-        reference=_sinusoids(data, "reference", source),
-        disturbance=_sinusoids(data, "disturbance", source),
-        initial=initial,
-        pitch_limit=np.deg2rad(as_float(meta.get("pitch_limit_deg", 85.0),
-                                        f"{source} pitch_limit_deg", positive=True)),
-        sample_rate=sample_rate,
-        sensors=sensors_from(data, source, sample_rate),
-        actuators=actuators_from(data, source),
-        model_error=model_error_from(data, source),
-        disturbance_extras=disturbance_extras_from(data, source),
+        nominal_inertia=nominal.inertia if isinstance(nominal.inertia, str)
+        else matrix(nominal.inertia),
+        nominal_inertia_scale=float(nominal.inertia_scale),
+        hgo_epsilon=hgo.epsilon if hgo.epsilon == "auto" else float(hgo.epsilon),
+        hgo_lambda=float(hgo.lambda_),
+        reference=_sinusoids(file.reference),
+        disturbance=_sinusoids(file.disturbance),
+        initial=np.concatenate([vector(getattr(file.initial, k))
+                                for k in ("attitude", "attitude_rate", "position", "velocity")]),
+        pitch_limit=np.deg2rad(float(meta.pitch_limit_deg)),
+        sample_rate=None if rate is None else float(rate),
+        sensors=sensors_from(file.sensors),
+        actuators=actuators_from(file.actuators),
+        model_error=model_error_from(file.model_error),
+        disturbance_extras=disturbance_extras_from(file.disturbance),
     )
 
 
@@ -256,54 +212,39 @@ def apply_overrides(data, overrides):
     return out
 
 
-def scenario_fields(controller):
-    """Every dotted field name a scenario with this attitude controller understands."""
-    loops = ("attitude", "position")
-    fields = {f"scenario.{k}" for k in ("name", "description", "duration", "output_step",
-                                         "rtol", "pitch_limit_deg")}
-    fields |= {"attitude.controller", "position.controller"}
-    fields |= {f"attitude.{g}" for g in ATTITUDE_GAINS.get(controller, ())}
-    fields |= {f"position.{g}" for g in POSITION_GAINS} | {"position.e1_weight"}
-    if controller != "pd":
-        fields.add("attitude.e1_weight")
-    if str(controller).startswith("nn-"):
-        fields |= {f"attitude.network.{k}" for k in ("nodes", "centre_range", "width", "gamma",
-                                                      "sigma")}
-        fields |= {"attitude.nominal_model.inertia", "attitude.nominal_model.inertia_scale"}
-    if controller == "nn-output-feedback":
-        fields |= {"attitude.high_gain_observer.epsilon", "attitude.high_gain_observer.lambda"}
-    for loop in loops:
-        fields |= {f"reference.{loop}.{k}" for k in ("amplitude", "frequency", "phase", "offset")}
-        fields |= {f"disturbance.{loop}.{k}" for k in ("amplitude", "frequency", "phase",
-                                                        "offset")}
-        fields |= {f"disturbance.{loop}.step.{k}" for k in ("time", "size")}
-        fields |= {f"disturbance.{loop}.gust.{k}" for k in ("std", "band", "components", "seed")}
-    fields |= {f"initial.{k}" for k in ("attitude", "attitude_rate", "position", "velocity")}
-    fields |= {"control.sample_rate"}
-    fields |= {f"sensors.{k}" for k in ("attitude_noise", "rate_noise", "position_noise",
-                                         "velocity_noise", "delay", "seed")}
-    fields |= {f"actuators.{k}_{w}" for k in ("torque", "force")
-               for w in ("limit", "dead_zone", "lag")}
-    fields |= {f"model_error.{k}" for k in ("inertia_scale", "products_of_inertia",
-                                             "mass_scale")}
-    return fields
+def check_override_names(overrides, data, source):
+    """Refuse a name in ``overrides`` that the scenario does not have (it would change
+    nothing) or that names a table; the names come from the declaration."""
+    attitude = data.get("attitude")
+    controller = overrides.get("attitude.controller",
+                               attitude.get("controller") if isinstance(attitude, dict) else None)
+    if controller not in ATTITUDE_CONTROLLERS:
+        return                      # validation reports the controller itself
+    known, tables = scenario_fields(controller), scenario_tables(controller)
+    for name in map(str, overrides):
+        if name in tables:
+            example = next(k for k in known if k.startswith(name + ".")
+                           and not k.endswith(".controller"))
+            raise ConfigError(f"{source}: cannot set {name!r}: it is a table, not a value; set "
+                              f"its fields, e.g. {example!r}")
+        if name not in known:
+            others = [c for c in ATTITUDE_CONTROLLERS if name in scenario_fields(c)]
+            hint = (f": it is a field of {', '.join(others)}" if others else
+                    f" (a misspelt name would change nothing){nearest_field(name, known)}")
+            raise ConfigError(f"{source}: no field {name!r} for a {controller} scenario{hint}")
 
 
 def load_scenario(name_or_path, overrides=None):
     """Load a shipped scenario by name (e.g. ``"paper-model-based"``) or a TOML file by path.
 
     ``overrides`` (optional) sets fields by dotted name before validation; see
-    :func:`apply_overrides`.
+    :func:`apply_overrides`. A name the scenario does not have is refused.
     """
     path = resolve_data_file(name_or_path, DATA_DIR, "scenario")
     data = read_toml(path)
     if overrides:
+        check_override_names(overrides, data, path)
         data = apply_overrides(data, overrides)
-        controller = data.get("attitude", {}).get("controller")
-        unknown = sorted(set(map(str, overrides)) - scenario_fields(controller))
-        if unknown:
-            raise ConfigError(f"{path}: no field {', '.join(map(repr, unknown))} for a "
-                              f"{controller} scenario (a misspelt name would change nothing)")
     scenario = scenario_from_dict(data, source=str(path))
     if overrides:
         from dataclasses import replace

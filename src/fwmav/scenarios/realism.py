@@ -16,14 +16,15 @@ TOML section               meaning
 step]``, ``…gust]``        (``std``, ``band`` in Hz, ``components``, ``seed``) per loop
 =========================  =================================================================
 
-Numbers may be scalars (all three axes) or lists of three.
+Numbers may be scalars (all three axes) or lists of three. The tables are declared in
+:mod:`fwmav.schema.realism` (every field with its unit: docs/file-formats.md); the
+functions here turn the validated tables into the records below.
 """
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import as_float, as_vector
-from ..errors import ConfigError
+from ..schema.base import vector
 
 LOOPS = (("attitude", slice(0, 3)), ("position", slice(3, 6)))
 
@@ -81,90 +82,50 @@ class DisturbanceExtras:
     gust_seed: int = 0
 
 
-def _vec(table, key, default, where, *, nonnegative=False, positive=False):
-    v = as_vector(table.get(key, default), f"{where} {key}")
-    if nonnegative and np.any(v < 0):
-        raise ConfigError(f"{where} {key} must not be negative")
-    if positive and np.any(v <= 0):
-        raise ConfigError(f"{where} {key} must be positive")
-    return v
+NOISES = ("attitude_noise", "rate_noise", "position_noise", "velocity_noise")
 
 
-def _int(table, key, default, where, minimum):
-    v = table.get(key, default)
-    if not isinstance(v, int) or isinstance(v, bool) or v < minimum:
-        raise ConfigError(f"{where} {key} must be an integer >= {minimum}, got {v!r}")
-    return v
+def sensors_from(table):
+    """:class:`Sensors` from a validated ``[sensors]`` table (:class:`fwmav.schema.realism.Sensors`)."""
+    std = np.concatenate([vector(getattr(table, k)) for k in NOISES])
+    return Sensors(std, float(table.delay), table.seed)
 
 
-def sample_rate_from(data, source):
-    """``[control] sample_rate`` in Hz, or None for the paper's continuous-time control."""
-    rate = data.get("control", {}).get("sample_rate")
-    return None if rate is None else as_float(rate, f"{source} [control] sample_rate",
-                                              positive=True)
-
-
-def sensors_from(data, source, sample_rate):
-    sec = data.get("sensors", {})
-    where = f"{source} [sensors]"
-    std = np.concatenate([_vec(sec, k, 0.0, where, nonnegative=True)
-                          for k in ("attitude_noise", "rate_noise", "position_noise",
-                                    "velocity_noise")])
-    delay = as_float(sec.get("delay", 0.0), f"{where} delay", nonnegative=True)
-    sensors = Sensors(std, delay, _int(sec, "seed", 0, where, 0))
-    if sensors.active and sample_rate is None:
-        raise ConfigError(f"{where} noise and delay need a sampled-data controller: "
-                          "set [control] sample_rate")
-    if sample_rate is not None and delay > 0:
-        samples = delay * sample_rate
-        if abs(samples - round(samples)) > 1e-6:
-            raise ConfigError(f"{where} delay must be a whole number of sample periods "
-                              f"(1/{sample_rate:g} s), got {delay:g} s")
-    return sensors
-
-
-def actuators_from(data, source):
-    sec = data.get("actuators", {})
-    where = f"{source} [actuators]"
-    limit = np.concatenate([_vec(sec, f"{k}_limit", np.inf, where, positive=True)
-                            if f"{k}_limit" in sec else np.full(3, np.inf)
-                            for k in ("torque", "force")])
-    dead = np.concatenate([_vec(sec, f"{k}_dead_zone", 0.0, where, nonnegative=True)
-                           for k in ("torque", "force")])
-    lag = np.concatenate([_vec(sec, f"{k}_lag", 0.0, where, nonnegative=True)
-                          for k in ("torque", "force")])
+def actuators_from(table):
+    """:class:`Actuators` from a validated ``[actuators]`` table; no limit is ``inf``."""
+    limit = np.concatenate([np.full(3, np.inf) if v is None else vector(v)
+                            for v in (table.torque_limit, table.force_limit)])
+    dead = np.concatenate([vector(table.torque_dead_zone), vector(table.force_dead_zone)])
+    lag = np.concatenate([vector(table.torque_lag), vector(table.force_lag)])
     return Actuators(limit, dead, lag)
 
 
-def model_error_from(data, source):
-    sec = data.get("model_error", {})
-    where = f"{source} [model_error]"
-    known = sec.get("products_of_inertia", True)
-    if not isinstance(known, bool):
-        raise ConfigError(f"{where} products_of_inertia must be true (known) or false")
-    return ModelError(_vec(sec, "inertia_scale", 1.0, where, positive=True), known,
-                      as_float(sec.get("mass_scale", 1.0), f"{where} mass_scale", positive=True))
+def model_error_from(table):
+    """:class:`ModelError` from a validated ``[model_error]`` table."""
+    return ModelError(vector(table.inertia_scale), table.products_of_inertia,
+                      float(table.mass_scale))
 
 
-def disturbance_extras_from(data, source):
+def disturbance_extras_from(table):
+    """:class:`DisturbanceExtras` from a validated ``[disturbance]`` table.
+
+    A loop without a step table has no step (``inf``). The gusts' band, components and
+    seed are shared by the loops: the position loop's gust table overrides those of the
+    attitude loop (its band always; components and seed where it gives them).
+    """
     out = DisturbanceExtras()
     step_time, step_size = out.step_time.copy(), out.step_size.copy()
     gust_std = out.gust_std.copy()
     band, components, seed = out.gust_band, out.gust_components, out.gust_seed
     for loop, cols in LOOPS:
-        sec = data.get("disturbance", {}).get(loop, {})
-        if "step" in sec:
-            where = f"{source} [disturbance.{loop}.step]"
-            step_time[cols] = _vec(sec["step"], "time", 0.0, where, nonnegative=True)
-            step_size[cols] = _vec(sec["step"], "size", 0.0, where)
-        if "gust" in sec:
-            g = sec["gust"]
-            where = f"{source} [disturbance.{loop}.gust]"
-            gust_std[cols] = _vec(g, "std", 0.0, where, nonnegative=True)
-            lo, hi = (as_float(v, f"{where} band") for v in g.get("band", [0.0, 1.0]))
-            if not 0 <= lo < hi:
-                raise ConfigError(f"{where} band must be [low, high] Hz with 0 <= low < high")
-            band = (lo, hi)
-            components = _int(g, "components", components, where, 1)
-            seed = _int(g, "seed", seed, where, 0)
+        sec = getattr(table, loop)
+        if sec.step is not None:
+            step_time[cols] = vector(sec.step.time)
+            step_size[cols] = vector(sec.step.size)
+        if sec.gust is not None:
+            gust_std[cols] = vector(sec.gust.std)
+            band = tuple(float(b) for b in sec.gust.band)
+            given = sec.gust.model_fields_set          # unset: kept from the attitude loop
+            components = sec.gust.components if "components" in given else components
+            seed = sec.gust.seed if "seed" in given else seed
     return DisturbanceExtras(step_time, step_size, gust_std, band, components, seed)

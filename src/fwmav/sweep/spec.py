@@ -34,10 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import as_float, read_toml, require
+from ..config import read_toml
 from ..errors import ConfigError
-
-DISTRIBUTIONS = ("uniform", "loguniform", "normal", "integers", "values")
+from ..schema.messages import validate
+from ..schema.sweep import DISTRIBUTIONS, SweepFile  # noqa: F401 (DISTRIBUTIONS: API)
 
 
 @dataclass(frozen=True)
@@ -123,88 +123,59 @@ def _random(parameters, samples, seed):
     return [{n: _python(draws[n][i]) for n in parameters} for i in range(samples)]
 
 
-def _parameter(name, table, mode, where):
-    if not isinstance(table, dict):
-        raise ConfigError(f"{where}: give a table such as {{ values = [...] }} or "
-                          f"{{ uniform = [low, high] }}")
-    kinds = [k for k in DISTRIBUTIONS if k in table]
-    unknown = set(table) - set(DISTRIBUTIONS) - {"size"}
-    if unknown or len(kinds) != 1:
-        raise ConfigError(f"{where}: exactly one of {', '.join(DISTRIBUTIONS)} (and optionally "
-                          f"size), got {sorted(table)}")
-    kind = kinds[0]
-    if mode == "grid" and kind != "values":
-        raise ConfigError(f"{where}: a grid sweep needs 'values = [...]'")
-    args = table[kind]
-    if not isinstance(args, list) or not args:
-        raise ConfigError(f"{where} {kind} must be a non-empty list")
-    if kind in ("uniform", "loguniform", "normal", "integers"):
-        if len(args) != 2:
-            raise ConfigError(f"{where} {kind} must be [a, b]")
-        a, b = (as_float(x, f"{where} {kind}") for x in args)
-        if kind in ("uniform", "integers") and not a < b:
-            raise ConfigError(f"{where} {kind} needs low < high")
-        if kind == "loguniform" and not 0 < a < b:
-            raise ConfigError(f"{where} loguniform needs 0 < low < high")
-        if kind == "normal" and not b >= 0:
-            raise ConfigError(f"{where} normal needs a non-negative standard deviation")
-        args = [int(a), int(b)] if kind == "integers" else [a, b]
-    size = table.get("size", 1)
-    if not isinstance(size, int) or isinstance(size, bool) or size < 1:
-        raise ConfigError(f"{where} size must be a positive integer")
-    if size > 1 and kind == "values":
-        raise ConfigError(f"{where}: size applies to drawn parameters, give lists in values")
-    return {"kind": kind, "args": args, "size": size, "values": table.get("values")}
+def _parameter(table):
+    """The validated ``[parameters."<field>"]`` table as the dict :meth:`SweepSpec.runs` reads."""
+    kind = table.kind
+    args = list(getattr(table, kind))
+    if kind in ("uniform", "loguniform", "normal"):
+        args = [float(a) for a in args]
+    return {"kind": kind, "args": args, "size": table.size, "values": table.values}
 
 
 def spec_from_dict(data, source="sweep"):
-    """Validate a parsed sweep file (see the module docstring)."""
-    meta = require(data, "sweep", source)
-    where = f"{source} [sweep]"
-    scenarios = meta.get("scenarios", meta.get("scenario"))
-    if isinstance(scenarios, str):
-        scenarios = [scenarios]
-    if not scenarios or not all(isinstance(s, str) for s in scenarios):
-        raise ConfigError(f"{where}: 'scenarios' must list one or more scenario names or paths")
-    mode = meta.get("mode", "grid")
-    if mode not in ("grid", "random"):
-        raise ConfigError(f"{where} mode must be 'grid' or 'random', got {mode!r}")
-    samples = meta.get("samples", 1)
-    seed = meta.get("seed", 0)
-    for key, value in (("samples", samples), ("seed", seed)):
-        if not isinstance(value, int) or isinstance(value, bool) or value < (1 if key ==
-                                                                             "samples" else 0):
-            raise ConfigError(f"{where} {key} must be a {'positive' if key == 'samples' else 'non-negative'} integer")
-    duration = meta.get("duration")
-    rtol = meta.get("rtol")
-    params = data.get("parameters", {})
-    parsed = {str(name): _parameter(name, table, mode, f"{source} [parameters.\"{name}\"]")
-              for name, table in params.items()}
+    """Validate a parsed sweep file against :class:`fwmav.schema.sweep.SweepFile` (see the
+    module docstring)."""
+    file = validate(SweepFile, data, source)
+    meta = file.sweep
+    scenarios = [meta.scenarios] if isinstance(meta.scenarios, str) else meta.scenarios
     return SweepSpec(
-        source=str(source), scenarios=tuple(scenarios),
-        vehicle=str(meta.get("vehicle", "hummingbird-robot")), mode=mode, samples=samples,
-        seed=seed,
-        duration=None if duration is None else as_float(duration, f"{where} duration",
-                                                        positive=True),
-        rtol=None if rtol is None else as_float(rtol, f"{where} rtol", positive=True),
-        parameters=parsed)
+        source=str(source), scenarios=tuple(scenarios), vehicle=meta.vehicle, mode=meta.mode,
+        samples=meta.samples, seed=meta.seed,
+        duration=None if meta.duration is None else float(meta.duration),
+        rtol=None if meta.rtol is None else float(meta.rtol),
+        parameters={name: _parameter(p) for name, p in file.parameters.items()})
 
 
-VEHICLE_FIELDS = {"vehicle.mass", "vehicle.gravity", "vehicle.inertia", "vehicle.inertia_scale"}
+def _examples(p):
+    """Values that stand for a parameter when its type is checked: its ``values``, or the
+    centre of its distribution (``size`` times for a drawn vector)."""
+    if p["kind"] == "values":
+        return list(p["values"])
+    a, b = p["args"]
+    centre = {"uniform": 0.5 * (a + b), "loguniform": (a * b) ** 0.5, "normal": a,
+              "integers": a}[p["kind"]]
+    return [centre if p["size"] == 1 else [centre] * p["size"]]
 
 
 def check_fields(spec):
-    """Refuse parameter names that a scenario or the vehicle file would silently ignore."""
-    from ..config import resolve_data_file
-    from ..scenarios.model import DATA_DIR, scenario_fields
+    """Refuse parameter names that a scenario or the vehicle file does not have (they would
+    change nothing), and values their field cannot take; names and types come from the
+    declarations (:mod:`fwmav.schema`)."""
+    from ..scenarios.model import load_scenario
+    from ..schema.fields import nearest_field, scenario_fields, value_problem, vehicle_fields
     for scenario in spec.scenarios:
-        data = read_toml(resolve_data_file(scenario, DATA_DIR, "scenario"))
-        controller = data.get("attitude", {}).get("controller")
-        known = scenario_fields(controller) | VEHICLE_FIELDS
-        unknown = sorted(set(spec.parameters) - known)
-        if unknown:
-            raise ConfigError(f"{spec.source}: {scenario} ({controller}) has no field "
-                              f"{', '.join(map(repr, unknown))}")
+        controller = load_scenario(scenario).attitude_controller
+        known = {**scenario_fields(controller), **vehicle_fields()}
+        for name, p in spec.parameters.items():
+            where = f'{spec.source}: [parameters."{name}"]'
+            if name not in known:
+                raise ConfigError(f"{where}: {scenario} ({controller}) has no field {name!r}"
+                                  f"{nearest_field(name, known)}")
+            for value in _examples(p):
+                problem = value_problem(known[name], value)
+                if problem:
+                    what = "values" if p["kind"] == "values" else f"{p['kind']} (its centre)"
+                    raise ConfigError(f"{where} {what}: {name} {problem}")
 
 
 def load_spec(path):

@@ -2,15 +2,18 @@
 
 A vehicle is data: a TOML file with a ``[vehicle]`` table. Shipped vehicles live
 in ``fwmav/vehicle/data``; ``load_vehicle("unit")`` finds them by name and
-``load_vehicle("my.toml")`` reads a user's file.
+``load_vehicle("my.toml")`` reads a user's file. The format is declared once in
+:mod:`fwmav.schema.vehicle` (docs/file-formats.md).
 """
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from ..config import as_float, as_spd_matrix, read_toml, require, resolve_data_file
-from ..errors import ConfigError
+from ..config import read_toml, resolve_data_file
+from ..schema.base import matrix
+from ..schema.messages import validate
+from ..schema.vehicle import VehicleFile
 
 DATA_DIR = Path(__file__).parent / "data"
 
@@ -49,26 +52,17 @@ class Vehicle:
 
 
 def vehicle_from_dict(data, source="vehicle"):
-    """Build and validate a :class:`Vehicle` from the parsed TOML of a vehicle file."""
-    table = require(data, "vehicle", source)
-    where = f"{source} [vehicle]"
-    scale = as_float(table.get("inertia_scale", 1.0), f"{where} inertia_scale", positive=True)
-    raw = require(table, "inertia", where)
-    try:
-        inertia = as_spd_matrix(np.asarray(raw, dtype=float) * scale, f"{where} inertia")
-    except (TypeError, ValueError) as exc:
-        if isinstance(exc, ConfigError):
-            raise
-        raise ConfigError(f"{where} inertia must be a 3x3 list of numbers") from None
-    wing = {k: as_float(v, f"{where} wing.{k}", positive=True)
-            for k, v in table.get("wing", {}).items()}
+    """Validate parsed TOML against :class:`fwmav.schema.vehicle.VehicleFile` and build the
+    :class:`Vehicle`; :class:`ConfigError` naming ``source``, the table and the key."""
+    table = validate(VehicleFile, data, source).vehicle
+    wing = {k: float(v) for k, v in table.wing.model_dump().items() if v is not None}
     return Vehicle(
-        name=str(table.get("name", Path(str(source)).stem)),
-        mass=as_float(require(table, "mass", where), f"{where} mass", positive=True),
-        gravity=as_float(table.get("gravity", 9.81), f"{where} gravity", nonnegative=True),
-        inertia=inertia,
+        name=table.name if table.name is not None else Path(str(source)).stem,
+        mass=float(table.mass),
+        gravity=float(table.gravity),
+        inertia=matrix(table.inertia) * float(table.inertia_scale),
         wing=wing,
-        description=str(table.get("description", "")),
+        description=table.description,
     )
 
 

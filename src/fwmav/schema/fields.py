@@ -1,0 +1,71 @@
+"""The fields of each file format by dotted name, as ``--param`` and sweeps name them.
+
+>>> "attitude.Kp" in scenario_fields("pd"), "attitude.K1" in scenario_fields("pd")
+(True, False)
+"""
+import difflib
+import typing
+from functools import lru_cache
+
+from .base import value_message
+from .scenario import ATTITUDE_TABLES, ScenarioFile
+from .tree import leaves, tables
+from .vehicle import VehicleFile
+
+#: The attitude controllers a scenario may name, from the declaration.
+ATTITUDE_CONTROLLERS = tuple(typing.get_args(t.model_fields["controller"].annotation)[0]
+                             for t in ATTITUDE_TABLES)
+
+
+def _choose(controller):
+    return lambda tagged: tagged.members.get(controller)
+
+
+def scenario_fields(controller):
+    """``{dotted name: field}`` of every value a scenario with this attitude controller has."""
+    return leaves(ScenarioFile, _choose(controller))
+
+
+def scenario_tables(controller):
+    """The dotted names of the tables of such a scenario (``attitude``, ``sensors``, …)."""
+    return tables(ScenarioFile, _choose(controller))
+
+
+def vehicle_fields():
+    """``{dotted name: field}`` of a vehicle file (``vehicle.mass``, …)."""
+    return leaves(VehicleFile)
+
+
+def vehicle_tables():
+    return tables(VehicleFile)
+
+
+def nearest_field(name, known):
+    """``; did you mean 'x'?`` for the dotted name nearest to ``name`` (by its whole text, or
+    else by its last part: ``duraton`` -> ``scenario.duration``), or ``""``."""
+    close = difflib.get_close_matches(name, sorted(known), n=1)
+    if not close:
+        last = {}
+        for k in sorted(known):
+            last.setdefault(k.rsplit(".", 1)[-1], k)
+        close = [last[c] for c in difflib.get_close_matches(name.rsplit(".", 1)[-1], last, n=1)]
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+@lru_cache(maxsize=None)
+def _adapter(field):
+    from pydantic import ConfigDict, TypeAdapter
+    annotation = field.annotation
+    if field.metadata:
+        annotation = typing.Annotated[(annotation, *field.metadata)]
+    return TypeAdapter(annotation, config=ConfigDict(strict=True, allow_inf_nan=False))
+
+
+def value_problem(field, value):
+    """Why ``value`` is not valid for ``field`` (its type and range), or None."""
+    from pydantic import ValidationError
+    try:
+        _adapter(field).validate_python(value)
+    except ValidationError as exc:
+        return value_message(exc.errors()[0])
+    return None
