@@ -86,7 +86,7 @@ NOISES = ("attitude_noise", "rate_noise", "position_noise", "velocity_noise")
 
 
 def sensors_from(table):
-    """:class:`Sensors` from a validated ``[sensors]`` table (:class:`fwmav.schema.realism.Sensors`)."""
+    """:class:`Sensors` from a validated ``[sensors]`` table (:mod:`fwmav.schema.realism`)."""
     std = np.concatenate([vector(getattr(table, k)) for k in NOISES])
     return Sensors(std, float(table.delay), table.seed)
 

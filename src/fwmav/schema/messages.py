@@ -35,7 +35,8 @@ def describe(errors, model, source):
     """
     errors = sorted(errors, key=lambda e: e["type"] != "extra_forbidden")
     text = f"{source}: {_one(errors[0], model)}"
-    return text if len(errors) == 1 else f"{text} (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})"
+    more = len(errors) - 1
+    return text if not more else f"{text} (and {more} more problem{'s' if more > 1 else ''})"
 
 
 def table_name(path):
@@ -112,7 +113,8 @@ def _one(error, model):
             return f"{where}: unknown key {near[0]!r}; did you mean {tagged.tag!r}?"
         return f"{where}: missing field {tagged.tag!r} (one of {_tags(tagged)})"
     if kind == "union_tag_invalid":
-        return f"{where} {tagged.tag} must be one of {_tags(tagged)}; got {toml_text(error['ctx']['tag'])}"
+        return (f"{where} {tagged.tag} must be one of {_tags(tagged)}; "
+                f"got {toml_text(error['ctx']['tag'])}")
     if kind in ("model_type", "model_attributes_type", "dict_type") and not rest:
         return f"{where} must be a table, got {toml_text(got)}"
     name = "".join(f"[{r}]" if isinstance(r, int) else (f" {r}" if j == 0 else f".{r}")

@@ -70,7 +70,8 @@ class NominalModel(Table):
 
 class HighGainObserver(Table):
     """``[attitude.high_gain_observer]``: the rate estimate (42)-(43) of output feedback."""
-    epsilon: Annotated[Union[Literal["auto"], Positive], words_or(("auto",), "a positive number")] = Field(
+    epsilon: Annotated[Union[Literal["auto"], Positive],
+                       words_or(("auto",), "a positive number")] = Field(
         "auto", description="s, 1/epsilon is the observer's bandwidth; \"auto\": "
                             "0.1 lambda min eig(I_0) / max eig(K2)")
     lambda_: Positive = Field(2.0, alias="lambda",
