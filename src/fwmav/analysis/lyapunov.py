@@ -92,43 +92,59 @@ def coriolis_gain(inertia0, angles):
     return out
 
 
+# --- the e_1 term of every rate -----------------------------------------------------------
+
+def e1_rate(p, k1, shift=0.0):
+    """``2λ_min(sym(P K_1) − shift·I)/λ_max(P)``: the ``e_1`` term of ρ0–ρ3.
+
+    ``V`` weighs ``e_1`` with ``½ e_1ᵀ P e_1`` and ``V̇`` contains ``−e_1ᵀ P K_1 e_1``;
+    for ``P = I`` this is the paper's ``2λ_min(K_1)`` (``2λ_min(K_1 − c_2² I)`` in (58),
+    ``shift = c_2²/a``).
+    """
+    return 2.0 * (float(lambda_min(np.asarray(p) @ np.asarray(k1))) - shift) / float(lambda_max(p))
+
+
 # --- model-based control (18): eqs. (19)-(23) -------------------------------------------
 
 def damping_margin(k2, mdot, shift=0.5):
-    """``λ_min(K_2 − ½ Ṁ_r − shift·I)``, first condition of (23) (``shift`` = ½)."""
+    """``λ_min(K_2 − ½ Ṁ_r − shift·I)``, first condition of (23) (the paper: shift = ½ = a/2)."""
     return lambda_min(k2 - 0.5 * mdot) - shift
 
 
-def observer_margin(k, m_inv):
-    """``λ_min(K M⁻¹ − I)``: second condition of (23) (``M = M_r``) and of (77) (``M = M_t``)."""
-    return lambda_min(k @ m_inv) - 1.0
+def observer_margin(k, m_inv, shift=1.0):
+    """``λ_min(K M⁻¹ − shift·I)``: second condition of (23) (``M = M_r``) and of (77)
+    (``M = M_t``); the paper: shift = 1 = b/2 + 1/(2ac)."""
+    return lambda_min(k @ m_inv) - shift
 
 
-def rho0(k1, damping, m, observer):
-    """ρ0 of (21): ``min[2λ_min(K_1), 2 damping / λ_max(M_r), 2 observer]`` per sample."""
-    return np.minimum(np.minimum(2.0 * lambda_min(k1), 2.0 * damping / lambda_max(m)),
-                      2.0 * observer)
+def rho0(e1, damping, m, observer):
+    """ρ0 of (21): ``min[e1, 2 damping / λ_max(M_r), 2 observer]`` per sample.
+
+    ``e1`` is :func:`e1_rate` (the paper: ``2λ_min(K_1)``).
+    """
+    return np.minimum(np.minimum(e1, 2.0 * damping / lambda_max(m)), 2.0 * observer)
 
 
 # --- NN controllers (24), (46): eqs. (34)-(37), (57)-(60) -------------------------------
 
-def young_observer_margin(k, m0_inv, psi):
-    """``λ_min[K M_0⁻¹ − (‖K M_0⁻¹‖²/ψ + 1) I]``: last condition of (37) and of (60)."""
+def young_observer_margin(k, m0_inv, psi, shift=1.0):
+    """``λ_min[K M_0⁻¹ − (‖K M_0⁻¹‖²/ψ + shift) I]``: last condition of (37) and of (60)."""
     a = k @ m0_inv
-    return lambda_min(a) - norm2(a) ** 2 / psi - 1.0
+    return lambda_min(a) - norm2(a) ** 2 / psi - shift
 
 
-def psi_threshold(k, m0_inv):
+def psi_threshold(k, m0_inv, shift=1.0):
     """Smallest ψ for which :func:`young_observer_margin` is positive at every sample.
 
-    The margin is ``λ_min(sym A) − 1 − ‖A‖²/ψ`` (``A = K M_0⁻¹``), increasing in ψ
-    with supremum ``λ_min(sym A) − 1``; it is positive iff
-    ``ψ > ‖A‖² / (λ_min(sym A) − 1)``. Returns ``inf`` if ``λ_min(sym A) ≤ 1`` at
-    some sample (then no ψ works). Since ``‖A‖ ≥ λ_min(sym A)``, the threshold is
-    always at least 4: for ψ ≤ 4 the condition fails whatever the gains.
+    The margin is ``λ_min(sym A) − shift − ‖A‖²/ψ`` (``A = K M_0⁻¹``), increasing in
+    ψ with supremum ``λ_min(sym A) − shift``; it is positive iff
+    ``ψ > ‖A‖² / (λ_min(sym A) − shift)``. Returns ``inf`` if
+    ``λ_min(sym A) ≤ shift`` at some sample (then no ψ works). Since
+    ``‖A‖ ≥ λ_min(sym A)`` and ``x − x²/ψ ≤ ψ/4``, the threshold is always at least
+    ``4·shift``: for ψ ≤ 4 the paper's condition (shift = 1) fails whatever the gains.
     """
     a = k @ m0_inv
-    lo = lambda_min(a) - 1.0
+    lo = lambda_min(a) - shift
     if not np.all(lo > 0):
         return np.inf
     return float(np.max(norm2(a) ** 2 / lo))
@@ -139,30 +155,31 @@ def sigma_gamma(sigma, gamma):
     return float(np.min(np.asarray(sigma) * np.asarray(gamma)))
 
 
-def rho1(k1, k2, m0, observer, sigma, gamma):
-    """ρ1 of (35), with ``λ_max(M_0)`` where (35) prints ``λ_max(M_r)`` (V1 (31) has M_0)."""
-    terms = (np.full(len(m0), 2.0 * lambda_min(k1)),
-             2.0 * (lambda_min(k2) - 1.0) / lambda_max(m0),
-             2.0 * observer,
+def rho1(e1, damping, m0, observer, sigma, gamma):
+    """ρ1 of (35), with ``λ_max(M_0)`` where (35) prints ``λ_max(M_r)`` (V1 (31) has M_0).
+
+    ``min[e1, 2 damping/λ_max(M_0), 2·observer, min σ_iγ_i]``; ``damping`` is
+    ``λ_min(K_2 − a I)`` (the paper: ``K_2 − I``).
+    """
+    terms = (np.full(len(m0), e1), 2.0 * damping / lambda_max(m0), 2.0 * observer,
              np.full(len(m0), sigma_gamma(sigma, gamma)))
     return np.min(np.array(terms), axis=0)
 
 
-def rho2(k1, c2, k2, m0, observer, sigma, gamma):
+def rho2(e1, damping, m0, observer, sigma, gamma):
     """ρ2 of (58).
 
-    ``min[2λ_min(K_1 − c_2²I), 2λ_min(K_2 − 5/2 I)/λ_max(M_0), 2·observer, min σ_iγ_i/2]``.
+    ``min[e1, 2 damping/λ_max(M_0), 2·observer, min σ_iγ_i/2]`` with ``e1`` the
+    paper's ``2λ_min(K_1 − c_2²I)`` and ``damping`` its ``λ_min(K_2 − 5/2 I)``.
     """
-    terms = (np.full(len(m0), 2.0 * (lambda_min(k1) - c2 ** 2)),
-             2.0 * (lambda_min(k2) - 2.5) / lambda_max(m0),
-             2.0 * observer,
+    terms = (np.full(len(m0), e1), 2.0 * damping / lambda_max(m0), 2.0 * observer,
              np.full(len(m0), 0.5 * sigma_gamma(sigma, gamma)))
     return np.min(np.array(terms), axis=0)
 
 
 # --- position control (73): eqs. (74)-(77) ----------------------------------------------
 
-def rho3(k3, k4, mass, kd):
-    """ρ3 of (75): ``min[2λ_min(K_3), 2λ_min(K_4 − ½I)/m, 2λ_min(K_d/m − I)]`` (``M_t = m I``)."""
-    return float(min(2.0 * lambda_min(k3), 2.0 * (lambda_min(k4) - 0.5) / mass,
-                     2.0 * (lambda_min(kd) / mass - 1.0)))
+def rho3(e1, damping, mass, observer):
+    """ρ3 of (75): ``min[e1, 2 damping/m, 2 observer]`` (``M_t = m I``); the paper:
+    ``min[2λ_min(K_3), 2λ_min(K_4 − ½I)/m, 2λ_min(K_d/m − I)]``."""
+    return float(min(e1, 2.0 * damping / mass, 2.0 * observer))

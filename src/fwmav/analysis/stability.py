@@ -87,12 +87,14 @@ import numpy as np
 
 from . import lyapunov as ly
 from .stability_report import Condition, EnvelopeState, StabilityReport
+from .young import PAPER, auto_weights, uses_paper_weights
 from ..errors import ConfigError
 from ..references import sinusoid
 from ..scenarios.controller_model import high_gain_epsilon, nominal_inertia
 from ..scenarios.model import Scenario, load_scenario
 from ..vehicle.model import Vehicle, load_vehicle
 
+EYE = np.eye(3)
 MIN_SAMPLES = 2001
 SAMPLES_PER_PERIOD = 200
 
@@ -127,11 +129,11 @@ def reference_envelope(scenario, samples=None, times=None):
     return Envelope(t, q, dq, ddq)
 
 
-def _worst(loop, equation, name, expression, margins, env, implicit=False):
+def _worst(loop, equation, name, expression, margins, env, implicit=False, **kw):
     """The condition at its worst sample (NaN counts as −∞)."""
     m = np.where(np.isnan(margins), -np.inf, np.asarray(margins, dtype=float))
     i = int(np.argmin(m))
-    return Condition(loop, equation, name, expression, float(m[i]), env.state(i), implicit)
+    return Condition(loop, equation, name, expression, float(m[i]), env.state(i), implicit, **kw)
 
 
 def _min(values):
@@ -139,46 +141,62 @@ def _min(values):
     return float(np.min(np.where(np.isnan(v), -np.inf, v)))
 
 
-def _model_based(sc, veh, env, bad, out):
+def _weights(young, p, *suprema, **kw):
+    """Paper weights or :func:`~fwmav.analysis.young.auto_weights`, and the form's label."""
+    if uses_paper_weights(young, p):
+        return PAPER, ("paper" if np.array_equal(p, EYE) else "weighted")
+    return auto_weights(*suprema, **kw), "weighted"
+
+
+def _tag(w, form, used, extra=""):
+    """Keyword arguments of a :class:`Condition`: its form and the weights it uses."""
+    if w.rule == "paper":
+        text = "a=b=c=1" if used else ""
+    elif not w.feasible:
+        text = "none" if used else ""
+    else:
+        text = {"a": f"a={w.a:.3g}", "abc": w.format()}.get(used, "")
+    return {"form": form, "weights": text + extra}
+
+
+def _model_based(sc, veh, env, bad, out, young):
     g = sc.attitude_gains
+    p, k = g.get("e1_weight", EYE), g["observer_gain"]
     m, mdot = ly.plant_inertia(veh.inertia, env.angles, env.rates)
     prem = np.where(bad, -np.inf, ly.lambda_min(m))
-    damp = ly.damping_margin(g["K2"], mdot)
-    obs = np.where(bad, -np.inf, ly.observer_margin(g["observer_gain"], ly.safe_inverse(m, bad)))
+    sup_d = ly.damping_margin(g["K2"], mdot, 0.0)
+    sup_o = np.where(bad, -np.inf, ly.observer_margin(k, ly.safe_inverse(m, bad), 0.0))
+    w, form = _weights(young, p, _min(sup_d), 1, _min(sup_o))
+    damp, obs = sup_d - w.damping_shift(1), sup_o - w.observer_shift
+    paper = form == "paper"
     out["conditions"] += [
         _worst("attitude", "(16)", "sym(Mr) > 0", "V0 of (16) is positive definite: smallest "
-               "eigenvalue of the symmetric part of Mr = Ip T is positive", prem, env, True),
-        _worst("attitude", "(23)", "K2 - Mr'/2 - I/2 > 0", "smallest eigenvalue of the symmetric "
-               "part of K2 - (1/2) dMr/dt - (1/2) I is positive", damp, env),
-        _worst("attitude", "(23)", "K Mr^-1 - I > 0", "smallest eigenvalue of the symmetric part "
-               "of K Mr^-1 - I is positive (K: attitude observer gain)", obs, env)]
-    out["rates"]["rho0"] = _min(ly.rho0(g["K1"], damp, m, obs))
-    out["bounds"]["C0"] = out["c_beta"]
+               "eigenvalue of the symmetric part of Mr = Ip T is positive", prem, env, True,
+               **_tag(w, form, "")),
+        _worst("attitude", "(23)", "K2 - Mr'/2 - I/2 > 0" if paper else "K2 - Mr'/2 - (a/2) I > 0",
+               "smallest eigenvalue of the symmetric part of K2 - (1/2) dMr/dt - (a/2) I is "
+               "positive", damp, env, **_tag(w, form, "a")),
+        _worst("attitude", "(23)", "K Mr^-1 - I > 0" if paper else "K Mr^-1 - (b/2 + 1/(2ac)) I > 0",
+               "smallest eigenvalue of the symmetric part of K Mr^-1 - (b/2 + 1/(2ac)) I is "
+               "positive (K: attitude observer gain)", obs, env, **_tag(w, form, "abc"))]
+    out["rates"]["rho0"] = _min(ly.rho0(ly.e1_rate(p, g["K1"]), damp, m, obs))
+    out["bounds"]["C0"] = w.beta_factor * out["beta_rr"]
+    out["weights"]["attitude"] = w
 
 
-def _nn(sc, veh, env, bad, out, psi, output_feedback):
+def _nn(sc, veh, env, bad, out, psi, output_feedback, young):
     g, net = sc.attitude_gains, sc.network
     k1, k2, k = g["K1"], g["K2"], g["observer_gain"]
+    p = g.get("e1_weight", EYE)
     m0 = ly.nominal_inertia_stack(nominal_inertia(sc, veh), env.angles)
     m0_inv = ly.safe_inverse(m0, bad)
     lyap, sub = ("(52)", "2") if output_feedback else ("(31)", "1")
     eq = "(60)" if output_feedback else "(37)"
-    if psi is None:
-        star = ly.psi_threshold(k, m0_inv[~bad]) if np.any(~bad) else np.inf
-        psi_used = 2.0 * star if np.isfinite(star) and not np.any(bad) else np.inf
-        how = (f"auto: 2x the smallest value {star:.4g} for which {eq} holds over the envelope"
-               if np.isfinite(psi_used) else f"no finite psi{sub} satisfies {eq} on the envelope; "
-               "margin is its supremum lambda_min(sym(K M0^-1)) - 1")
-    else:
-        psi_used, how = float(psi), "given"
-    obs = np.where(bad, -np.inf, ly.young_observer_margin(k, m0_inv, psi_used))
-    out["parameters"][f"psi{sub}"] = psi_used
-    out["assumptions"].append(f"psi{sub} = {psi_used:.4g} ({how}); psi{sub} <= 4 can never "
-                              f"satisfy {eq}; a larger psi{sub} enlarges C{sub}")
-    conds = [_worst("attitude", lyap, "M0 > 0", f"V{sub} of {lyap} is positive definite: "
-                    "smallest eigenvalue of M0 = T' I0 T is positive",
-                    np.where(bad, -np.inf, ly.lambda_min(m0)), env, True)]
-    beta2 = out["c_beta"]
+    terms = 5 if output_feedback else 2
+    sup_d = float(ly.lambda_min(k2))
+    sup_o = _min(np.where(bad, -np.inf, ly.lambda_min(k @ m0_inv)))
+    sup_e1 = float(ly.lambda_min(p @ k1))
+    c2 = 0.0
     if output_feedback:
         eps, lam = high_gain_epsilon(sc, veh), sc.hgo_lambda
         acc = np.linalg.norm(env.accelerations, axis=1)
@@ -186,41 +204,113 @@ def _nn(sc, veh, env, bad, out, psi, output_feedback):
         kappa = ly.coriolis_gain(nominal_inertia(sc, veh), env.angles)
         c1 = float(np.max(kappa * eps * h2 * np.linalg.norm(env.rates, axis=1)))
         c2 = float(np.max(kappa)) * eps * h2 * float(ly.norm2(k1))
-        i = int(np.argmax(kappa))
         out["parameters"].update(epsilon=eps, h2=h2, c1=c1, c2=c2)
-        conds += [Condition("attitude", eq, "K1 - c2^2 I > 0", "smallest eigenvalue of K1 - c2^2 I "
-                            "is positive (c2 bounds C0(xr1, alpha_r1) xi2, (53))",
-                            float(ly.lambda_min(k1)) - c2 ** 2, env.state(i)),
-                  Condition("attitude", eq, "K2 - 5/2 I > 0", "smallest eigenvalue of K2 - (5/2) I "
-                            "is positive", float(ly.lambda_min(k2)) - 2.5)]
-        rho = ly.rho2(k1, c2, k2, m0, obs, net.sigma, net.gamma)
+    w, form = _weights(young, p, sup_d, terms, sup_o, **({"e1": sup_e1, "c2": c2}
+                                                         if output_feedback else {}))
+    paper, shift = form == "paper", w.observer_shift
+    conds = [_worst("attitude", lyap, "M0 > 0", f"V{sub} of {lyap} is positive definite: "
+                    "smallest eigenvalue of M0 = T' I0 T is positive",
+                    np.where(bad, -np.inf, ly.lambda_min(m0)), env, True, **_tag(w, form, ""))]
+    if psi is None:
+        star = ly.psi_threshold(k, m0_inv[~bad], shift) if np.any(~bad) else np.inf
+        psi_used = 2.0 * star if np.isfinite(star) and not np.any(bad) else np.inf
+        how = (f"auto: 2x the smallest value {star:.4g} for which {eq} holds over the envelope"
+               if np.isfinite(psi_used) else f"no finite psi{sub} satisfies {eq} on the envelope; "
+               f"margin is its supremum lambda_min(sym(K M0^-1)) - {shift:.4g}")
+    else:
+        psi_used, how = float(psi), "given"
+    obs = np.where(bad, -np.inf, ly.young_observer_margin(k, m0_inv, psi_used, shift))
+    damp = sup_d - w.damping_shift(terms)
+    out["parameters"][f"psi{sub}"] = psi_used
+    out["assumptions"].append(f"psi{sub} = {psi_used:.4g} ({how}); psi{sub} <= 4 (b/2 + 1/(2ac))"
+                              f" can never satisfy {eq}; a larger psi{sub} enlarges C{sub}")
+    beta = w.beta_factor * out["beta_rr"]
+    if output_feedback:
+        i = int(np.argmax(kappa))
+        e1 = sup_e1 - w.e1_shift(c2)
+        conds += [Condition("attitude", eq, "K1 - c2^2 I > 0" if paper else
+                            "sym(P K1) - (c2^2/a) I > 0", "smallest eigenvalue of sym(P K1) - "
+                            "(c2^2/a) I is positive (c2 bounds C0(xr1, alpha_r1) xi2, (53))",
+                            e1, env.state(i), **_tag(w, form, "a")),
+                  Condition("attitude", eq, "K2 - 5/2 I > 0" if paper else "K2 - (5a/2) I > 0",
+                            "smallest eigenvalue of K2 - (5a/2) I is positive", damp,
+                            **_tag(w, form, "a"))]
+        rho = ly.rho2(ly.e1_rate(p, k1, w.e1_shift(c2)), damp, m0, obs, net.sigma, net.gamma)
         l_sum = float(np.sum(2.0 * net.nodes / net.sigma))
-        known = c1 ** 2 + 0.5 * (float(ly.norm2(k2)) ** 2 + l_sum) * eps ** 2 * h2 ** 2 + beta2
+        known = (c1 ** 2 / w.a + 0.5 * (float(ly.norm2(k2)) ** 2 / w.a + l_sum) * eps ** 2 * h2 ** 2
+                 + beta) if w.feasible else np.inf
         out["assumptions"] += [
             f"epsilon = {eps:.4g} s (high-gain observer), h2 = lambda1 max|xr1d''| = {h2:.4g} "
             f"(xi2 = -epsilon lambda1 xr1'' + O(epsilon^2)), c1 = {c1:.4g}, c2 = {c2:.4g} "
             "(from |C0(q, v) y| <= kappa |v| |y|, max over the envelope)",
             f"|S_i| <= s_i = sqrt(nodes) = {math.sqrt(net.nodes):.4g}, l_i = nodes = {net.nodes}"]
     else:
-        conds.append(Condition("attitude", eq, "K2 - I > 0", "smallest eigenvalue of K2 - I is "
-                               "positive", float(ly.lambda_min(k2)) - 1.0))
-        rho = ly.rho1(k1, k2, m0, obs, net.sigma, net.gamma)
-        known = beta2
-    conds.append(_worst("attitude", eq, f"K M0^-1 - (|K M0^-1|^2/psi{sub} + 1) I > 0",
+        conds.append(Condition("attitude", eq, "K2 - I > 0" if paper else "K2 - a I > 0",
+                               "smallest eigenvalue of K2 - a I is positive", damp,
+                               **_tag(w, form, "a")))
+        rho = ly.rho1(ly.e1_rate(p, k1), damp, m0, obs, net.sigma, net.gamma)
+        known = beta
+    extra = "1" if paper else "b/2 + 1/(2ac)"
+    conds.append(_worst("attitude", eq, f"K M0^-1 - (|K M0^-1|^2/psi{sub} + {extra}) I > 0",
                         f"smallest eigenvalue of the symmetric part of K M0^-1 - (|K M0^-1|^2/"
-                        f"psi{sub} + 1) I is positive (K: attitude observer gain)", obs, env))
+                        f"psi{sub} + {extra}) I is positive (K: attitude observer gain)", obs, env,
+                        **_tag(w, form, "abc", f" psi={psi_used:.3g}")))
     out["conditions"] += conds
     out["rates"][f"rho{sub}"] = _min(np.where(bad, -np.inf, rho))
     out["bounds"][f"C{sub}"] = None
     out["bounds"][f"C{sub}_known"] = known
+    out["weights"]["attitude"] = w
     out["assumptions"].append(f"C{sub} needs |W*_i| and the NN error bound eps_bar"
                               + (" and |St_i|" if output_feedback else "")
                               + f" (unknown): not computable; C{sub}_known is its computable "
                               f"part (a lower bound)")
 
 
-def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, psi=None):
-    """Evaluate the paper's stability conditions for ``scenario`` on ``vehicle``.
+def _position(sc, veh, out, young):
+    gp, mass = sc.position_gains, veh.mass
+    p, kd = gp.get("e1_weight", EYE), gp["observer_gain"]
+    sup_d = float(ly.lambda_min(gp["K4"]))
+    sup_o = float(ly.observer_margin(kd, EYE / mass, 0.0))
+    w, form = _weights(young, p, sup_d, 1, sup_o)
+    damp, obs = sup_d - w.damping_shift(1), sup_o - w.observer_shift
+    paper = form == "paper"
+    out["conditions"] += [
+        Condition("position", "(77)", "K4 - I/2 > 0" if paper else "K4 - (a/2) I > 0",
+                  "smallest eigenvalue of K4 - (a/2) I is positive", damp,
+                  **_tag(w, form, "a")),
+        Condition("position", "(77)", "Kd Mt^-1 - I > 0" if paper else
+                  "Kd Mt^-1 - (b/2 + 1/(2ac)) I > 0", "smallest eigenvalue of Kd Mt^-1 - "
+                  "(b/2 + 1/(2ac)) I is positive (Mt = m I, Kd: position observer gain)", obs,
+                  **_tag(w, form, "abc"))]
+    out["rates"]["rho3"] = ly.rho3(ly.e1_rate(p, gp["K3"]), damp, mass, obs)
+    beta_t = out["parameters"]["beta_t"]
+    out["bounds"]["C3"] = w.beta_factor * float(beta_t @ beta_t)
+    out["weights"]["position"] = w
+    out["assumptions"].append(
+        f"beta_t = |A| omega of the position disturbance = {np.array2string(beta_t, precision=4)}"
+        "; position conditions are state-independent (Mt = m I)")
+
+
+def _weights_note(weights, scenario):
+    """One assumption line per loop: the Young weights used and by which rule."""
+    lines = []
+    for loop, w in weights.items():
+        p = (scenario.attitude_gains if loop == "attitude" else scenario.position_gains).get(
+            "e1_weight", EYE)
+        pw = "P = I" if np.array_equal(p, EYE) else "P = e1_weight != I"
+        rule = {"paper": "the paper's unit weights",
+                "auto": "each condition keeps half its supremum over the weights at its worst "
+                        "sample, C minimal (fwmav.analysis.young.auto_weights)",
+                "none": "no weights satisfy the conditions: each margin is its supremum over "
+                        "the weights, C infinite"}[w.rule]
+        lines.append(f"{loop}: {pw}, V = 1/2 e1' P e1 + ... + c/2 |D~|^2, Young weights "
+                     f"{w.format()} ({rule}); rates and bounds use these weights")
+    return lines
+
+
+def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, psi=None,
+          young=None):
+    """Evaluate the stability conditions of Sec. IV for ``scenario`` on ``vehicle``.
 
     Parameters
     ----------
@@ -234,6 +324,10 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
         Explicit sample times instead (e.g. ``[0.0]``).
     psi : float, optional
         ψ1 (37) or ψ2 (60) of the NN controllers (default: automatic, decision 5).
+    young : {None, "paper", "auto"}, optional
+        Young weights ``a``, ``b``, ``c`` (decision 15): ``"paper"`` all 1, ``"auto"``
+        :func:`fwmav.analysis.young.auto_weights`; default: per loop, the paper's if
+        its ``e1_weight`` ``P = I``, else automatic.
 
     Returns
     -------
@@ -245,19 +339,21 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
     Raises
     ------
     fwmav.errors.ConfigError
-        Unknown or invalid scenario or vehicle, or invalid ``samples``/``times``/``psi``.
+        Unknown or invalid scenario or vehicle, or invalid ``samples``/``times``/``psi``/
+        ``young``.
     """
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     veh = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
     if (samples is not None and samples < 1) or (times is not None and np.size(times) == 0) \
-            or (psi is not None and not psi > 0):
-        raise ConfigError("check: samples must be >= 1, times non-empty and psi positive")
+            or (psi is not None and not psi > 0) or young not in (None, "paper", "auto"):
+        raise ConfigError("check: samples must be >= 1, times non-empty, psi positive and "
+                          "young one of 'paper', 'auto'")
     env = reference_envelope(sc, samples, times)
     bad = ly.singular_states(env.angles)
     beta_r = np.abs(sc.disturbance[0, :3] * sc.disturbance[1, :3])
     beta_t = np.abs(sc.disturbance[0, 3:] * sc.disturbance[1, 3:])
-    out = {"conditions": [], "rates": {}, "bounds": {}, "c_beta": 0.5 * float(beta_r @ beta_r),
-           "parameters": {"beta_r": beta_r, "beta_t": beta_t},
+    out = {"conditions": [], "rates": {}, "bounds": {}, "beta_rr": float(beta_r @ beta_r),
+           "weights": {}, "parameters": {"beta_r": beta_r, "beta_t": beta_t},
            "assumptions": [
                "reference envelope: x_r1 = x_r1d(t), x_r2 = x_r1d'(t) of (78); not the closed loop",
                "lambda_min/lambda_max of non-symmetric matrices (Mr = Ip T, dMr/dt, K Mr^-1, "
@@ -273,37 +369,21 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
             f"{np.array2string(beta_r, precision=4)} "
             "(bound of |dD_r/dt|, used where the paper writes beta_r)")
         if kind == "model-based":
-            _model_based(sc, veh, env, bad, out)
+            _model_based(sc, veh, env, bad, out, young)
         else:
             if kind == "nn-full-state":
                 out["assumptions"].append("(35) prints lambda_max(Mr); V1 (31) has M0, so "
                                           "lambda_max(M0) is used")
-            _nn(sc, veh, env, bad, out, psi, kind == "nn-output-feedback")
+            _nn(sc, veh, env, bad, out, psi, kind == "nn-output-feedback", young)
         if np.any(bad):
             out["assumptions"].append("the reference reaches pitch +-90 deg: T singular there, "
                                       "margins -inf")
-    gp, mass = sc.position_gains, veh.mass
-    weighted = [loop for loop, g in (("attitude", sc.attitude_gains), ("position", gp))
-                if not np.array_equal(g.get("e1_weight", np.eye(3)), np.eye(3))]
-    if weighted:
-        out["assumptions"].append(
-            f"e1_weight P != I ({', '.join(weighted)}): with V = 1/2 e1' P e1 + ... the cross "
-            "terms still cancel, so the conditions are the paper's; the rates are given for "
-            "P = I (their 2 lambda_min(K1) term becomes 2 lambda_min(sym(P K1)) / lambda_max(P))")
-    out["conditions"] += [
-        Condition("position", "(77)", "K4 - I/2 > 0", "smallest eigenvalue of K4 - (1/2) I is "
-                  "positive", float(ly.lambda_min(gp["K4"])) - 0.5),
-        Condition("position", "(77)", "Kd Mt^-1 - I > 0", "smallest eigenvalue of Kd Mt^-1 - I is "
-                  "positive (Mt = m I, Kd: position observer gain)",
-                  float(ly.observer_margin(gp["observer_gain"], np.eye(3) / mass)))]
-    out["rates"]["rho3"] = ly.rho3(gp["K3"], gp["K4"], mass, gp["observer_gain"])
-    out["bounds"]["C3"] = 0.5 * float(beta_t @ beta_t)
-    out["assumptions"].append(
-        f"beta_t = |A| omega of the position disturbance = {np.array2string(beta_t, precision=4)}"
-        "; position conditions are state-independent (Mt = m I)")
+    _position(sc, veh, out, young)
+    out["assumptions"] += _weights_note(out["weights"], sc)
     for c, r in (("C0", "rho0"), ("C3", "rho3")):
-        if c in out["bounds"] and out["rates"][r] > 0:
+        if c in out["bounds"] and out["rates"][r] > 0 and np.isfinite(out["bounds"][c]):
             out["bounds"][f"{c}/{r}"] = out["bounds"][c] / out["rates"][r]
+    out["parameters"].update({f"young_{loop}": w for loop, w in out["weights"].items()})
     return StabilityReport(
         scenario=sc.name, vehicle=veh.name, attitude_controller=kind,
         conditions=out["conditions"], rates=out["rates"], bounds=out["bounds"],

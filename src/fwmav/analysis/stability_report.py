@@ -32,6 +32,9 @@ class Condition:
     ``margin`` is the λ_min value of the inequality at its worst case (positive =
     holds); ``worst`` is where that occurs, ``None`` if the condition does not depend
     on the state. ``implicit`` marks premises the paper does not state (decision 2).
+    ``form`` is ``"paper"`` (the inequality as printed: ``P = I``, unit Young
+    weights) or ``"weighted"`` (the scenario's ``P`` and the Young weights
+    ``weights``, :mod:`fwmav.analysis.young`; decision 15).
     """
     loop: str
     equation: str
@@ -40,6 +43,8 @@ class Condition:
     margin: float
     worst: EnvelopeState | None = None
     implicit: bool = False
+    form: str = "paper"
+    weights: str = ""
 
     @property
     def holds(self):
@@ -83,20 +88,25 @@ class StabilityReport:
                  f"evaluated on the reference envelope: {self.samples} samples over t in "
                  f"[{self.t_range[0]:g}, {self.t_range[1]:g}] s (not the closed-loop trajectory)",
                  "",
-                 f"{'loop':<9} {'eq.':<6} {'condition':<40} {'margin':>11}  "
-                 f"{'status':<8}  worst case"]
+                 f"{'loop':<9} {'eq.':<6} {'condition (form used)':<51} {'margin':>11}  "
+                 f"{'status':<8}  {'Young weights':<37} worst case"]
         for c in self.conditions:
             eq = c.equation + ("*" if c.implicit else "")
             where = c.worst.format() if c.worst is not None else "state-independent"
-            lines.append(f"{c.loop:<9} {eq:<6} {c.name:<40} {c.margin:>11.4g}  "
-                         f"{'OK' if c.holds else 'VIOLATED':<8}  {where}")
+            lines.append(f"{c.loop:<9} {eq:<6} {c.name:<51} {c.margin:>11.4g}  "
+                         f"{'OK' if c.holds else 'VIOLATED':<8}  {c.weights or '-':<37} {where}")
         for u in self.unchecked:
             lines.append(f"{'attitude':<9} {'':<6} {u}")
         if any(c.implicit for c in self.conditions):
             lines.append("* premise the paper does not state (positive-definite Lyapunov function)")
-        lines += ["", "convergence rates (worst case over the envelope):"]
+        forms = sorted({(c.loop, c.form) for c in self.conditions})
+        lines += [f"{loop} form: " + ("the paper's (P = I, Young weights a = b = c = 1)"
+                                      if form == "paper" else "for the scenario's weight P of "
+                                      "-P e1 and the Young weights a, b, c shown "
+                                      "(docs/paper-notes.md)") for loop, form in forms]
+        lines += ["", "convergence rates (worst case over the envelope, for the weights used):"]
         lines += [f"  {k:<8} {RATE_EQUATION.get(k, ''):<6} {v:.4g}" for k, v in self.rates.items()]
-        lines += ["bounds:"]
+        lines += ["bounds (for the weights used):"]
         lines += [f"  {k:<8} {BOUND_EQUATION.get(k, ''):<6} "
                   + ("not computable" if v is None else f"{v:.4g}") for k, v in self.bounds.items()]
         lines += ["assumptions:"] + [f"  - {a}" for a in self.assumptions]
