@@ -9,7 +9,7 @@ import pytest
 from fwmav.analysis.stability import StabilityReport, check
 from fwmav.errors import ConfigError
 from fwmav.references import sinusoid
-from fwmav.scenarios.model import PAPER_SCENARIOS, load_scenario
+from fwmav.scenarios.model import PAPER_SCENARIOS, REALISTIC_SCENARIOS, load_scenario
 from fwmav.vehicle.model import load_vehicle
 
 VEHICLES = ("unit", "hummingbird-robot")
@@ -282,3 +282,139 @@ def test_coriolis_gain_bounds_the_bilinear_nominal_coriolis_term():
 def test_invalid_sampling_or_psi_raises_config_error(kwargs):
     with pytest.raises(ConfigError):
         check("paper-nn-full-state", "unit", **kwargs)
+
+
+# --- the conditions for the scenario's own weight P and free Young weights ------------------
+
+def test_paper_scenarios_use_the_paper_form_with_unit_young_weights(reports):
+    for (s, v), r in reports.items():
+        forced = check(s, v, young="paper")
+        assert [(c.name, c.margin) for c in forced.conditions] == \
+            [(c.name, c.margin) for c in r.conditions]
+        assert forced.rates == r.rates and forced.bounds == r.bounds
+        assert all(c.form == "paper" for c in r.conditions)
+        assert all(c.weights in ("", "a=b=c=1") or c.weights.startswith("a=b=c=1 psi=")
+                   for c in r.conditions)
+
+
+def test_unit_young_weights_on_a_weighted_scenario_give_the_paper_numbers():
+    # realistic-model-based with a = b = c = 1: K4 - a/2 = 0.15 - 0.5, as the paper's (77) reads.
+    r = check("realistic-model-based", times=[0.0], young="paper")
+    assert by_name(r, "K4 - (a/2) I > 0").margin == pytest.approx(0.15 - 0.5)
+    assert by_name(r, "K2 - Mr'/2 - (a/2) I > 0").margin < 0
+    assert r.bounds["C3"] == pytest.approx(0.5 * 3 * 0.005 ** 2)
+
+
+@pytest.mark.parametrize("scenario", REALISTIC_SCENARIOS)
+def test_shipped_realistic_scenarios_satisfy_their_own_weighted_conditions(scenario):
+    r = check(scenario, "hummingbird-robot")
+    assert r.violated == []
+    assert all(c.form == "weighted" for c in r.conditions)
+    assert all(v > 0 for v in r.rates.values())
+    assert all(w.rule == "auto" for k, w in r.parameters.items() if k.startswith("young_"))
+    assert "VIOLATED" not in r.format() and "Young weights" in r.format()
+
+
+def test_auto_weights_keep_half_of_each_supremum():
+    # a = λ_min(K2 - Ṁ/2) at its worst sample, b = λ_min(K Mr^-1)/2 = 1/(ac):
+    # the damping margin is a/2, the observer margin b (each half its supremum).
+    r = check("realistic-model-based")
+    w = r.parameters["young_attitude"]
+    assert by_name(r, "K2 - Mr'/2 - (a/2) I > 0").margin == pytest.approx(w.a / 2, rel=1e-9)
+    assert by_name(r, "K Mr^-1 - (b/2 + 1/(2ac)) I > 0").margin == pytest.approx(w.b, rel=1e-9)
+    assert 1.0 / (w.a * w.c) == pytest.approx(w.b)
+    wt = r.parameters["young_position"]
+    assert wt.a == pytest.approx(0.15)                      # λ_min(K4)
+    assert by_name(r, "K4 - (a/2) I > 0").margin == pytest.approx(0.075)
+    assert r.rates["rho3"] == pytest.approx(6.0)            # 2 λ_min(P K3)/λ_max(P) = 2·3
+    assert r.bounds["C3"] == pytest.approx(wt.c / (2 * wt.b) * 3 * 0.005 ** 2)
+
+
+def linearised_error_loop(m, p, k1, k2, k_obs):
+    """Jacobian of (e1, e2, D̃) at T = I: ė1 = e2 − K1 e1, M ė2 = −P e1 − K2 e2 − D̃,
+    dD̃/dt = −K M⁻¹ D̃ (Ḋ = 0): (8), (9) with (18) or (66) with (73), (15)/(70)."""
+    mi, z = np.linalg.inv(m), np.zeros((3, 3))
+    return np.block([[-k1, I3, z], [-mi @ p, -mi @ k2, -mi], [z, z, -k_obs @ mi]])
+
+
+@pytest.mark.parametrize("loop, gain, value, name", [
+    ("attitude", "K2", -1e-4, "K2 - Mr'/2 - (a/2) I > 0"),
+    ("attitude", "observer_gain", -1e-5, "K Mr^-1 - (b/2 + 1/(2ac)) I > 0"),
+    ("position", "K4", -0.5, "K4 - (a/2) I > 0"),
+    ("position", "observer_gain", -0.1, "Kd Mt^-1 - (b/2 + 1/(2ac)) I > 0")])
+def test_weighted_conditions_still_catch_a_genuinely_unstable_loop(loop, gain, value, name):
+    sc = with_gain(load_scenario("realistic-model-based"), loop, gain, value)
+    veh = load_vehicle("hummingbird-robot")
+    g = getattr(sc, f"{loop}_gains")
+    m = veh.inertia if loop == "attitude" else veh.mass * I3
+    k1 = g["K1"] if loop == "attitude" else g["K3"]
+    k2 = g["K2"] if loop == "attitude" else g["K4"]
+    jac = linearised_error_loop(m, g["e1_weight"], k1, k2, g["observer_gain"])
+    assert np.linalg.eigvals(jac).real.max() > 0            # the loop itself is unstable
+    r = check(sc, veh)
+    assert name in [c.name for c in r.violated]
+    assert r.parameters[f"young_{loop}"].rule == "none"
+    assert "VIOLATED" in r.format()
+
+
+def test_output_feedback_e1_condition_fails_only_when_no_young_weight_works():
+    sc = load_scenario("realistic-nn-output-feedback")
+    r = check(sc)
+    c2, w = r.parameters["c2"], r.parameters["young_attitude"]
+    e1 = by_name(r, "sym(P K1) - (c2^2/a) I > 0")
+    # feasible a exists iff c2²/λ_min(PK1) < 2 λ_min(K2)/5; the P of the scenario is far inside
+    assert e1.margin > 0 and c2 ** 2 / w.a < e1.margin
+    weak = with_gain(sc, "attitude", "e1_weight", 1e-14)   # c2²/λ_min(P K1) >> 2 λ_min(K2)/5
+    assert "sym(P K1) - (c2^2/a) I > 0" in [c.name for c in check(weak).violated]
+
+
+def _closed_loop_lyapunov(report, sc, veh, loop, n=400, seed=0):
+    """V and V̇ from the closed-loop error equations at random errors, on envelope states.
+
+    Attitude (18): ė1 = e2 − K1 e1 (8), M_r ė2 = −P e1 − K2 e2 − D̃ (9), dD̃/dt = −K M_r⁻¹ D̃ − Ḋ
+    (15), V̇ as in (17) (e2ᵀ M_r ė2 + ½ e2ᵀ Ṁ_r e2). Position (73): the same with M_t = m I
+    (66), (70), exact. Ḋ is random with |Ḋ_i| ≤ β_i, half of the draws at a corner.
+    """
+    from fwmav.analysis import lyapunov as ly
+    from fwmav.analysis.stability import reference_envelope
+    rng = np.random.default_rng(seed)
+    g = getattr(sc, f"{loop}_gains")
+    w = report.parameters[f"young_{loop}"]
+    p, k = g["e1_weight"], g["observer_gain"]
+    if loop == "attitude":
+        k1, k2, beta = g["K1"], g["K2"], report.parameters["beta_r"]
+        env = reference_envelope(sc, times=rng.uniform(0, sc.duration, n))
+        m, mdot = ly.plant_inertia(veh.inertia, env.angles, env.rates)
+    else:
+        k1, k2, beta = g["K3"], g["K4"], report.parameters["beta_t"]
+        m, mdot = np.broadcast_to(veh.mass * I3, (n, 3, 3)), np.zeros((n, 3, 3))
+    # each part of V of order one times a random scale 1e-12 ... 1e4 (C matters at the small end)
+    scale = lambda s: rng.normal(size=(n, 3)) * 10.0 ** rng.uniform(-6, 2, (n, 1)) / s ** 0.5  # noqa: E731,E501
+    e1, e2, dt = scale(ly.lambda_max(p)), scale(ly.lambda_max(m)[:, None]), scale(w.c)
+    dd = rng.uniform(-1, 1, (n, 3)) * beta
+    dd[: n // 2] = -np.sign(dt[: n // 2]) * beta
+    mv = lambda a, x: np.einsum("nij,nj->ni", np.broadcast_to(a, (n, 3, 3)), x)  # noqa: E731
+    dot = lambda x, y: np.sum(x * y, axis=1)  # noqa: E731
+    m_de2 = -mv(p, e1) - mv(k2, e2) - dt
+    de1, d_dt = e2 - mv(k1, e1), -mv(k @ np.linalg.inv(m), dt) - dd
+    v = 0.5 * dot(e1, mv(p, e1)) + 0.5 * dot(e2, mv(m, e2)) + 0.5 * w.c * dot(dt, dt)
+    vdot = dot(e1, mv(p, de1)) + 0.5 * dot(e2, mv(mdot, e2)) + dot(e2, m_de2) + w.c * dot(dt, d_dt)
+    return v, vdot
+
+
+@pytest.mark.parametrize("scenario, vehicle, loop", [
+    ("realistic-model-based", "hummingbird-robot", "attitude"),
+    ("realistic-model-based", "hummingbird-robot", "position"),
+    ("paper-model-based", "unit", "attitude"),
+    ("paper-nn-full-state", "hummingbird-robot", "position")])
+def test_lyapunov_derivative_is_below_the_reported_bound(scenario, vehicle, loop):
+    sc, veh = load_scenario(scenario), load_vehicle(vehicle)
+    r = check(sc, veh)
+    rho, c = (r.rates["rho0"], r.bounds["C0"]) if loop == "attitude" else \
+        (r.rates["rho3"], r.bounds["C3"])
+    v, vdot = _closed_loop_lyapunov(r, sc, veh, loop)
+    assert rho > 0 and np.all(v > 0)
+    assert np.all(vdot <= -rho * v + c + 1e-12 * np.abs(vdot))
+    # not vacuous: the slowest draws decay at less than twice the reported rate, and near the
+    # reference some draws need C (V̇ > −ρV)
+    assert np.any(vdot > -2.0 * rho * v) and np.any(vdot > -rho * v)
