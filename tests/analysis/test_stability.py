@@ -389,8 +389,8 @@ def _closed_loop_lyapunov(report, sc, veh, loop, n=400, seed=0):
         k1, k2, beta = g["K3"], g["K4"], report.parameters["beta_t"]
         m, mdot = np.broadcast_to(veh.mass * I3, (n, 3, 3)), np.zeros((n, 3, 3))
     # each part of V of order one times a random scale 1e-12 ... 1e4 (C matters at the small end)
-    scale = lambda s: rng.normal(size=(n, 3)) * 10.0 ** rng.uniform(-6, 2, (n, 1)) / s ** 0.5  # noqa: E731,E501
-    e1, e2, dt = scale(ly.lambda_max(p)), scale(ly.lambda_max(m)[:, None]), scale(w.c)
+    e1, e2, dt = (rng.normal(size=(n, 3)) * 10.0 ** rng.uniform(-6, 2, (n, 1)) / s ** 0.5
+                  for s in (ly.lambda_max(p), ly.lambda_max(m)[:, None], w.c))
     dd = rng.uniform(-1, 1, (n, 3)) * beta
     dd[: n // 2] = -np.sign(dt[: n // 2]) * beta
     mv = lambda a, x: np.einsum("nij,nj->ni", np.broadcast_to(a, (n, 3, 3)), x)  # noqa: E731

@@ -6,7 +6,8 @@
 
 For the scenario's attitude controller and its position loop, :func:`check`
 evaluates the conditions of Sec. IV — (23) model-based (18), (37) full-state NN
-(24), (60) output-feedback NN (46), (77) position (73) — with the convergence
+(24), (60) output-feedback NN (46), (77) position (73), in the form that holds for
+the scenario's weight ``P`` of ``−P e_1`` (decision 15) — with the convergence
 rates ρ0 (21), ρ1 (35), ρ2 (58), ρ3 (75) and the bounds C0 (22), C1 (36), C2 (59),
 C3 (76). The math is in :mod:`fwmav.analysis.lyapunov`.
 
@@ -39,14 +40,11 @@ Decisions (each is stated where it is used; copy them to docs/paper-notes.md):
    ``D_i = c_i + A_i sin(ω_i t + φ_i)``, ``|Ḋ_i| ≤ |A_i| ω_i =: β_i``; then
    ``C0 = ½β_rᵀβ_r`` (22) and ``C3 = ½β_tᵀβ_t`` (76).
 5. **ψ1 (34)–(37), ψ2 (57)–(60)** are free constants of Young's inequality. The
-   observer condition ``λ_min(A) − ‖A‖²/ψ − 1 > 0`` (``A = K M_0⁻¹``) cannot hold
-   for ψ ≤ 4 whatever the gains (``‖A‖ ≥ λ_min(sym A)`` and ``x − x²/ψ − 1 < 0``
-   for ψ ≤ 4), so ψ = 1 would make every NN scenario fail. Default (``psi=None``):
-   ``ψ = 2ψ*`` with ``ψ*`` the smallest ψ for which the condition holds over the
-   whole envelope; the margin is then at least half its supremum
-   ``λ_min(sym A) − 1`` at every sample. If no ψ works (``λ_min(sym A) ≤ 1``
-   somewhere), ψ = ∞ and the margin reported is that supremum (≤ 0). ``psi=``
-   overrides. ψ enters C1, C2 (larger ψ: larger bound) — reported as an assumption.
+   observer condition ``λ_min(A) − ‖A‖²/ψ − w > 0`` (``A = K M_0⁻¹``, ``w = 1`` in
+   the paper, ``b/2 + 1/(2ac)`` in decision 15) cannot hold for ψ ≤ 4w whatever
+   the gains. Default (``psi=None``): ``ψ = 2ψ*`` with ``ψ*`` the smallest ψ for
+   which it holds over the whole envelope (the margin is then at least half its
+   supremum ``λ_min(sym A) − w``); ψ = ∞ if none works. ``psi=`` overrides.
 6. **(35) prints λ_max(M_r)** but V1 (31) weighs ``e_r2`` with ``M_0``; ρ1 uses
    ``λ_max(M_0)``, as (58) does for ρ2.
 7. **c1, c2 of (53)–(60).** The paper's step ``C_0(x_r1, x̂_r2)α_r1 −
@@ -79,6 +77,16 @@ Decisions (each is stated where it is used; copy them to docs/paper-notes.md):
     ``σ_i/(2Γ_i⁻¹)`` of (58) is ``σ_iγ_i/2``.
 14. **Singular T.** At θ2 = ±90° ``M_r``, ``M_0`` are not invertible; the margins
     there are −∞ (violated).
+15. **The scenario's own weights** (docs/paper-notes.md, "Stability conditions for
+    the scenario's own weights"). With the laws' ``−P e_1`` (``e1_weight``), ``V``
+    has ``½ e_1ᵀ P e_1`` and ``(c/2) D̃ᵀD̃``, and Young's inequality has weights
+    ``a``, ``b`` (:mod:`fwmav.analysis.young`): ``K_2 − ½Ṁ_r − (a/2) I``,
+    ``K M⁻¹ − (b/2 + 1/(2ac)) I``, ``K_2 − a I`` (37), ``K_2 − (5a/2) I`` and
+    ``sym(P K_1) − (c_2²/a) I`` (60), ``K_4 − (a/2) I`` (77); the rates take
+    ``2λ_min(sym(P K_1))/λ_max(P)`` and ``C = (c/(2b)) βᵀβ``. ``young=None``: the
+    paper's ``a = b = c = 1`` for a loop with ``P = I`` (its printed form), else
+    :func:`~fwmav.analysis.young.auto_weights`; a weighted condition fails only if
+    no weights satisfy it.
 """
 import math
 from dataclasses import dataclass
@@ -87,7 +95,7 @@ import numpy as np
 
 from . import lyapunov as ly
 from .stability_report import Condition, EnvelopeState, StabilityReport
-from .young import PAPER, auto_weights, uses_paper_weights
+from .young import choose_weights, condition_tag, weights_note
 from ..errors import ConfigError
 from ..references import sinusoid
 from ..scenarios.controller_model import high_gain_epsilon, nominal_inertia
@@ -141,24 +149,6 @@ def _min(values):
     return float(np.min(np.where(np.isnan(v), -np.inf, v)))
 
 
-def _weights(young, p, *suprema, **kw):
-    """Paper weights or :func:`~fwmav.analysis.young.auto_weights`, and the form's label."""
-    if uses_paper_weights(young, p):
-        return PAPER, ("paper" if np.array_equal(p, EYE) else "weighted")
-    return auto_weights(*suprema, **kw), "weighted"
-
-
-def _tag(w, form, used, extra=""):
-    """Keyword arguments of a :class:`Condition`: its form and the weights it uses."""
-    if w.rule == "paper":
-        text = "a=b=c=1" if used else ""
-    elif not w.feasible:
-        text = "none" if used else ""
-    else:
-        text = {"a": f"a={w.a:.3g}", "abc": w.format()}.get(used, "")
-    return {"form": form, "weights": text + extra}
-
-
 def _model_based(sc, veh, env, bad, out, young):
     g = sc.attitude_gains
     p, k = g.get("e1_weight", EYE), g["observer_gain"]
@@ -166,19 +156,20 @@ def _model_based(sc, veh, env, bad, out, young):
     prem = np.where(bad, -np.inf, ly.lambda_min(m))
     sup_d = ly.damping_margin(g["K2"], mdot, 0.0)
     sup_o = np.where(bad, -np.inf, ly.observer_margin(k, ly.safe_inverse(m, bad), 0.0))
-    w, form = _weights(young, p, _min(sup_d), 1, _min(sup_o))
+    w, form = choose_weights(young, p, _min(sup_d), 1, _min(sup_o))
     damp, obs = sup_d - w.damping_shift(1), sup_o - w.observer_shift
     paper = form == "paper"
     out["conditions"] += [
         _worst("attitude", "(16)", "sym(Mr) > 0", "V0 of (16) is positive definite: smallest "
                "eigenvalue of the symmetric part of Mr = Ip T is positive", prem, env, True,
-               **_tag(w, form, "")),
+               **condition_tag(w, form, "")),
         _worst("attitude", "(23)", "K2 - Mr'/2 - I/2 > 0" if paper else "K2 - Mr'/2 - (a/2) I > 0",
                "smallest eigenvalue of the symmetric part of K2 - (1/2) dMr/dt - (a/2) I is "
-               "positive", damp, env, **_tag(w, form, "a")),
-        _worst("attitude", "(23)", "K Mr^-1 - I > 0" if paper else "K Mr^-1 - (b/2 + 1/(2ac)) I > 0",
+               "positive", damp, env, **condition_tag(w, form, "a")),
+        _worst("attitude", "(23)",
+               "K Mr^-1 - I > 0" if paper else "K Mr^-1 - (b/2 + 1/(2ac)) I > 0",
                "smallest eigenvalue of the symmetric part of K Mr^-1 - (b/2 + 1/(2ac)) I is "
-               "positive (K: attitude observer gain)", obs, env, **_tag(w, form, "abc"))]
+               "positive (K: attitude observer gain)", obs, env, **condition_tag(w, form, "abc"))]
     out["rates"]["rho0"] = _min(ly.rho0(ly.e1_rate(p, g["K1"]), damp, m, obs))
     out["bounds"]["C0"] = w.beta_factor * out["beta_rr"]
     out["weights"]["attitude"] = w
@@ -205,12 +196,13 @@ def _nn(sc, veh, env, bad, out, psi, output_feedback, young):
         c1 = float(np.max(kappa * eps * h2 * np.linalg.norm(env.rates, axis=1)))
         c2 = float(np.max(kappa)) * eps * h2 * float(ly.norm2(k1))
         out["parameters"].update(epsilon=eps, h2=h2, c1=c1, c2=c2)
-    w, form = _weights(young, p, sup_d, terms, sup_o, **({"e1": sup_e1, "c2": c2}
+    w, form = choose_weights(young, p, sup_d, terms, sup_o, **({"e1": sup_e1, "c2": c2}
                                                          if output_feedback else {}))
     paper, shift = form == "paper", w.observer_shift
     conds = [_worst("attitude", lyap, "M0 > 0", f"V{sub} of {lyap} is positive definite: "
                     "smallest eigenvalue of M0 = T' I0 T is positive",
-                    np.where(bad, -np.inf, ly.lambda_min(m0)), env, True, **_tag(w, form, ""))]
+                    np.where(bad, -np.inf, ly.lambda_min(m0)), env, True,
+                    **condition_tag(w, form, ""))]
     if psi is None:
         star = ly.psi_threshold(k, m0_inv[~bad], shift) if np.any(~bad) else np.inf
         psi_used = 2.0 * star if np.isfinite(star) and not np.any(bad) else np.inf
@@ -231,10 +223,10 @@ def _nn(sc, veh, env, bad, out, psi, output_feedback, young):
         conds += [Condition("attitude", eq, "K1 - c2^2 I > 0" if paper else
                             "sym(P K1) - (c2^2/a) I > 0", "smallest eigenvalue of sym(P K1) - "
                             "(c2^2/a) I is positive (c2 bounds C0(xr1, alpha_r1) xi2, (53))",
-                            e1, env.state(i), **_tag(w, form, "a")),
+                            e1, env.state(i), **condition_tag(w, form, "a")),
                   Condition("attitude", eq, "K2 - 5/2 I > 0" if paper else "K2 - (5a/2) I > 0",
                             "smallest eigenvalue of K2 - (5a/2) I is positive", damp,
-                            **_tag(w, form, "a"))]
+                            **condition_tag(w, form, "a"))]
         rho = ly.rho2(ly.e1_rate(p, k1, w.e1_shift(c2)), damp, m0, obs, net.sigma, net.gamma)
         l_sum = float(np.sum(2.0 * net.nodes / net.sigma))
         known = (c1 ** 2 / w.a + 0.5 * (float(ly.norm2(k2)) ** 2 / w.a + l_sum) * eps ** 2 * h2 ** 2
@@ -247,14 +239,14 @@ def _nn(sc, veh, env, bad, out, psi, output_feedback, young):
     else:
         conds.append(Condition("attitude", eq, "K2 - I > 0" if paper else "K2 - a I > 0",
                                "smallest eigenvalue of K2 - a I is positive", damp,
-                               **_tag(w, form, "a")))
+                               **condition_tag(w, form, "a")))
         rho = ly.rho1(ly.e1_rate(p, k1), damp, m0, obs, net.sigma, net.gamma)
         known = beta
     extra = "1" if paper else "b/2 + 1/(2ac)"
     conds.append(_worst("attitude", eq, f"K M0^-1 - (|K M0^-1|^2/psi{sub} + {extra}) I > 0",
                         f"smallest eigenvalue of the symmetric part of K M0^-1 - (|K M0^-1|^2/"
                         f"psi{sub} + {extra}) I is positive (K: attitude observer gain)", obs, env,
-                        **_tag(w, form, "abc", f" psi={psi_used:.3g}")))
+                        **condition_tag(w, form, "abc", f" psi={psi_used:.3g}")))
     out["conditions"] += conds
     out["rates"][f"rho{sub}"] = _min(np.where(bad, -np.inf, rho))
     out["bounds"][f"C{sub}"] = None
@@ -271,17 +263,17 @@ def _position(sc, veh, out, young):
     p, kd = gp.get("e1_weight", EYE), gp["observer_gain"]
     sup_d = float(ly.lambda_min(gp["K4"]))
     sup_o = float(ly.observer_margin(kd, EYE / mass, 0.0))
-    w, form = _weights(young, p, sup_d, 1, sup_o)
+    w, form = choose_weights(young, p, sup_d, 1, sup_o)
     damp, obs = sup_d - w.damping_shift(1), sup_o - w.observer_shift
     paper = form == "paper"
     out["conditions"] += [
         Condition("position", "(77)", "K4 - I/2 > 0" if paper else "K4 - (a/2) I > 0",
                   "smallest eigenvalue of K4 - (a/2) I is positive", damp,
-                  **_tag(w, form, "a")),
+                  **condition_tag(w, form, "a")),
         Condition("position", "(77)", "Kd Mt^-1 - I > 0" if paper else
                   "Kd Mt^-1 - (b/2 + 1/(2ac)) I > 0", "smallest eigenvalue of Kd Mt^-1 - "
                   "(b/2 + 1/(2ac)) I is positive (Mt = m I, Kd: position observer gain)", obs,
-                  **_tag(w, form, "abc"))]
+                  **condition_tag(w, form, "abc"))]
     out["rates"]["rho3"] = ly.rho3(ly.e1_rate(p, gp["K3"]), damp, mass, obs)
     beta_t = out["parameters"]["beta_t"]
     out["bounds"]["C3"] = w.beta_factor * float(beta_t @ beta_t)
@@ -289,23 +281,6 @@ def _position(sc, veh, out, young):
     out["assumptions"].append(
         f"beta_t = |A| omega of the position disturbance = {np.array2string(beta_t, precision=4)}"
         "; position conditions are state-independent (Mt = m I)")
-
-
-def _weights_note(weights, scenario):
-    """One assumption line per loop: the Young weights used and by which rule."""
-    lines = []
-    for loop, w in weights.items():
-        p = (scenario.attitude_gains if loop == "attitude" else scenario.position_gains).get(
-            "e1_weight", EYE)
-        pw = "P = I" if np.array_equal(p, EYE) else "P = e1_weight != I"
-        rule = {"paper": "the paper's unit weights",
-                "auto": "each condition keeps half its supremum over the weights at its worst "
-                        "sample, C minimal (fwmav.analysis.young.auto_weights)",
-                "none": "no weights satisfy the conditions: each margin is its supremum over "
-                        "the weights, C infinite"}[w.rule]
-        lines.append(f"{loop}: {pw}, V = 1/2 e1' P e1 + ... + c/2 |D~|^2, Young weights "
-                     f"{w.format()} ({rule}); rates and bounds use these weights")
-    return lines
 
 
 def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, psi=None,
@@ -379,7 +354,9 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
             out["assumptions"].append("the reference reaches pitch +-90 deg: T singular there, "
                                       "margins -inf")
     _position(sc, veh, out, young)
-    out["assumptions"] += _weights_note(out["weights"], sc)
+    out["assumptions"] += [weights_note(loop, w, (sc.attitude_gains if loop == "attitude" else
+                                                  sc.position_gains).get("e1_weight", EYE))
+                           for loop, w in out["weights"].items()]
     for c, r in (("C0", "rho0"), ("C3", "rho3")):
         if c in out["bounds"] and out["rates"][r] > 0 and np.isfinite(out["bounds"][c]):
             out["bounds"][f"{c}/{r}"] = out["bounds"][c] / out["rates"][r]

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["YoungWeights", "PAPER", "NONE", "auto_weights", "uses_paper_weights"]
+__all__ = ["YoungWeights", "PAPER", "NONE", "auto_weights", "uses_paper_weights",
+           "choose_weights", "condition_tag", "weights_note"]
 
 
 @dataclass(frozen=True)
@@ -116,3 +117,39 @@ def auto_weights(damping, terms, observer, e1=None, c2=0.0):
     b = observer / 2.0
     c = 2.0 / (a * observer)
     return YoungWeights(a, b, c, "auto")
+
+
+def choose_weights(young, p, *suprema, **kw):
+    """The weights of a loop with ``e1_weight`` ``p``, and the form's label.
+
+    :data:`PAPER` if :func:`uses_paper_weights`, else :func:`auto_weights` of
+    ``suprema`` and ``kw``; the form is ``"paper"`` only for unit weights and ``P = I``.
+    """
+    if uses_paper_weights(young, p):
+        return PAPER, ("paper" if np.array_equal(p, np.eye(3)) else "weighted")
+    return auto_weights(*suprema, **kw), "weighted"
+
+
+def condition_tag(w, form, used, extra=""):
+    """Keyword arguments ``form``, ``weights`` of a condition that uses ``used`` ("a", "abc")."""
+    if w.rule == "paper":
+        text = "a=b=c=1" if used else ""
+    elif not w.feasible:
+        text = "none" if used else ""
+    else:
+        text = {"a": f"a={w.a:.3g}", "abc": w.format()}.get(used, "")
+    return {"form": form, "weights": text + extra}
+
+
+RULES = {"paper": "the paper's unit weights",
+         "auto": "each condition keeps half its supremum over the weights at its worst sample, "
+                 "C minimal (fwmav.analysis.young.auto_weights)",
+         "none": "no weights satisfy the conditions: each margin is its supremum over the "
+                 "weights, C infinite"}
+
+
+def weights_note(loop, w, p):
+    """The report's line on the Young weights of ``loop`` and the rule that chose them."""
+    pw = "P = I" if np.array_equal(p, np.eye(3)) else "P = e1_weight != I"
+    return (f"{loop}: {pw}, V = 1/2 e1' P e1 + ... + c/2 |D~|^2, Young weights {w.format()} "
+            f"({RULES[w.rule]}); rates and bounds use these weights")
