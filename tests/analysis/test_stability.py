@@ -278,7 +278,7 @@ def test_coriolis_gain_bounds_the_bilinear_nominal_coriolis_term():
 
 
 @pytest.mark.parametrize("kwargs", [dict(samples=0), dict(times=[]), dict(psi=0.0),
-                                    dict(psi=-1.0)])
+                                    dict(psi=-1.0), dict(young="unit")])
 def test_invalid_sampling_or_psi_raises_config_error(kwargs):
     with pytest.raises(ConfigError):
         check("paper-nn-full-state", "unit", **kwargs)

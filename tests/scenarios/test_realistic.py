@@ -46,5 +46,5 @@ def test_output_feedback_is_worse_than_full_state_feedback(results):
 
 
 def test_paper_conditions_are_reported_violated_for_insect_scale_gains():
-    report = check("realistic-model-based")
+    report = check("realistic-model-based", young="paper")   # unit Young weights
     assert {c.equation for c in report.violated} == {"(23)", "(77)"}

@@ -99,7 +99,7 @@ def auto_weights(damping, terms, observer, e1=None, c2=0.0):
     Returns
     -------
     YoungWeights
-        ``a = damping/n`` (the damping condition keeps half), lowered in (60) to
+        ``a = damping/n`` (the damping condition keeps half), raised in (60) to
         ``√(lo·hi)`` (``lo = c_2²/e1``, ``hi = 2 damping/n``, equal relative margins)
         when ``a = hi/2`` would leave the ``e_1`` condition less than half;
         ``b = observer/2`` and ``1/(ac) = observer/2``: the observer condition keeps
