@@ -1,5 +1,6 @@
-"""Tests of the paper's figures: file names, valid PNGs, early stops, speed."""
+"""Tests of the paper's figures: file names, valid PNGs, readable ranges, labels, early stops."""
 
+import dataclasses
 import struct
 import subprocess
 import sys
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 
 import fwmav.analysis.figures as figures
+from fwmav.analysis.metrics import default_window
 from fwmav.analysis.figures import (
     FIGURE_KINDS,
     PAPER_FIGURES,
@@ -18,7 +20,7 @@ from fwmav.analysis.figures import (
     figure_filename,
     scenario_figures,
 )
-from fwmav.engine.result import ATTITUDE_AXES, SIGNAL_NAMES, SimulationResult
+from fwmav.engine.result import ATTITUDE_AXES, POSITION_AXES, SIGNAL_NAMES, SimulationResult
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -168,3 +170,150 @@ def test_global_backend_is_untouched(tmp_path):
     before = matplotlib.get_backend()
     scenario_figures(synthetic_result("pd", samples=201), tmp_path)
     assert matplotlib.get_backend() == before
+
+
+# --- What the figures show ------------------------------------------------------------
+
+#: The signals drawn on each error and input figure.
+SIGNAL_KINDS = {
+    f"{loop}_{what}": [f"{prefix}_{axis}" for axis in axes]
+    for loop, axes in (("attitude", ATTITUDE_AXES), ("position", POSITION_AXES))
+    for what, prefix in (("errors", "e"), ("inputs", "u"))
+}
+
+
+def paper_like_result(stop=None):
+    """Like the paper's runs: e(0) = 0.01 settles within 0.1 s to errors 1e8 times smaller,
+    u(0) = -1840 N m to +-10 N m. ``stop``: the run diverges there (NaN after, as the
+    engine reports it)."""
+    t = np.linspace(0.0, 20.0, 2001)
+    decay = np.exp(-t / 0.02)
+    signals = {}
+    for i, name in enumerate(SIGNAL_NAMES):
+        wave = np.sin(2 * np.pi * t / 6.3 + i)
+        if name.startswith("e_"):
+            signals[name] = 0.01 * decay + 1e-10 * wave
+        elif name.startswith("u_"):
+            signals[name] = -1840.0 * decay + 10.0 * wave
+        else:
+            signals[name] = 0.2 * wave
+    fields = {}
+    if stop is not None:
+        signals = {name: np.where(t <= stop, values * np.exp(10 * t), np.nan)
+                   for name, values in signals.items()}
+        fields = dict(status=1, t_stop=stop,
+                      message=f"diverged at t = {stop} s: a plant state exceeded the limit")
+    return SimulationResult("paper-model-based", "hummingbird-robot", "model-based", t,
+                            signals, **fields)
+
+
+def drawn_pages(result, tmp_path, monkeypatch, draw=scenario_figures):
+    """What each written figure shows: per file name, per axes its limits, lines and texts."""
+    pages = {}
+    original_save = figures._save
+
+    def capture(figure, path):
+        pages[path.name] = {
+            "panels": [dict(xlim=axes.get_xlim(), ylim=axes.get_ylim(),
+                            lines=[tuple(np.array(v, dtype=float) for v in line.get_data())
+                                   for line in axes.lines],
+                            colors=[line.get_color() for line in axes.lines],
+                            styles=[line.get_linestyle() for line in axes.lines])
+                       for axes in figure.axes],
+            "texts": [text.get_text() for text in figure.texts]
+                     + [text.get_text() for axes in figure.axes for text in axes.texts],
+            "legend": [text.get_text() for legend in
+                       [*figure.legends, *(axes.get_legend() for axes in figure.axes)]
+                       if legend is not None for text in legend.get_texts()],
+        }
+        return original_save(figure, path)
+
+    monkeypatch.setattr(figures, "_save", capture)
+    draw(result, tmp_path)
+    return pages
+
+
+def panels_showing(page, t, values):
+    """The panels with a line through exactly these samples (within their time span)."""
+    found = []
+    for panel in page["panels"]:
+        for x, y in panel["lines"]:
+            inside = (x >= t[0]) & (x <= t[-1])
+            if inside.sum() == t.size and np.allclose(y[inside], values, rtol=1e-9, atol=0):
+                found.append(panel)
+    return found
+
+
+def readable(panel, values):
+    """The y-range holds the values, and they span more than 30 % of it."""
+    low, high = panel["ylim"]
+    return (low <= values.min() and values.max() <= high
+            and values.max() - values.min() > 0.3 * (high - low))
+
+
+def check_signal_figures(result, pages):
+    t_start, t_end = default_window(result.t[-1])
+    window = (result.t >= t_start) & (result.t <= t_end)
+    for kind, signals in SIGNAL_KINDS.items():
+        page = pages[figure_filename(result.attitude_controller, kind)]
+        for name in signals:
+            values = result[name]
+            steady = panels_showing(page, result.t[window], values[window])
+            assert any(readable(panel, values[window]) for panel in steady), (
+                f"{kind}: {name} over [{t_start}, {t_end}] s is not readable on "
+                f"{[panel['ylim'] for panel in steady]}")
+            # The transient: the first sample inside a panel, not on its y-axis.
+            start = [panel for panel in panels_showing(page, result.t[:1], values[:1])
+                     if panel["xlim"][0] < result.t[0] < panel["xlim"][1]
+                     and panel["ylim"][0] < values[0] < panel["ylim"][1]]
+            assert start, f"{kind}: {name}(0) = {values[0]:g} is not visible"
+
+
+def test_error_and_input_figures_show_the_metrics_window_and_the_transient(
+        tmp_path, monkeypatch):
+    result = paper_like_result()
+    check_signal_figures(result, drawn_pages(result, tmp_path, monkeypatch))
+
+
+def test_a_short_real_run_shows_its_window_and_transient(tmp_path, monkeypatch):
+    from fwmav.simulation import simulate
+    result = simulate("paper-model-based", duration=2.0)
+    assert result.succeeded
+    check_signal_figures(result, drawn_pages(result, tmp_path, monkeypatch))
+
+
+def test_a_run_that_stopped_before_the_window_is_drawn_up_to_its_stop(tmp_path, monkeypatch):
+    result = paper_like_result(stop=0.64)
+    pages = drawn_pages(result, tmp_path, monkeypatch)
+    assert len(pages) == 6
+    before = result.t <= 0.64
+    for kind, signals in SIGNAL_KINDS.items():
+        page = pages[figure_filename("model-based", kind)]
+        assert any(result.message in text for text in page["texts"])
+        assert any("stopped at t = 0.64 s" in text for text in page["texts"])
+        for name in signals:
+            values = result[name][before]
+            shown = panels_showing(page, result.t[before], values)
+            assert any(readable(panel, values) for panel in shown), f"{kind}: {name}"
+
+
+def test_runs_of_one_scenario_with_other_parameters_get_their_own_label_and_colour(
+        tmp_path, monkeypatch):
+    first = paper_like_result()
+    runs = [dataclasses.replace(first, label=f"paper-model-based [attitude.K1={k}]")
+            for k in (2, 4)]
+    pages = drawn_pages(runs, tmp_path, monkeypatch, draw=comparison_figure)
+    page = pages["comparison.png"]
+    entries = page["legend"]
+    assert len(entries) == 2 and len(set(entries)) == 2
+    for run, entry in zip(runs, entries):
+        assert run.label in entry
+    for panel in page["panels"]:
+        assert len(set(panel["colors"])) == 2
+        assert len(set(panel["styles"])) == 2
+
+
+def test_the_four_paper_controllers_keep_their_colours():
+    runs = [synthetic_result(c, samples=11) for c in PAPER_FIGURES]
+    colors = [color for color, _ in figures.run_styles(runs)]
+    assert colors == ["tab:red", "tab:blue", "tab:green", "tab:purple"]

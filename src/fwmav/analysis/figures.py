@@ -6,6 +6,19 @@ position tracking, attitude tracking errors ``e_r1``, position tracking errors `
 attitude control inputs, position control inputs. Figures are drawn on
 :class:`matplotlib.figure.Figure` with an Agg canvas, so the user's pyplot backend and
 global state are never touched.
+
+Errors and inputs span many orders of magnitude over a run: the paper's runs start at
+e(0) = 0.01 rad and u(0) of about -2000 N m, and settle to errors of 1e-12 to 1e-4 and
+inputs of +-10 N m. On one axis the steady state is a flat line. So each axis of an error
+or input figure has two panels side by side, each with the y-range of its own samples:
+the *transient*, from the start to the metrics window
+(:func:`fwmav.analysis.metrics.default_window`), and the *steady state*, the window
+itself, which is what ``metrics.csv`` summarises. Two panels rather than an inset, or
+a symmetric-log axis: both read as ordinary linear plots with their own tick labels, the
+time axes do not overlap, and a run that stopped before the window still shows, in
+the transient panel, where it got to. Tracking figures (a signal against its reference,
+both of the size of the reference) read well over the whole run and keep one panel per
+axis.
 """
 
 from __future__ import annotations
@@ -19,6 +32,15 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from fwmav.analysis.figure_panels import (
+    DPI,
+    INPUT_UNITS,
+    UNITS,
+    draw_signal,
+    draw_tracking,
+    new_signal_figure,
+    new_tracking_figure,
+)
 from fwmav.engine.result import (
     ATTITUDE_AXES,
     POSITION_AXES,
@@ -52,9 +74,9 @@ _CONTROLLER_COLORS = MappingProxyType({
     "pd": "tab:red", "model-based": "tab:blue",
     "nn-full-state": "tab:green", "nn-output-feedback": "tab:purple",
 })
-_UNITS = {"attitude": "rad", "position": "m"}
-_INPUT_UNITS = {"attitude": "N m", "position": "N"}
-_DPI = 100
+# Further colours for runs that share a controller, and the line styles of the runs.
+_SPARE_COLORS = ("tab:orange", "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
+_LINE_STYLES = ("-", "--", "-.", ":")
 
 
 def figure_caption(attitude_controller: str, kind: str) -> str:
@@ -127,22 +149,32 @@ def scenario_figures(result: SimulationResult, outdir: str | os.PathLike) -> lis
     _check_controller(result.attitude_controller)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    # One figure is redrawn for the six kinds: creating axes and ticks costs as much as
+    # Two figures are redrawn for the six kinds: creating axes and ticks costs as much as
     # drawing them.
-    figure, panels = _new_figure(result)
-    paths, drawn = [], []
+    layouts = {"tracking": new_tracking_figure(result), "signals": new_signal_figure(result)}
+    drawn = {layout: [] for layout in layouts}
+    paths = []
     for kind in FIGURE_KINDS:
-        for artist in drawn:
-            artist.remove()
         loop, what = kind.split("_")
-        axes = ATTITUDE_AXES if loop == "attitude" else POSITION_AXES
+        layout = "tracking" if what == "tracking" else "signals"
+        figure, panels = layouts[layout]
+        for artist in drawn[layout]:
+            artist.remove()
+        drawn[layout] = []
         figure.suptitle(
             f"{figure_caption(result.attitude_controller, kind)}\n"
-            f"vehicle: {result.vehicle}, scenario: {result.scenario}",
+            f"vehicle: {result.vehicle}, run: {result.label}",
             fontsize="medium",
         )
-        drawn = [artist for panel, axis in zip(panels, axes)
-                 for artist in _draw_panel(panel, result, loop, what, axis)]
+        for row, axis in enumerate(ATTITUDE_AXES if loop == "attitude" else POSITION_AXES):
+            if what == "tracking":
+                drawn[layout] += draw_tracking(panels[row], result, loop, axis)
+            elif what == "errors":
+                drawn[layout] += draw_signal(panels[row], result, f"e_{axis}",
+                                             f"e_{axis} ({UNITS[loop]})")
+            else:
+                drawn[layout] += draw_signal(panels[row], result, f"u_{axis}",
+                                             f"u_{axis} ({INPUT_UNITS[loop]})")
         paths.append(_save(figure, outdir / figure_filename(result.attitude_controller, kind)))
     return paths
 
@@ -153,7 +185,10 @@ def comparison_figure(
     """Write ``outdir/comparison.png``: error norms of all runs on a log scale.
 
     The top panel shows the attitude error norm ||e_r1|| (rad), the bottom panel the
-    position error norm ||e_t1|| (m), one line per run, labelled by its controller.
+    position error norm ||e_t1|| (m), one line per run, labelled by the run's label
+    (:attr:`SimulationResult.label`: scenario and the fields set on it) and its
+    controller. Every run has its own colour and line style (:func:`run_styles`), so two
+    runs of one scenario with different parameters are told apart.
 
     Parameters
     ----------
@@ -170,24 +205,24 @@ def comparison_figure(
     results = list(results)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    figure = Figure(figsize=(8.0, 6.5), dpi=_DPI)
+    # The legend goes above the panels, two entries a row, so that it covers no line.
+    rows = -(-len(results) // 2)
+    notes = [f"{r.label}: {r.message}" for r in results if not r.succeeded]
+    height = 6.5 + 0.2 * rows + 0.15 * len(notes)
+    figure = Figure(figsize=(8.0, height), dpi=DPI)
     FigureCanvasAgg(figure)
     top, bottom = figure.subplots(2, 1, sharex=True)
-    figure.suptitle("Tracking error norms by attitude controller")
-    controllers = [r.attitude_controller for r in results]
-    notes = []
-    for result in results:
+    figure.suptitle("Tracking error norms by attitude controller", y=1 - 0.12 / height,
+                    va="top")
+    for result, (color, style) in zip(results, run_styles(results)):
         phrase = _CONTROLLER_PHRASES.get(result.attitude_controller)
-        label = phrase[0].removeprefix("the ") if phrase else result.attitude_controller
-        if controllers.count(result.attitude_controller) > 1:
-            label += f" [{result.scenario}]"
+        controller = phrase[0].removeprefix("the ") if phrase else result.attitude_controller
+        label = f"{result.label}: {controller}"
         if not result.succeeded:
             label += f" (stopped at t = {result.t_stop:.3g} s)"
-            notes.append(f"{result.scenario}: {result.message}")
-        color = _CONTROLLER_COLORS.get(result.attitude_controller)
         for panel, axes in ((top, ATTITUDE_AXES), (bottom, POSITION_AXES)):
             norm = np.sqrt(sum(result[f"e_{axis}"] ** 2 for axis in axes))
-            panel.plot(result.t, _positive(norm), color=color, lw=1.0, label=label)
+            panel.plot(result.t, _positive(norm), color=color, ls=style, lw=1.0, label=label)
     for panel, name, unit in ((top, "||e_r1||", "rad"), (bottom, "||e_t1||", "m")):
         panel.set_yscale("log")
         if not any(np.any(np.isfinite(line.get_ydata())) for line in panel.lines):
@@ -196,13 +231,43 @@ def comparison_figure(
         panel.grid(True, which="major", alpha=0.3)
     bottom.set_xlabel("time (s)")
     if results:
-        top.legend(loc="upper right", fontsize="small")
-    figure.subplots_adjust(left=0.11, right=0.97, top=0.92, bottom=0.1 + 0.02 * len(notes),
-                           hspace=0.12)
+        figure.legend(handles=top.lines, loc="upper center", ncol=2, fontsize="small",
+                      frameon=False, bbox_to_anchor=(0.5, 1 - 0.45 / height))
+    figure.subplots_adjust(left=0.11, right=0.97, top=1 - (0.6 + 0.2 * rows) / height,
+                           bottom=(0.6 + 0.15 * len(notes)) / height, hspace=0.12)
     if notes:
         figure.text(0.01, 0.01, "\n".join(notes), color="tab:red", fontsize="x-small",
                     va="bottom", ha="left")
     return _save(figure, outdir / "comparison.png")
+
+
+def run_styles(results: Sequence[SimulationResult]) -> list[tuple[str, str]]:
+    """A colour and a line style for each run of a comparison, both told apart.
+
+    A run takes its controller's colour unless an earlier run already has it (another
+    run of the controller, e.g. the same scenario with other parameters), then the
+    first unused spare colour. Line styles follow the order of the runs, so that runs
+    whose lines coincide (the four paper scenarios share their position loop) still
+    show each colour between the dashes of the others.
+
+    Parameters
+    ----------
+    results : sequence of SimulationResult
+
+    Returns
+    -------
+    list of (str, str)
+        Matplotlib colour and line style, in the order of ``results``.
+    """
+    palette = (*_CONTROLLER_COLORS.values(), *_SPARE_COLORS)
+    used = []
+    for i, result in enumerate(results):
+        color = _CONTROLLER_COLORS.get(result.attitude_controller)
+        if color is None or color in used:
+            free = [c for c in palette if c not in used]
+            color = free[0] if free else palette[i % len(palette)]
+        used.append(color)
+    return [(color, _LINE_STYLES[i % len(_LINE_STYLES)]) for i, color in enumerate(used)]
 
 
 def _check_controller(attitude_controller: str) -> None:
@@ -220,57 +285,6 @@ def _figure_number(attitude_controller: str, kind: str) -> int:
     return PAPER_FIGURES[attitude_controller] + FIGURE_KINDS.index(kind)
 
 
-def _new_figure(result: SimulationResult) -> tuple[Figure, np.ndarray]:
-    """Three stacked panels sharing the time axis, with the run's early stop marked."""
-    figure = Figure(figsize=(7.0, 6.5), dpi=_DPI)
-    FigureCanvasAgg(figure)
-    panels = figure.subplots(3, 1, sharex=True)
-    figure.subplots_adjust(left=0.13, right=0.97, top=0.9, bottom=0.12, hspace=0.25)
-    for panel in panels:
-        panel.locator_params(nbins=5)  # fewer tick labels: text layout dominates drawing
-        panel.grid(True, alpha=0.3)
-        if not result.succeeded and np.isfinite(result.t_stop):
-            panel.axvline(result.t_stop, color="tab:red", ls=":", lw=1.0)
-    panels[-1].set_xlabel("time (s)")
-    if result.t.size > 1 and result.t[-1] > result.t[0]:
-        panels[-1].set_xlim(result.t[0], result.t[-1])
-    if not result.succeeded:
-        figure.text(0.01, 0.01, f"run stopped early: {result.message}", color="tab:red",
-                    fontsize="small", va="bottom", ha="left")
-    return figure, panels
-
-
-def _draw_panel(panel, result: SimulationResult, loop: str, what: str, axis: str) -> list:
-    """Draw one axis of one figure (tracking, error or input); return the new artists."""
-    t = result.t
-    if what == "tracking":
-        artists = [
-            *panel.plot(t, _finite(result[axis]), color="red", lw=1.0, label=axis),
-            *panel.plot(t, _finite(result[f"{axis}_ref"]), color="blue", ls="--", lw=1.0,
-                        label=f"{axis} desired"),
-        ]
-        artists.append(panel.legend(handles=artists, loc="upper right", fontsize="x-small"))
-        panel.set_ylabel(f"{axis} ({_UNITS[loop]})")
-        scilimits = (-3, 4)
-    elif what == "errors":
-        artists = panel.plot(t, _finite(result[f"e_{axis}"]), color="red", lw=1.0)
-        panel.set_ylabel(f"e_{axis} ({_UNITS[loop]})")
-        scilimits = (0, 0)  # errors span 1e-12 to 1e-1: always a power-of-ten factor
-    else:
-        artists = panel.plot(t, _finite(result[f"u_{axis}"]), color="red", lw=1.0)
-        panel.set_ylabel(f"u_{axis} ({_INPUT_UNITS[loop]})")
-        scilimits = (-3, 4)
-    panel.ticklabel_format(axis="y", style="sci", scilimits=scilimits, useOffset=False)
-    panel.relim()  # forget the limits of the previous figure's lines
-    panel.autoscale_view(scalex=False)
-    return artists
-
-
-def _finite(values: np.ndarray) -> np.ndarray:
-    """Values with non-finite entries replaced by NaN (drawn as gaps)."""
-    return np.where(np.isfinite(values), values, np.nan)
-
-
 def _positive(values: np.ndarray) -> np.ndarray:
     """Values usable on a log axis: zero, negative and non-finite entries become NaN."""
     return np.where(np.isfinite(values) & (values > 0), values, np.nan)
@@ -279,5 +293,5 @@ def _positive(values: np.ndarray) -> np.ndarray:
 def _save(figure: Figure, path: Path) -> Path:
     with atomic_output(path) as tmp:
         # Fast zlib level: encoding at the default level costs as much as drawing.
-        figure.savefig(tmp, format="png", dpi=_DPI, pil_kwargs={"compress_level": 1})
+        figure.savefig(tmp, format="png", dpi=DPI, pil_kwargs={"compress_level": 1})
     return path
