@@ -9,16 +9,21 @@ global state are never touched.
 
 Errors and inputs span many orders of magnitude over a run: the paper's runs start at
 e(0) = 0.01 rad and u(0) of about -2000 N m, and settle to errors of 1e-12 to 1e-4 and
-inputs of +-10 N m. On one axis the steady state is a flat line. So each axis of an error
+inputs of +-10 N m; on one axis the steady state is a flat line. So each axis of an error
 or input figure has two panels side by side, each with the y-range of its own samples:
 the *transient*, from the start to the metrics window
-(:func:`fwmav.analysis.metrics.default_window`), and the *steady state*, the window
-itself, which is what ``metrics.csv`` summarises. Two panels rather than an inset, or
-a symmetric-log axis: both read as ordinary linear plots with their own tick labels, the
-time axes do not overlap, and a run that stopped before the window still shows, in
-the transient panel, where it got to. Tracking figures (a signal against its reference,
-both of the size of the reference) read well over the whole run and keep one panel per
-axis.
+(:func:`fwmav.analysis.metrics.default_window`), its first sample clear of the y-axis,
+and the *steady state*, the window itself, which is what ``metrics.csv`` summarises.
+Two panels rather than an inset or a symmetric-log axis: each reads as an ordinary linear
+plot with its own tick labels, an inset would cover part of the signal it explains, a
+symmetric-log axis puts a linear and a logarithmic scale on one axis and is easily
+misread, and a run that stopped before the window still shows in the transient panel
+how far it got. Tracking figures (a signal
+against its reference, both of the reference's size) read well over the whole run and
+keep one panel per axis, with one legend above them.
+
+The comparison names each run by :attr:`SimulationResult.label` and its controller, and
+gives each run its own colour and line style (:func:`run_styles`).
 """
 
 from __future__ import annotations
