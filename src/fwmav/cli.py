@@ -144,28 +144,32 @@ def cmd_reproduce(args):
 
 def cmd_sweep(args):
     from .analysis.sweep_figures import error_distributions, failure_map
-    from .sweep.runner import execute, summary
+    from .sweep.fingerprint import sweep_inputs
+    from .sweep.runner import check_options, execute, summary
     from .sweep.spec import load_spec
     from .sweep.store import ResultStore
+    check_options(args.jobs, args.batch, args.scheduler)
     spec = load_spec(args.spec)
     runs = spec.runs()
     out = Path(args.out)
-    store = ResultStore(out, spec.fingerprint(), len(runs), args.spec)
-    done = len(store.done_ids())
-    failures = int((store.table().get("status", []) != 0).sum()) if done else 0
+    store = ResultStore(out, sweep_inputs(spec), len(runs), args.spec,
+                        warn=lambda line: tqdm.write(f"fwmav: warning: {line}", file=sys.stderr))
     t0 = time.perf_counter()
-    with tqdm(total=len(runs), initial=done, desc="runs", unit="run", file=sys.stderr,
-              dynamic_ncols=True) as bar:
-        bar.set_postfix(failed=failures)
-
-        def tick(row):
-            nonlocal failures
-            failures += row["status"] != 0
+    with store.lock:        # one sweep per directory, released however this ends
+        done = len(store.done_ids())
+        failures = int((store.table().get("status", []) != 0).sum()) if done else 0
+        with tqdm(total=len(runs), initial=done, desc="runs", unit="run", file=sys.stderr,
+                  dynamic_ncols=True) as bar:
             bar.set_postfix(failed=failures)
-            bar.update()
-        executed = execute(runs, store, jobs=args.jobs, scheduler=args.scheduler,
-                           batch=args.batch, progress=tick)
-    table = store.consolidate()
+
+            def tick(row):
+                nonlocal failures
+                failures += row["status"] != 0
+                bar.set_postfix(failed=failures)
+                bar.update()
+            executed = execute(runs, store, jobs=args.jobs, scheduler=args.scheduler,
+                               batch=args.batch, progress=tick)
+        table = store.consolidate()
     figdir = out / "figures"
     figdir.mkdir(exist_ok=True)
     error_distributions(table, figdir)
@@ -237,10 +241,12 @@ def build_parser():
     p.add_argument("spec", help="sweep specification TOML file")
     p.add_argument("--out", default="sweep-out", help="output directory (default: sweep-out)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
-                   help="local worker processes (default: 2)")
-    p.add_argument("--scheduler", default=None,
-                   help="address of a Dask distributed scheduler to run on instead")
-    p.add_argument("--batch", type=int, default=2, help="runs per task (default: 2)")
+                   help="local worker processes, at least 1 (default: 2)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a Dask distributed scheduler to run on instead, "
+                        "e.g. tcp://host:8786")
+    p.add_argument("--batch", type=int, default=2,
+                   help="runs per task, at least 1 (default: 2)")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)

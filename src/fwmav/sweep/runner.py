@@ -5,22 +5,28 @@ becomes one row: its sampled parameters, the metrics of
 :mod:`fwmav.analysis.metrics` per loop and axis, and how it ended. A run that
 diverges or fails is a row with its reason and time; it never stops the sweep.
 Rows are stored as they arrive (:class:`~.store.ResultStore`), so an interrupted
-sweep loses only the runs in flight and resumes where it stopped.
+sweep loses only the runs in flight and resumes where it stopped; a run whose worker
+process dies is a ``worker_lost`` row (:mod:`.workers`).
 """
 import math
+import re
 import time
 import traceback
+from collections import deque
 
 import numpy as np
 
 from ..analysis.metrics import LOOPS, default_window, metrics_table
 from ..errors import ConfigError
 from ..status import Outcome
+from .workers import run_alone, run_pool
 
 #: ``status`` of a run whose inputs were rejected (e.g. a sampled gain that is negative).
 INVALID = int(Outcome.INVALID_INPUT)
 #: ``status`` of a run that raised an unexpected error.
 CRASHED = int(Outcome.CRASHED)
+#: ``status`` of a run whose worker process died.
+WORKER_LOST = int(Outcome.WORKER_LOST)
 
 
 def flatten(overrides):
@@ -91,9 +97,34 @@ def batches(runs, size):
     return [runs[i:i + size] for i in range(0, len(runs), size)]
 
 
+def lost_row(run, why):
+    """The row of a run whose process died (``worker_lost``), with ``why``."""
+    return {"run_id": run.run_id, "scenario": run.scenario, **flatten(run.overrides),
+            "status": WORKER_LOST, "reason": f"{Outcome.WORKER_LOST.message} ({why})",
+            "t_stop": 0.0, "steps": 0, "wall_time": 0.0}
+
+
+#: Address schemes of a Dask scheduler.
+SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+
+
+def check_options(jobs, batch, scheduler):
+    """Refuse ``jobs`` or ``batch`` below 1 and a ``scheduler`` that is not an address."""
+    for name, value in (("jobs", jobs), ("batch", batch)):
+        if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+            raise ConfigError(f"--{name} must be a positive integer, got {value!r}")
+    if scheduler is not None and not re.fullmatch(
+            rf"(?:{'|'.join(SCHEMES)})://\S+|[\w.-]+:\d+", str(scheduler)):
+        raise ConfigError(f"--scheduler must be the address of a Dask scheduler, such as "
+                          f"tcp://host:8786, got {scheduler!r}")
+
+
 def execute(runs, store, *, jobs=2, scheduler=None, batch=2, progress=None,
             flush_rows=50, flush_seconds=10.0):
     """Run ``runs`` not yet in ``store``; store the rows as they finish.
+
+    Holds ``store``'s lock throughout (one sweep per directory). A run whose worker
+    process dies is a ``worker_lost`` row; the sweep goes on.
 
     Parameters
     ----------
@@ -113,56 +144,61 @@ def execute(runs, store, *, jobs=2, scheduler=None, batch=2, progress=None,
     int
         Number of runs executed now.
     """
-    todo = [r for r in runs if r.run_id not in store.done_ids()]
-    buffer, last = [], time.monotonic()
+    check_options(jobs, batch, scheduler)
+    with store.lock:
+        store.compact()
+        done = store.done_ids()
+        todo = [r for r in runs if r.run_id not in done]
+        buffer, last = [], time.monotonic()
 
-    def collect(rows):
-        nonlocal last
-        buffer.extend(rows)
-        for row in rows:
-            if progress is not None:
-                progress(row)
-        if len(buffer) >= flush_rows or time.monotonic() - last > flush_seconds:
-            store.append(buffer)
-            buffer.clear()
-            last = time.monotonic()
+        def collect(rows):
+            nonlocal last
+            buffer.extend(rows)
+            for row in rows:
+                if progress is not None:
+                    progress(row)
+            if len(buffer) >= flush_rows or time.monotonic() - last > flush_seconds:
+                store.append(buffer)
+                buffer.clear()
+                last = time.monotonic()
 
-    try:
-        if scheduler is not None:
-            _on_dask(todo, scheduler, batch, collect)
-        elif jobs <= 1:
-            for chunk in batches(todo, batch):
-                collect(run_batch(chunk))
-        else:
-            _on_processes(todo, jobs, batch, collect)
-    finally:
-        store.append(buffer)    # whatever finished, also on interruption
+        try:
+            if scheduler is not None:
+                _on_dask(todo, scheduler, batch, collect)
+            elif jobs <= 1:
+                for chunk in batches(todo, batch):
+                    collect(run_batch(chunk))
+            else:
+                _on_processes(todo, jobs, batch, collect)
+        finally:
+            store.append(buffer)    # whatever finished, also on interruption
     return len(todo)
 
 
 def _on_processes(todo, jobs, batch, collect):
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     from ..scenarios.model import load_scenario
     from ..simulation import precompile_on, precompile_parts
-    pool = ProcessPoolExecutor(max_workers=jobs)
-    try:
+
+    def warm_up(pool):
         # a cold start: compile the independent parts on different workers at once
         scenarios = [load_scenario(name) for name in sorted({r.scenario for r in todo})]
         parts = precompile_parts(scenarios)
         if any("control.sample_rate" in r.overrides for r in todo) and "sampled" not in parts:
             parts.append("sampled")
         precompile_on(pool, parts)
-        futures = [pool.submit(run_batch, chunk) for chunk in batches(todo, batch)]
-        for future in as_completed(futures):
-            collect(future.result())
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+
+    queue = deque(batches(todo, batch))
+    while queue:
+        lost = run_pool(queue, jobs, run_batch, collect, warm_up)
+        warm_up = None
+        for run in (r for chunk in lost for r in chunk):    # alone, to find the culprit
+            row, why = run_alone(run_one, run)
+            collect([row if why is None else lost_row(run, why)])
 
 
 def _on_dask(todo, scheduler, batch, collect):
     try:
-        from distributed import Client, as_completed
+        from distributed import Client, KilledWorker, as_completed
     except ImportError:
         raise ConfigError("--scheduler needs Dask distributed: pip install 'fwmav[dask]'") \
             from None
@@ -171,9 +207,13 @@ def _on_dask(todo, scheduler, batch, collect):
     except OSError as exc:
         raise ConfigError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     try:
-        futures = [client.submit(run_batch, chunk, pure=False) for chunk in batches(todo, batch)]
+        futures = {client.submit(run_batch, chunk, pure=False): chunk
+                   for chunk in batches(todo, batch)}
         for future in as_completed(futures):
-            collect(future.result())
+            try:
+                collect(future.result())
+            except KilledWorker as exc:     # Dask retried it on other workers, in vain
+                collect([lost_row(r, f"Dask: {exc}") for r in futures[future]])
     finally:
         client.close()
 
