@@ -165,3 +165,9 @@ def test_a_directory_in_use_by_another_sweep_is_refused_until_that_sweep_dies(tm
         holder.kill()
         holder.wait()
     assert main(argv) == 0          # the lock of a killed sweep is gone with it
+
+
+def test_rows_of_an_earlier_version_without_file_hashes_are_not_resumed_as_this_sweeps(tmp_path):
+    (tmp_path / "sweep.json").write_text('{"fingerprint": "fp", "runs": 4, "spec": "s.toml"}')
+    with pytest.raises(ConfigError, match="earlier fwmav"):
+        ResultStore(tmp_path, "fp", 4)

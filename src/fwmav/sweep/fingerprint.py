@@ -54,6 +54,9 @@ class SweepInputs:
         """
         if recorded.get("fingerprint") == self.digest:
             return []
+        if "runs_fingerprint" not in recorded and recorded.get("fingerprint") == self.runs:
+            return ["its rows were written by an earlier fwmav that did not record the "
+                    "content of the scenario and vehicle files"]
         if recorded.get("runs_fingerprint") != self.runs:
             return ["it holds the results of another sweep"
                     f"{' (' + recorded['spec'] + ')' if recorded.get('spec') else ''}"]
