@@ -107,7 +107,7 @@ def gone_within(processes, seconds):
 
 
 def test_the_workers_of_a_sweep_killed_with_sigkill_end_within_seconds(tmp_path):
-    proc = start_sweep(spec_file(tmp_path, 40, 2.0), tmp_path / "out", stderr=subprocess.DEVNULL)
+    proc = start_sweep(spec_file(tmp_path, 100, 4.0), tmp_path / "out", stderr=subprocess.DEVNULL)
     workers = workers_of(proc)
     time.sleep(0.5)
     proc.kill()
@@ -149,14 +149,14 @@ def rows_reported(err, total):
 
 
 def test_ctrl_c_keeps_every_finished_row_exits_130_and_the_resume_completes(tmp_path):
-    spec, out = spec_file(tmp_path, 20, 2.0), tmp_path / "out"
+    spec, out = spec_file(tmp_path, 40, 3.0), tmp_path / "out"
     proc = start_sweep(spec, out)
     err = []
     reader = threading.Thread(target=lambda: err.extend(iter(proc.stderr.readline, "")))
     reader.start()
     workers = workers_of(proc)
     deadline = time.monotonic() + 60
-    while rows_reported("".join(err), 20) < 2 and time.monotonic() < deadline:
+    while rows_reported("".join(err), 40) < 2 and time.monotonic() < deadline:
         time.sleep(0.02)
     os.killpg(proc.pid, signal.SIGINT)          # what Ctrl-C in a terminal sends
     proc.wait(timeout=30)
@@ -167,10 +167,10 @@ def test_ctrl_c_keeps_every_finished_row_exits_130_and_the_resume_completes(tmp_
     assert gone_within(workers, 5.0)
     assert not list((out / "parts").glob(".*tmp"))
     table = pd.concat([pd.read_parquet(p) for p in (out / "parts").glob("part-*.parquet")])
-    assert 2 <= len(table) == rows_reported(err, 20) < 20 and table["run_id"].is_unique
+    assert 2 <= len(table) == rows_reported(err, 40) < 40 and table["run_id"].is_unique
     assert main(["sweep", str(spec), "--out", str(out), "--jobs", "1"]) == 0
     table = pd.read_parquet(out / "results.parquet")
-    assert list(table["run_id"]) == list(range(20)) and set(table["status"]) == {0}
+    assert list(table["run_id"]) == list(range(40)) and set(table["status"]) == {0}
 
 
 def test_an_interrupted_sweep_stops_its_workers_and_releases_its_directory(tmp_path):
