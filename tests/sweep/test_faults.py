@@ -189,6 +189,24 @@ def test_an_interrupted_sweep_stops_its_workers_and_releases_its_directory(tmp_p
         pass
 
 
+def test_a_second_ctrl_c_while_the_finished_rows_are_saved_waits_for_the_save(tmp_path):
+    store = ResultStore(tmp_path, "fp", 4)
+    save = store.append
+
+    def save_interrupted(rows):
+        os.kill(os.getpid(), signal.SIGINT)     # the second Ctrl-C, in the middle of the save
+        time.sleep(0.05)
+        save(rows)
+    store.append = save_interrupted
+
+    def interrupt_at_run_1(row):
+        if row["run_id"] == 1:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        execute(runs(4), store, jobs=1, batch=1, progress=interrupt_at_run_1)
+    assert store.done_ids() == {0, 1}
+
+
 @pytest.mark.parametrize("option", [["--batch", "0"], ["--batch", "-1"], ["--jobs", "0"],
                                     ["--scheduler", "notaurl"]])
 def test_a_bad_option_of_the_sweep_command_is_one_message_and_exit_2(tmp_path, option,
