@@ -171,3 +171,20 @@ def test_rows_of_an_earlier_version_without_file_hashes_are_not_resumed_as_this_
     (tmp_path / "sweep.json").write_text('{"fingerprint": "fp", "runs": 4, "spec": "s.toml"}')
     with pytest.raises(ConfigError, match="earlier fwmav"):
         ResultStore(tmp_path, "fp", 4)
+
+
+def test_an_input_file_edited_while_the_sweep_runs_is_reported(tmp_path):
+    from fwmav.sweep.fingerprint import sweep_inputs
+    from fwmav.sweep.spec import spec_from_dict
+    scenario = shutil.copy(SCENARIOS / "paper-model-based.toml", tmp_path / "s.toml")
+    spec = spec_from_dict({"sweep": {"scenarios": [str(scenario)], "mode": "grid",
+                                     "duration": 0.05},
+                           "parameters": {"model_error.mass_scale": {"values": [0.9, 1.1]}}})
+    warnings = []
+    store = ResultStore(tmp_path / "out", sweep_inputs(spec), 2, warn=warnings.append)
+
+    def edit_after_the_first_run(row):
+        with open(scenario, "a") as f:
+            f.write("\n# edited\n")
+    execute(spec.runs(), store, jobs=1, batch=1, progress=edit_after_the_first_run)
+    assert len(warnings) == 1 and f"{scenario} changed while the sweep ran" in warnings[0]

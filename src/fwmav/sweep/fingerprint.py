@@ -46,6 +46,18 @@ class SweepInputs:
         return {"fingerprint": self.digest, "runs_fingerprint": self.runs,
                 "files": [{"what": w, "path": p, "sha256": h} for w, p, h in self.files]}
 
+    def edited(self):
+        """The files whose content is no longer the one recorded here."""
+        out = []
+        for _, path, digest in self.files:
+            try:
+                now = file_digest(path)
+            except OSError:
+                now = None
+            if now != digest:
+                out.append(path)
+        return out
+
     def changes(self, recorded):
         """Why ``recorded`` (a ``sweep.json`` dict) is not this sweep; ``[]`` if it is.
 

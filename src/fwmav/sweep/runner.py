@@ -176,6 +176,9 @@ def execute(runs, store, *, jobs=2, scheduler=None, batch=2, progress=None,
         finally:
             with _interrupts_deferred():    # a second Ctrl-C waits for the rows to be saved
                 store.append(buffer)        # whatever finished, also on interruption
+    for path in store.inputs.edited():
+        store.warn(f"{path} changed while the sweep ran: its rows may mix both versions, and "
+                   f"{store.dir} will not resume; run the sweep again into another --out")
     return len(todo)
 
 

@@ -117,6 +117,10 @@ class ResultStore:
         self._index = {}     # part file name -> run ids in it
         self._open_manifest(n_runs, str(source))
 
+    def warn(self, line):
+        """Report a fault in one line (as given by ``warn``)."""
+        self._warn(line)
+
     # -- sweep.json -------------------------------------------------------------------
     def _open_manifest(self, n_runs, source):
         manifest = self.dir / "sweep.json"
