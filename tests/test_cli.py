@@ -1,10 +1,13 @@
 """The command line end to end on short horizons, and its handling of bad input."""
+import json
+import re
 import subprocess
 import sys
 
 import pandas as pd
 import pytest
 
+from fwmav.analysis.metrics import METRIC_COLUMNS
 from fwmav.cli import main
 from fwmav.engine.result import SIGNAL_NAMES
 
@@ -20,9 +23,10 @@ def test_simulate_writes_timeseries_and_metrics_at_full_precision(tmp_path, caps
     text = (tmp_path / "timeseries.csv").read_text().splitlines()[10]
     assert max(len(v) for v in text.split(",")) >= 17          # 17 significant digits
     metrics = pd.read_csv(tmp_path / "metrics.csv")
-    assert list(metrics.columns)[:6] == ["scenario", "loop", "axis", "rms_error", "max_error",
-                                         "rms_input"]
+    assert list(metrics.columns) == list(METRIC_COLUMNS)
     assert len(metrics) == 6
+    assert (metrics["t_start"] == 0.25).all() and (metrics["t_end"] == 0.5).all()
+    assert set(metrics["status"]) == {"ok"}
 
 
 def test_pd_timeseries_has_empty_attitude_estimates(tmp_path):
@@ -31,17 +35,119 @@ def test_pd_timeseries_has_empty_attitude_estimates(tmp_path):
     assert ts["d_hat_roll"].isna().all() and ts["d_hat_x"].notna().all()
 
 
-def test_reproduce_writes_24_paper_figures_comparison_and_metrics(tmp_path):
-    assert main(["reproduce", "--vehicle", "unit", "--duration", "0.3", "--out",
-                 str(tmp_path)]) == 0
-    figures = sorted(p.name for p in (tmp_path / "figures").glob("fig*.png"))
+def test_reproduce_and_simulate_write_to_their_own_default_directories(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["reproduce", "--vehicle", "unit", "--duration", "0.3",
+                 "--param", "position.K3=400.0"]) == 0
+    run = tmp_path / "out" / "reproduce" / "paper-unit"
+    figures = sorted(p.name for p in (run / "figures").glob("fig*.png"))
     assert len(figures) == 24
     assert [f[:5] for f in figures] == [f"fig{n:02d}" for n in range(4, 28)]
-    assert (tmp_path / "figures" / "comparison.png").stat().st_size > 10_000
-    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert (run / "figures" / "comparison.png").stat().st_size > 10_000
+    metrics = pd.read_csv(run / "metrics.csv")
     assert len(metrics) == 4 * 6
     assert set(metrics["scenario"]) == {"paper-pd", "paper-model-based", "paper-nn-full-state",
                                         "paper-nn-output-feedback"}
+    assert metrics["label"].str.endswith("[position.K3=400]").all()
+    manifest = json.loads((run / "run.json").read_text())
+    assert manifest["command"] == "reproduce" and manifest["vehicle"] == "unit"
+    assert manifest["parameters"] == {"position.K3": 400.0} and manifest["window"] == [0.15, 0.3]
+    assert len(manifest["files"]) == 25 + 1 and manifest["fwmav_version"]
+    before = (run / "metrics.csv").read_bytes()
+    assert main(["simulate", "paper-pd", "--vehicle", "unit", "--duration", "0.2"]) == 0
+    assert (tmp_path / "out" / "simulate" / "paper-pd-unit" / "timeseries.csv").exists()
+    assert (run / "metrics.csv").read_bytes() == before          # not overwritten
+
+
+def test_an_interrupted_rerun_leaves_the_previous_run_whole(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "run"
+    args = ["simulate", "paper-pd", "--vehicle", "unit", "--out", str(out)]
+    assert main([*args, "--duration", "0.2"]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def interrupted(*_):
+        raise KeyboardInterrupt
+    monkeypatch.setattr("fwmav.analysis.metrics.write_metrics", interrupted)
+    assert main([*args, "--duration", "0.3"]) == 130       # after writing timeseries.csv
+    assert capsys.readouterr().err.strip().endswith("fwmav: interrupted")
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert [p.name for p in tmp_path.iterdir()] == ["run"]   # no temporary directory left
+
+
+def test_a_directory_that_fwmav_did_not_write_is_refused_before_running(tmp_path, capsys):
+    (tmp_path / "notes.txt").write_text("mine")
+    assert main(["simulate", "paper-pd", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "refusing to replace" in err and "notes.txt" in err
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+    assert main(["simulate", "paper-pd", "--out", str(tmp_path / "notes.txt")]) == 2
+
+
+def _exit_code(args):
+    try:
+        return main(args)
+    except SystemExit as exc:       # argparse
+        return exc.code
+
+
+@pytest.mark.parametrize("args", [
+    ["simulate", "paper-pd", "--duration", "inf"],
+    ["simulate", "paper-pd", "--duration", "nan"],
+    ["simulate", "paper-pd", "--duration", "-1"],
+    ["simulate", "paper-pd", "--duration", "1e9"],
+    ["simulate", "paper-pd", "--duration", "0.001"],
+    ["simulate", "paper-pd", "--rtol", "2"],
+    ["simulate", "paper-pd", "--rtol", "1e-30"],
+    ["simulate"],
+    ["reproduce", "--jobs", "0"],
+    ["reproduce", "--jobs", "-2"],
+    ["reproduce", "--duration", "1e9"],
+    ["reproduce", "--param", "attitude.Kp=1.0"],       # not a field of the NN scenarios
+])
+def test_bad_command_lines_end_in_one_message_and_exit_2_creating_nothing(tmp_path, capsys,
+                                                                           args):
+    out = tmp_path / "out"
+    assert _exit_code([*args, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fwmav: error: ") and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_version_is_the_installed_package_version(capsys):
+    from importlib.metadata import version
+    import fwmav
+    assert _exit_code(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"fwmav {version('fwmav')}" == \
+        f"fwmav {fwmav.__version__}"
+
+
+def test_list_prints_each_scenario_and_vehicle_with_its_description(capsys):
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    from fwmav.scenarios.model import load_scenario, shipped_scenarios
+    for name in shipped_scenarios():
+        assert any(line.split()[0] == name and load_scenario(name).description in line
+                   for line in out.splitlines())
+    assert "Purdue hummingbird robot" in out
+
+
+def test_a_diverged_run_exits_1_with_its_outcome_in_the_metrics(tmp_path):
+    assert main(["simulate", "paper-pd", "--vehicle", "unit", "--duration", "2.5",
+                 "--out", str(tmp_path)]) == 1
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    from fwmav.status import Outcome
+    assert set(metrics["status"]) <= {o.label for o in Outcome} - {"ok"}
+    assert metrics["message"].str.startswith("diverged at t =").all()
+
+
+def test_progress_does_not_flood_a_log(tmp_path):
+    log = tmp_path / "stderr.txt"
+    with open(log, "w") as stderr:
+        proc = subprocess.run([sys.executable, "-m", "fwmav.cli", "simulate", "paper-pd",
+                               "--duration", "6", "--out", str(tmp_path / "out")],
+                              stderr=stderr, stdout=subprocess.PIPE, text=True)
+    assert proc.returncode == 0
+    assert len(re.split(r"[\r\n]+", log.read_text().strip())) <= 2
 
 
 @pytest.mark.parametrize("args, message", [

@@ -146,3 +146,40 @@ def test_recorded_references_are_the_sinusoids_78_79_at_the_samples():
         expected = sinusoid(r.t[i], table)[0]
         got = [r[f"{a}_ref"][i] for a in ("roll", "pitch", "yaw", "x", "y", "z")]
         np.testing.assert_array_equal(got, expected)
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (dict(duration=-1.0), "shorter than the output step"),
+    (dict(duration=0.001), "shorter than the output step"),
+    (dict(duration=float("nan")), "finite"),
+    (dict(duration=float("inf")), "finite"),
+    (dict(duration="1"), "must be a number"),
+    (dict(duration=True), "must be a number"),
+    (dict(rtol=0.0), "rtol must be in"),
+    (dict(rtol=1.0), "rtol must be in"),
+    (dict(rtol=1e-30), "rtol must be in"),
+    (dict(rtol=float("nan")), "finite"),
+    (dict(rtol="tight"), "must be a number"),
+    (dict(callback=5), "callback must be callable"),
+    (dict(scenario=5), "scenario must be a name"),
+    (dict(vehicle=3.0), "vehicle must be a name"),
+    (dict(duration=1e9), "--duration"),
+])
+def test_bad_arguments_raise_config_error(arguments, message):
+    from fwmav.errors import ConfigError
+    arguments = {"scenario": "paper-pd", "vehicle": "unit", **arguments}
+    with pytest.raises(ConfigError, match=message):
+        simulate(arguments.pop("scenario"), arguments.pop("vehicle"), **arguments)
+
+
+def test_what_a_run_allocates_is_bounded_before_it_starts(monkeypatch):
+    from fwmav import simulation
+    from fwmav.errors import ConfigError
+    from fwmav.scenarios.model import load_scenario
+    paper = simulation.run_bytes(load_scenario("paper-nn-output-feedback"))
+    sampled = simulation.run_bytes(load_scenario("realistic-nn-output-feedback"))
+    assert 1e6 < paper < sampled < 100e6                        # 20 s runs: megabytes
+    monkeypatch.setattr(simulation, "MAX_RUN_BYTES", 1e4)
+    monkeypatch.setattr(simulation, "build_run", None)         # never reached
+    with pytest.raises(ConfigError, match="shorter duration .* larger output step"):
+        simulate("paper-pd", "unit", duration=1.0)

@@ -7,11 +7,21 @@ Observer", IEEE Trans. Cybernetics 47(10), 2017.
 >>> import fwmav
 >>> result = fwmav.simulate("paper-model-based", "hummingbird-robot")  # doctest: +SKIP
 """
-__version__ = "0.1.0"
-__all__ = ["simulate", "load_scenario", "load_vehicle"]
+__all__ = ["simulate", "load_scenario", "load_vehicle", "__version__"]
+
+
+def _version():
+    """The installed distribution's version (pyproject.toml), read from its metadata."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("fwmav")
+    except PackageNotFoundError:     # run from a source tree that is not installed
+        return "0+unknown"
 
 
 def __getattr__(name):
+    if name == "__version__":
+        return _version()
     # Imported lazily: the compiled core loads (or compiles) on first use only.
     if name == "simulate":
         from .simulation import simulate

@@ -4,7 +4,10 @@
 >>> result = simulate("paper-model-based", "hummingbird-robot")   # doctest: +SKIP
 >>> result["e_roll"]                                               # doctest: +SKIP
 """
-from dataclasses import dataclass
+import math
+import numbers
+import os
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -19,8 +22,9 @@ from .controllers.backstepping import tracking_errors
 from .disturbances import gust_table, smooth_omega_max, taylor_span
 from .engine import radau as engine
 from .engine.common import RHS_SIGNATURE
-from .engine.result import SimulationResult
+from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
+from .interrupt import compiled_code
 from .references import sinusoid, sinusoid_values
 from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
@@ -99,11 +103,84 @@ def build_run(scenario, vehicle):
 
 
 def _as_scenario(s):
-    return s if isinstance(s, Scenario) else load_scenario(s)
+    if isinstance(s, Scenario):
+        return s
+    if isinstance(s, (str, os.PathLike)):
+        return load_scenario(s)
+    raise ConfigError(f"scenario must be a name, a path or a Scenario, got {type(s).__name__}")
 
 
 def _as_vehicle(v):
-    return v if isinstance(v, Vehicle) else load_vehicle(v)
+    if isinstance(v, Vehicle):
+        return v
+    if isinstance(v, (str, os.PathLike)):
+        return load_vehicle(v)
+    raise ConfigError(f"vehicle must be a name, a path or a Vehicle, got {type(v).__name__}")
+
+
+def _finite(value, name):
+    """``value`` as a float; ConfigError unless it is a finite real number (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ConfigError(f"{name} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConfigError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+MIN_RTOL = 1e-13         # a few hundred units in the last place of a double
+MAX_RUN_BYTES = 2 * 1024 ** 3   # what the arrays of one run may take (see run_bytes)
+
+
+def run_bytes(scenario):
+    """Bytes that the arrays of one run of ``scenario`` take, estimated before it starts.
+
+    Per output sample: the state, the recorded signals (and their intermediates), and
+    for a sampled-data run the per-sample sensor noise and the recorded inputs.
+    """
+    samples = scenario.duration / scenario.output_step + 1.0
+    n = state_size(scenario.kind, scenario.network.nodes if scenario.network else 0,
+                   scenario.actuators.has_lag)
+    values = 1 + 2 * n + 2 * len(SIGNAL_NAMES) + 30
+    if scenario.sample_rate is not None:
+        values += PLANT_SIZE * scenario.output_step * scenario.sample_rate + 24
+    return 8.0 * samples * values
+
+
+def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
+    """Check the arguments of :func:`simulate`; return ``(scenario, vehicle, rtol)`` resolved.
+
+    Raises
+    ------
+    ConfigError
+        For a scenario or vehicle that is neither a name, a path nor a loaded object;
+        a ``duration`` that is not a finite number of at least one output step; an
+        ``rtol`` outside ``[MIN_RTOL, 1)``; a ``callback`` that is not callable; or a
+        run whose arrays would exceed ``MAX_RUN_BYTES`` (:func:`run_bytes`).
+    """
+    scenario, vehicle = _as_scenario(scenario), _as_vehicle(vehicle)
+    if duration is not None:
+        duration = _finite(duration, "duration")
+        if not duration >= scenario.output_step:
+            raise ConfigError(
+                f"duration {duration:g} s is shorter than the output step "
+                f"{scenario.output_step:g} s of {scenario.name}: nothing would be recorded "
+                f"after t = 0 (give a duration of at least {scenario.output_step:g} s)")
+        scenario = replace(scenario, duration=duration)
+    rtol = scenario.rtol if rtol is None else _finite(rtol, "rtol")
+    if not MIN_RTOL <= rtol < 1:
+        raise ConfigError(f"rtol must be in [{MIN_RTOL:g}, 1), got {rtol:g}")
+    if callback is not None and not callable(callback):
+        raise ConfigError(f"callback must be callable, got {type(callback).__name__}")
+    need = run_bytes(scenario)
+    if need > MAX_RUN_BYTES:
+        raise ConfigError(
+            f"{scenario.name} over {scenario.duration:g} s, sampled every "
+            f"{scenario.output_step:g} s, would need about {need / 1024 ** 3:.3g} GiB, more "
+            f"than the {MAX_RUN_BYTES / 1024 ** 3:g} GiB a run may take: give a shorter "
+            f"duration (--duration) or a larger output step "
+            f"(--param scenario.output_step=...)")
+    return scenario, vehicle, rtol
 
 
 def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None, callback=None):
@@ -116,10 +193,11 @@ def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None,
     vehicle : str, path or Vehicle
         Shipped vehicle name, TOML path, or a loaded :class:`Vehicle`.
     rtol : float, optional
-        Relative tolerance of the integrator (default: the scenario's); the absolute
-        tolerance is ``ATOL_PER_RTOL * rtol`` (see :func:`absolute_tolerance`).
+        Relative tolerance of the integrator (default: the scenario's), in
+        ``[MIN_RTOL, 1)``; the absolute tolerance is ``ATOL_PER_RTOL * rtol`` (see
+        :func:`absolute_tolerance`).
     duration : float, optional
-        Override the scenario's horizon (s).
+        Override the scenario's horizon (s): finite, at least one output step.
     callback : callable, optional
         Called with the simulated time reached, about once per simulated second.
 
@@ -128,14 +206,14 @@ def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None,
     SimulationResult
         Sampled every ``scenario.output_step``; a run that diverged or failed has a
         non-zero ``status``, a ``message`` and NaN samples after ``t_stop``.
+
+    Raises
+    ------
+    ConfigError
+        For any bad argument (:func:`check_run`), before anything is allocated.
     """
-    scenario, vehicle = _as_scenario(scenario), _as_vehicle(vehicle)
-    if duration is not None:
-        from dataclasses import replace
-        scenario = replace(scenario, duration=float(duration))
-    rtol = scenario.rtol if rtol is None else float(rtol)
-    if not 0 < rtol < 1:
-        raise ConfigError(f"rtol must be in (0, 1), got {rtol:g}")
+    scenario, vehicle, rtol = check_run(scenario, vehicle, rtol=rtol, duration=duration,
+                                        callback=callback)
     run = build_run(scenario, vehicle)
     if scenario.sample_rate is not None:
         return simulate_sampled(run, rtol, callback)
@@ -161,10 +239,11 @@ def simulate_sampled(run, rtol, callback=None):
     p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
         smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24], p[gust_offset(p):]),
         1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
-    states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
-        run.kind, dynamics.held_rhs(), dynamics.guard, run.x0, p, 1.0 / sc.sample_rate,
-        n_samples, per_output,
-        measurement_noise(sc, n_samples + 1), delay, end, rtol, atol, MAX_STEPS)
+    rhs, noise = dynamics.held_rhs(), measurement_noise(sc, n_samples + 1)
+    with compiled_code():
+        states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
+            run.kind, rhs, dynamics.guard, run.x0, p, 1.0 / sc.sample_rate, n_samples,
+            per_output, noise, delay, end, rtol, atol, MAX_STEPS)
     if callback is not None:
         callback(t_stop)
     return record(run, states, status, t_stop, stats, (u_cmd, u, d, d_hat))
@@ -196,11 +275,13 @@ def integrate_run(run, rtol, callback=None):
     states[0] = run.x0
     stats = np.zeros(4, dtype=np.int64)
     status, t_stop = engine.SUCCESS, run.t[0]
+    rhs = dynamics.rhs(run.kind)
     for start in range(0, run.t.size - 1, CHUNK):
         t_chunk = run.t[start:start + CHUNK + 1]
-        x, status, t_stop, s = engine.integrate(dynamics.rhs(run.kind), dynamics.guard,
-                                                states[start].copy(), t_chunk, run.p, rtol,
-                                                atol, 0.0, np.inf, MAX_STEPS)
+        with compiled_code():
+            x, status, t_stop, s = engine.integrate(rhs, dynamics.guard, states[start].copy(),
+                                                    t_chunk, run.p, rtol, atol, 0.0, np.inf,
+                                                    MAX_STEPS)
         states[start:start + t_chunk.size] = x
         stats += s
         if callback is not None:
@@ -279,8 +360,10 @@ def record(run, states, status, t_stop, stats, inputs=None):
     ``inputs`` = ``(u_cmd, u_applied, D, D̂)`` at the samples; by default evaluated from
     the states by the continuous-time loop (:func:`fwmav.closed_loop.dynamics.signals`).
     """
-    u_cmd, u, d, d_hat = dynamics.signals(run.kind, run.t, states, run.p) if inputs is None \
-        else inputs
+    if inputs is None:
+        with compiled_code():
+            inputs = dynamics.signals(run.kind, run.t, states, run.p)
+    u_cmd, u, d, d_hat = inputs
     ref = sinusoid_values(run.t, np.ascontiguousarray(run.scenario.reference, dtype=float))
     ref[~np.isfinite(states[:, 0])] = np.nan
     pose = np.concatenate([states[:, Q:Q + 3], states[:, QT:QT + 3]], axis=1)

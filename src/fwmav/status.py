@@ -22,6 +22,10 @@ diverged``
 ``invalid_input``   -1     the run's inputs were refused (e.g. a sampled gain < 0)
 ``crashed``         -2     the run raised an unexpected error
 ``worker_lost``     -3     the process running it died (sweeps)
+``window_not_       -4     the metrics window is not covered by the run's samples
+covered``                  (metrics only: the run itself may be ``ok``)
+``non_finite_       -5     a sample in the metrics window is non-finite (metrics only)
+samples``
 =================== ====== =============================================================
 """
 from enum import IntEnum
@@ -44,6 +48,8 @@ class Outcome(IntEnum):
     INVALID_INPUT = -1
     CRASHED = -2
     WORKER_LOST = -3
+    WINDOW_NOT_COVERED = -4
+    NON_FINITE_SAMPLES = -5
 
     @property
     def label(self):
@@ -68,6 +74,8 @@ _MESSAGES = {
     Outcome.INVALID_INPUT: "the run's inputs were refused",
     Outcome.CRASHED: "the run raised an unexpected error",
     Outcome.WORKER_LOST: "the process running it died",
+    Outcome.WINDOW_NOT_COVERED: "the metrics window is not covered by the samples",
+    Outcome.NON_FINITE_SAMPLES: "a sample in the metrics window is non-finite",
 }
 
 

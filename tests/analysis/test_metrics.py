@@ -6,11 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from fwmav.analysis.metrics import metrics_table, tracking_metrics, write_metrics
+from fwmav.analysis.metrics import default_window, metrics_table, tracking_metrics, write_metrics
 from fwmav.engine.result import ATTITUDE_AXES, POSITION_AXES, SIGNAL_NAMES, SimulationResult
+from fwmav.status import Outcome
 
 AXES = ATTITUDE_AXES + POSITION_AXES
-COLUMNS = ["scenario", "loop", "axis", "rms_error", "max_error", "rms_input", "status"]
+COLUMNS = ["scenario", "label", "loop", "axis", "t_start", "t_end", "rms_error", "max_error",
+           "rms_input", "status", "message"]
 
 
 def sinusoid_result(t, amplitudes, omega=2 * np.pi, input_level=3.0, **fields):
@@ -65,12 +67,12 @@ def test_window_selects_samples():
     assert tracking_metrics(result, t_start=0.0, t_end=10.0)[0]["max_error"] == 10.0
 
 
-def test_failed_run_gives_nan_and_its_message():
+def test_failed_run_gives_nan_its_outcome_label_and_its_message():
     t = np.linspace(0.0, 0.83, 831)
     message = "diverged at t = 0.83 s: |pitch| reached 85 deg"
-    result = sinusoid_result(t, AMPLITUDES, status=1, message=message)
+    result = sinusoid_result(t, AMPLITUDES, status=Outcome.PITCH_LIMIT, message=message)
     for row in tracking_metrics(result, t_start=0.0, t_end=0.5):  # window inside the run
-        assert row["status"] == message
+        assert row["status"] == "pitch_limit" and row["message"] == message
         assert math.isnan(row["rms_error"]) and math.isnan(row["max_error"])
         assert math.isnan(row["rms_input"])
 
@@ -79,7 +81,8 @@ def test_window_not_covered_gives_nan():
     t = np.linspace(0.0, 10.0, 1001)
     rows = tracking_metrics(sinusoid_result(t, AMPLITUDES), t_start=5.0, t_end=20.0)
     assert all(math.isnan(r["rms_error"]) for r in rows)
-    assert "not covered" in rows[0]["status"]
+    assert rows[0]["status"] == Outcome.WINDOW_NOT_COVERED.label
+    assert "not covered" in rows[0]["message"]
 
 
 def test_non_finite_samples_give_nan():
@@ -89,7 +92,9 @@ def test_non_finite_samples_give_nan():
     signals["e_y"][1500] = np.inf
     result = SimulationResult("inf", "unit", "pd", t, signals)
     rows = {r["axis"]: r for r in tracking_metrics(result)}
-    assert math.isnan(rows["y"]["rms_error"]) and rows["y"]["status"] != "ok"
+    assert math.isnan(rows["y"]["rms_error"])
+    assert rows["y"]["status"] == Outcome.NON_FINITE_SAMPLES.label
+    assert "e_y" in rows["y"]["message"]
     assert rows["x"]["status"] == "ok" and np.isfinite(rows["x"]["rms_error"])
 
 
@@ -129,3 +134,31 @@ def test_write_metrics_full_precision(tmp_path):
             else:
                 assert float(row[column]) == expected  # bit-exact
     assert [p.name for p in tmp_path.iterdir()] == ["metrics.csv"]
+
+
+def test_every_status_is_an_outcome_label():
+    t = np.linspace(0.0, 20.0, 2001)
+    runs = [sinusoid_result(t, AMPLITUDES), sinusoid_result(t[:100], AMPLITUDES),
+            sinusoid_result(t, AMPLITUDES, status=Outcome.STATE_LIMIT, message="diverged")]
+    labels = {o.label for o in Outcome}
+    assert set(metrics_table(runs, 5.0, 20.0)["status"]) == {"ok", "window_not_covered",
+                                                             "state_limit"} <= labels
+
+
+def test_rows_record_their_window_and_the_run_label():
+    t = np.linspace(0.0, 20.0, 2001)
+    result = sinusoid_result(t, AMPLITUDES, label="analytic [attitude.Kp=1e+04]")
+    table = metrics_table([result], 2.0, 7.0)
+    assert (table["t_start"] == 2.0).all() and (table["t_end"] == 7.0).all()
+    assert (table["label"] == "analytic [attitude.Kp=1e+04]").all()
+
+
+@pytest.mark.parametrize("horizon", [3.0, 8.0, 30.0])
+def test_default_window_is_the_command_line_window_of_the_run(horizon):
+    t = np.linspace(0.0, horizon, int(horizon * 100) + 1)
+    rows = tracking_metrics(sinusoid_result(t, AMPLITUDES))
+    start, end = default_window(horizon)
+    assert (rows[0]["t_start"], rows[0]["t_end"]) == (start, end)
+    assert all(r["status"] == "ok" for r in rows)      # a 3 s run is evaluated on [1.5, 3] s
+    assert metrics_table([sinusoid_result(t, AMPLITUDES)]).equals(
+        metrics_table([sinusoid_result(t, AMPLITUDES)], start, end))

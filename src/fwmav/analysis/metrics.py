@@ -10,7 +10,9 @@ For each loop (attitude ``e_r1``, position ``e_t1``) and axis, over the samples 
 with the integrals taken by the trapezoidal rule over the samples (so non-uniform
 sampling is weighted correctly) and T the time they span. A window that the run did
 not cover completely, or that holds a non-finite sample, gives NaN: a partial window
-is never passed off as a full one.
+is never passed off as a full one. Every row records its window (``t_start``,
+``t_end``), the run's ``label`` and an outcome (:class:`fwmav.status.Outcome`): its
+label in ``status``, the words in ``message``.
 """
 
 from __future__ import annotations
@@ -29,7 +31,10 @@ from fwmav.engine.result import (
     atomic_output,
 )
 
-METRIC_COLUMNS = ("scenario", "loop", "axis", "rms_error", "max_error", "rms_input", "status")
+from fwmav.status import Outcome, outcome
+
+METRIC_COLUMNS = ("scenario", "label", "loop", "axis", "t_start", "t_end", "rms_error",
+                  "max_error", "rms_input", "status", "message")
 LOOPS = (("attitude", ATTITUDE_AXES), ("position", POSITION_AXES))
 
 
@@ -38,6 +43,16 @@ def default_window(horizon: float) -> tuple[float, float]:
     if horizon > 5.0:
         return 5.0, min(20.0, horizon)
     return 0.5 * horizon, horizon
+
+
+def _window(result: SimulationResult, t_start: float | None,
+            t_end: float | None) -> tuple[float, float]:
+    """The window asked for; what is not given comes from :func:`default_window` of the run."""
+    if t_start is None or t_end is None:
+        start, end = default_window(float(result.t[-1]) if result.t.size else 0.0)
+        t_start = start if t_start is None else t_start
+        t_end = end if t_end is None else t_end
+    return float(t_start), float(t_end)
 
 
 def _rms(t: np.ndarray, values: np.ndarray) -> float:
@@ -50,25 +65,36 @@ def _rms(t: np.ndarray, values: np.ndarray) -> float:
     return math.sqrt(integral / duration)
 
 
-def _window_problem(result: SimulationResult, t_start: float, t_end: float) -> str | None:
-    """Why the window cannot be evaluated, or None if it can."""
+def _run_outcome(result: SimulationResult) -> tuple[Outcome | None, str]:
+    try:
+        return outcome(result.status), result.message
+    except ValueError:
+        return None, result.message
+
+
+def _window_problem(result: SimulationResult, t_start: float,
+                    t_end: float) -> tuple[str, str] | None:
+    """``(status label, message)`` of why the window cannot be evaluated, or None if it can."""
     if not result.succeeded:
-        return result.message
+        run, message = _run_outcome(result)
+        return (run.label if run is not None else f"unknown_{result.status}"), message
     t = result.t
     if t.size == 0:
-        return "no samples"
+        return Outcome.WINDOW_NOT_COVERED.label, "no samples"
     spacing = float(np.median(np.diff(t))) if t.size > 1 else 0.0
     tolerance = 0.5 * spacing + 1e-12 * max(1.0, abs(t_end))
     if t[0] > t_start + tolerance or t[-1] < t_end - tolerance:
-        return (
-            f"window [{t_start:g}, {t_end:g}] s not covered "
-            f"(samples span {t[0]:g} to {t[-1]:g} s)"
-        )
+        return (Outcome.WINDOW_NOT_COVERED.label,
+                f"window [{t_start:g}, {t_end:g}] s not covered "
+                f"(samples span {t[0]:g} to {t[-1]:g} s)")
+    if not np.any((t >= t_start) & (t <= t_end)):
+        return (Outcome.WINDOW_NOT_COVERED.label,
+                f"no samples in window [{t_start:g}, {t_end:g}] s")
     return None
 
 
 def tracking_metrics(
-    result: SimulationResult, t_start: float = 5.0, t_end: float = 20.0
+    result: SimulationResult, t_start: float | None = None, t_end: float | None = None
 ) -> list[dict]:
     """Tracking metrics of one run, one row per loop and axis.
 
@@ -76,37 +102,41 @@ def tracking_metrics(
     ----------
     result : SimulationResult
         The run to evaluate.
-    t_start, t_end : float
-        The evaluation window (s), inclusive at both ends.
+    t_start, t_end : float, optional
+        The evaluation window (s), inclusive at both ends. By default
+        :func:`default_window` of the run's horizon (its last sample time), the window
+        that the command line uses: [5, 20] s for the paper's 20 s runs.
 
     Returns
     -------
     list of dict
-        Six rows (attitude roll/pitch/yaw, then position x/y/z) with keys
-        ``scenario, loop, axis, rms_error, max_error, rms_input, status``. Errors are in
-        rad (attitude) or m (position), inputs in N m or N. ``status`` is ``"ok"``, or the
-        result's message if the run stopped early, or the reason the window could not
-        be evaluated (not covered by the samples, empty, non-finite samples); in every
-        case but ``"ok"`` the numeric values are NaN.
+        Six rows (attitude roll/pitch/yaw, then position x/y/z) with the keys of
+        :data:`METRIC_COLUMNS`. Errors are in rad (attitude) or m (position), inputs in
+        N m or N. ``status`` is the label of an :class:`fwmav.status.Outcome`: ``ok``,
+        the run's outcome if it stopped early (``pitch_limit``, ...), or
+        ``window_not_covered`` / ``non_finite_samples`` if the window cannot be
+        evaluated; ``message`` says it in words. In every case but ``ok`` the numeric
+        values are NaN.
 
     Raises
     ------
     ValueError
         If ``t_end < t_start``.
     """
+    t_start, t_end = _window(result, t_start, t_end)
     if not t_end >= t_start:
         raise ValueError(f"empty window: t_start = {t_start} > t_end = {t_end}")
     problem = _window_problem(result, t_start, t_end)
     in_window = (result.t >= t_start) & (result.t <= t_end)
-    if problem is None and not np.any(in_window):
-        problem = f"no samples in window [{t_start:g}, {t_end:g}] s"
     t = result.t[in_window]
+    status, message = problem or (Outcome.OK.label, Outcome.OK.message)
     rows = []
     for loop, axes in LOOPS:
         for axis in axes:
-            row = {"scenario": result.scenario, "loop": loop, "axis": axis,
-                   "rms_error": math.nan, "max_error": math.nan, "rms_input": math.nan,
-                   "status": problem or "ok"}
+            row = {"scenario": result.scenario, "label": result.label, "loop": loop,
+                   "axis": axis, "t_start": t_start, "t_end": t_end, "rms_error": math.nan,
+                   "max_error": math.nan, "rms_input": math.nan, "status": status,
+                   "message": message}
             if problem is None:
                 error = result[f"e_{axis}"][in_window]
                 control = result[f"u_{axis}"][in_window]
@@ -115,13 +145,16 @@ def tracking_metrics(
                     row["max_error"] = float(np.max(np.abs(error)))
                     row["rms_input"] = _rms(t, control)
                 else:
-                    row["status"] = "non-finite samples in window"
+                    row["status"] = Outcome.NON_FINITE_SAMPLES.label
+                    row["message"] = (f"non-finite samples of e_{axis} or u_{axis} in window "
+                                      f"[{t_start:g}, {t_end:g}] s")
             rows.append(row)
     return rows
 
 
 def metrics_table(
-    results: Iterable[SimulationResult], t_start: float = 5.0, t_end: float = 20.0
+    results: Iterable[SimulationResult], t_start: float | None = None,
+    t_end: float | None = None
 ) -> pd.DataFrame:
     """Tracking metrics of several runs as one table.
 
@@ -129,18 +162,19 @@ def metrics_table(
     ----------
     results : iterable of SimulationResult
         The runs, in the order their rows should appear.
-    t_start, t_end : float
-        The evaluation window (s), see :func:`tracking_metrics`.
+    t_start, t_end : float, optional
+        The evaluation window (s), see :func:`tracking_metrics`; by default each run's
+        own :func:`default_window`.
 
     Returns
     -------
     pandas.DataFrame
-        Columns exactly ``scenario, loop, axis, rms_error, max_error, rms_input,
-        status``; six rows per run.
+        Columns exactly :data:`METRIC_COLUMNS`; six rows per run.
     """
     rows = [row for result in results for row in tracking_metrics(result, t_start, t_end)]
     table = pd.DataFrame(rows, columns=list(METRIC_COLUMNS))
-    return table.astype({"rms_error": float, "max_error": float, "rms_input": float})
+    return table.astype({"t_start": float, "t_end": float, "rms_error": float,
+                         "max_error": float, "rms_input": float})
 
 
 def write_metrics(table: pd.DataFrame, path: str | os.PathLike) -> None:

@@ -1,0 +1,129 @@
+"""Output directories of the command line: one run per directory, complete or absent.
+
+A command writes all its files into a temporary sibling of the target directory
+(``.NAME.PID-XXXXXXXX.tmp``), adds the manifest ``run.json`` (command, scenarios,
+vehicle, parameters, metrics window, fwmav version and the list of files), and only
+then swaps it into place. A reader therefore finds either the previous run whole, or
+the new one whole, never a mix of the two; an interrupted or failed command removes
+its temporary directory and leaves the target as it was.
+
+A directory is replaced only if fwmav wrote it: it is empty, or holds ``run.json``
+and nothing but the files listed there. Anything else (``--out .``, a home directory,
+a run directory with a file added by hand) is refused before a run starts.
+"""
+import json
+import os
+import shutil
+import uuid
+from contextlib import contextmanager
+from datetime import datetime, timezone
+from pathlib import Path
+
+from .engine.result import atomic_output
+from .errors import ConfigError
+from .interrupt import uninterrupted
+
+MANIFEST = "run.json"
+
+
+def _entries(directory):
+    """Relative paths (POSIX) of everything under ``directory``, sorted."""
+    return sorted(p.relative_to(directory).as_posix() for p in directory.rglob("*"))
+
+
+def _foreign(directory):
+    """Entries of ``directory`` that no fwmav manifest there accounts for."""
+    top = sorted(p.name for p in directory.iterdir())
+    if not top:
+        return []
+    try:
+        listed = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))["files"]
+        own = {MANIFEST, *listed}
+    except (OSError, ValueError, KeyError, TypeError):
+        return top
+    own |= {parent.as_posix() for name in own for parent in Path(name).parents}
+    return [e for e in _entries(directory) if e not in own]
+
+
+def check_target(path):
+    """Check that ``path`` may receive a run, before anything is computed or created.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``, absolute.
+
+    Raises
+    ------
+    ConfigError
+        If ``path`` is a file, a directory that fwmav did not write, or lies under a
+        directory that cannot be written.
+    """
+    target = Path(path).expanduser().absolute()
+    if target.exists() and not target.is_dir():
+        raise ConfigError(f"output {path}: is a file, not a directory")
+    if target.is_dir():
+        foreign = _foreign(target)
+        if foreign:
+            shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+            raise ConfigError(
+                f"refusing to replace {path}: it holds files that fwmav did not write "
+                f"({shown}); give a new or empty directory with --out")
+    ancestor = target.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not (ancestor.is_dir() and os.access(ancestor, os.W_OK | os.X_OK)):
+        raise ConfigError(f"cannot write output {path}: {ancestor} is not a writable directory")
+    return target
+
+
+def _version():
+    from . import __version__
+    return __version__
+
+
+@contextmanager
+def run_directory(path, manifest):
+    """Yield a temporary directory whose content replaces ``path`` once the block succeeds.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The run directory (created with its parents if missing).
+    manifest : dict
+        What to record in ``run.json`` besides the version, the time and the files;
+        JSON-serialisable.
+
+    Raises
+    ------
+    ConfigError
+        From :func:`check_target`, on entry and again before the swap.
+    """
+    target = check_target(path)
+    created = [p for p in (target.parent, *target.parent.parents) if not p.exists()]
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tag = f"{os.getpid()}-{uuid.uuid4().hex[:8]}"
+    tmp = target.with_name(f".{target.name}.{tag}.tmp")
+    try:
+        tmp.mkdir()
+        yield tmp
+        record = {"fwmav_version": _version(), **manifest,
+                  "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                  "files": [e for e in _entries(tmp) if (tmp / e).is_file()]}
+        with atomic_output(tmp / MANIFEST) as part:
+            part.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+        check_target(target)
+        old = target.with_name(f".{target.name}.{tag}.old")
+        with uninterrupted():
+            if target.exists():
+                os.rename(target, old)
+            os.rename(tmp, target)
+        shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        for parent in created:          # deepest first; only the empty ones it made
+            try:
+                parent.rmdir()
+            except OSError:
+                break
+        raise
