@@ -167,18 +167,18 @@ def _stop(pool):
         process.terminate()
 
 
-def _simulate_all(names, parameters, vehicle, rtol, duration, jobs):
+def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
     """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
-    from .scenarios.model import load_scenario
     from .simulation import precompile_on, precompile_parts
+    names = [s.name for s in scenarios]
     results = {}
     pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupt)
     try:
         with _bar(total=len(names), desc="scenarios", unit="scenario") as bar:
             # A cold start compiles the parts of the simulation path on different processes
             # at once; the scenarios then load them from numba's cache.
-            precompile_on(pool, precompile_parts([load_scenario(n) for n in names]))
+            precompile_on(pool, precompile_parts(scenarios))
             # The NN scenarios are the slowest: start from the end of the list.
             futures = {pool.submit(_run_scenario, n, parameters, vehicle, rtol, duration): n
                        for n in reversed(names)}
@@ -206,7 +206,7 @@ def cmd_reproduce(args):
     for scenario in scenarios:
         _warn_if_unstable(scenario, vehicle)
     t0 = time.perf_counter()
-    results = _simulate_all(names, parameters, vehicle, args.rtol, args.duration, args.jobs)
+    results = _simulate_all(scenarios, parameters, vehicle, args.rtol, args.duration, args.jobs)
     window = default_window(results[0].t[-1])
     with run_directory(out, _manifest("reproduce", scenarios, vehicle, parameters,
                                       args.rtol, window)) as tmp:
