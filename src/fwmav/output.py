@@ -118,7 +118,7 @@ def run_directory(path, manifest):
             if target.exists():
                 os.rename(target, old)
             os.rename(tmp, target)
-        shutil.rmtree(old, ignore_errors=True)
+            shutil.rmtree(old, ignore_errors=True)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         for parent in created:          # deepest first; only the empty ones it made

@@ -1,0 +1,44 @@
+"""Run directories: replaced whole, never a mix of two runs, nothing left by a failed write."""
+import json
+
+import pytest
+
+from fwmav.errors import ConfigError
+from fwmav.output import MANIFEST, check_target, run_directory
+
+
+def test_a_rerun_replaces_the_directory_whole(tmp_path):
+    target = tmp_path / "run"
+    with run_directory(target, {"command": "first"}) as d:
+        (d / "a.csv").write_text("1")
+        (d / "figures").mkdir()
+        (d / "figures" / "f.png").write_text("png")
+    manifest = json.loads((target / MANIFEST).read_text())
+    assert manifest["command"] == "first" and manifest["files"] == ["a.csv", "figures/f.png"]
+    assert manifest["fwmav_version"]
+    with run_directory(target, {"command": "second"}) as d:
+        (d / "b.csv").write_text("2")
+    assert sorted(p.name for p in target.iterdir()) == ["b.csv", MANIFEST]   # no mix
+    assert [p.name for p in tmp_path.iterdir()] == ["run"]                   # nothing aside
+
+
+def test_a_failed_write_leaves_neither_the_directory_nor_the_parents_it_made(tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        with run_directory(tmp_path / "out" / "simulate" / "x", {}) as d:
+            (d / "a.csv").write_text("partial")
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_directory_with_a_file_fwmav_did_not_list_is_refused(tmp_path):
+    target = tmp_path / "run"
+    with run_directory(target, {}) as d:
+        (d / "a.csv").write_text("1")
+    check_target(target)
+    (target / "notes.txt").write_text("mine")
+    with pytest.raises(ConfigError, match="notes.txt"):
+        check_target(target)
+    (target / "notes.txt").unlink()
+    (target / MANIFEST).write_text("{not json")
+    with pytest.raises(ConfigError, match="did not write"):
+        check_target(target)
