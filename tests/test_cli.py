@@ -74,6 +74,16 @@ def test_an_interrupted_rerun_leaves_the_previous_run_whole(tmp_path, monkeypatc
     assert [p.name for p in tmp_path.iterdir()] == ["run"]   # no temporary directory left
 
 
+def test_ctrl_c_while_figures_are_written_leaves_no_output(tmp_path, monkeypatch, capsys):
+    def interrupted(*_):
+        raise KeyboardInterrupt
+    monkeypatch.setattr("fwmav.analysis.figures.comparison_figure", interrupted)
+    out = tmp_path / "out" / "reproduce"
+    assert main(["reproduce", "--vehicle", "unit", "--duration", "0.2", "--out", str(out)]) == 130
+    assert capsys.readouterr().err.strip().endswith("fwmav: interrupted")
+    assert list(tmp_path.iterdir()) == []          # neither the run nor the parents it made
+
+
 def test_a_directory_that_fwmav_did_not_write_is_refused_before_running(tmp_path, capsys):
     (tmp_path / "notes.txt").write_text("mine")
     assert main(["simulate", "paper-pd", "--out", str(tmp_path)]) == 2
