@@ -7,20 +7,34 @@ import time
 
 import pytest
 
-from fwmav.interrupt import compiled_code, uninterrupted
+from fwmav.interrupt import GRACE, RETRY, compiled_code, handled, uninterrupted
 
 pytestmark = pytest.mark.skipif(os.name != "posix", reason="sends SIGINT to a process group")
 
 
-def _interrupt(args, after, work, env=None):
+def _cpu_seconds(pid):
+    """CPU time (user + system) that process ``pid`` has used so far."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _interrupt(args, after, work, env=None, cpu=True):
     """Start ``fwmav ARGS`` in ``work`` in its own process group, send SIGINT to the group
-    (as a terminal's Ctrl-C does) after ``after`` seconds; return (exit code, stderr,
-    seconds it took to stop)."""
+    (as a terminal's Ctrl-C does) once it has used ``after`` seconds of CPU (``cpu``; of
+    wall time otherwise, or where /proc is missing); return (exit code, stderr, seconds it
+    took to stop)."""
     work.mkdir()
     proc = subprocess.Popen([sys.executable, "-m", "fwmav.cli", *args], cwd=work,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True, env={**os.environ, **(env or {})})
-    time.sleep(after)
+    start = time.perf_counter()
+    while cpu and os.path.exists(f"/proc/{proc.pid}/stat") and time.perf_counter() - start < 30:
+        if _cpu_seconds(proc.pid) >= after:
+            break
+        time.sleep(0.05)
+    else:
+        time.sleep(max(0.0, after - (time.perf_counter() - start)))
     sent = time.perf_counter()
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
@@ -39,23 +53,24 @@ def _assert_interrupted(code, err, work):
 
 
 def test_ctrl_c_in_the_compiled_integrator_exits_130(tmp_path):
-    # 200 s at rtol 1e-10 takes tens of seconds: the signal arrives inside the compiled
-    # integrator, which used to turn it into "SystemError: ... returned a result with an
+    # A warm start takes 1.3 s of CPU to reach the integrator; 200 s at rtol 1e-10 then take
+    # tens of seconds, and the signal arrives inside the compiled integrator, which used to turn it into "SystemError: ... returned a result with an
     # exception set" and exit 1.
     code, err, took = _interrupt(["simulate", "paper-nn-output-feedback", "--rtol", "1e-10",
-                                  "--duration", "200"], 4.0, tmp_path / "work")
+                                  "--duration", "200"], 3.0, tmp_path / "work")
     _assert_interrupted(code, err, tmp_path / "work")
     assert took < 10
 
 
 def test_ctrl_c_in_reproduce_stops_the_workers_and_exits_130(tmp_path):
-    code, err, took = _interrupt(["reproduce"], 3.0, tmp_path / "work")
+    # The workers compute; the main process waits (its CPU time says nothing).
+    code, err, took = _interrupt(["reproduce"], 3.0, tmp_path / "work", cpu=False)
     _assert_interrupted(code, err, tmp_path / "work")
     assert took < 10
 
 
 def test_ctrl_c_while_numba_compiles_exits_130_at_once(tmp_path):
-    code, err, took = _interrupt(["simulate", "paper-model-based"], 3.0, tmp_path / "work",
+    code, err, took = _interrupt(["simulate", "paper-model-based"], 4.0, tmp_path / "work",
                                  env={"NUMBA_CACHE_DIR": str(tmp_path / "cache")})
     _assert_interrupted(code, err, tmp_path / "work")
     assert took < 5                              # not after the compilation
@@ -72,3 +87,72 @@ def test_sigint_inside_compiled_code_is_raised_when_the_block_ends():
         with uninterrupted():
             signal.raise_signal(signal.SIGINT)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+_CALLBACK = """
+def {name}():
+    signal.raise_signal(signal.SIGINT)
+    return "returned"
+"""
+
+
+@pytest.mark.parametrize("name, filename", [
+    # numba's compiled code calls this; an exception in it becomes SystemError
+    ("_numba_unpickle", __file__),
+    # llvmlite runs while numba compiles; LLVM calls back into it from ctypes
+    ("_raw_object_cache_notify", os.path.join(os.sep, "site", "llvmlite", "binding", "x.py")),
+])
+def test_an_interrupt_inside_a_callback_from_c_is_raised_just_after_it(name, filename):
+    space = {"signal": signal}
+    exec(compile(_CALLBACK.format(name=name), filename, "exec"), space)
+    with pytest.raises(KeyboardInterrupt):
+        with handled():
+            assert space[name]() == "returned"
+            end = time.perf_counter() + 50 * RETRY
+            while time.perf_counter() < end:        # asked again within RETRY
+                pass
+            pytest.fail("the interrupt was lost")
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_an_interrupt_inside_a_finaliser_is_not_lost():
+    class Held:
+        def __del__(self):
+            signal.raise_signal(signal.SIGINT)
+    with pytest.raises(KeyboardInterrupt):
+        with handled():
+            Held()                                   # finalised at once
+            end = time.perf_counter() + 50 * RETRY
+            while time.perf_counter() < end:
+                pass
+            pytest.fail("the interrupt was lost")
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+def test_an_interrupt_dropped_by_python_in_a_weakref_callback_comes_again():
+    import weakref
+
+    class Thing:
+        pass
+    thing = Thing()
+    ref = weakref.ref(thing, lambda _: signal.raise_signal(signal.SIGINT))
+    with pytest.raises(KeyboardInterrupt):
+        with handled():
+            del thing           # the callback's KeyboardInterrupt is "ignored" by Python
+            end = time.perf_counter() + 3 * GRACE
+            while time.perf_counter() < end:
+                pass
+            pytest.fail("the interrupt was lost")
+    assert ref() is None
+
+
+def test_an_interrupt_inside_code_run_by_eval_is_raised_after_it():
+    # Leaving eval() of a string, a KeyboardInterrupt makes CPython 3.11 end the process by
+    # SIGINT (status -2) at exit, whatever the command returned.
+    with pytest.raises(KeyboardInterrupt):
+        with handled():
+            assert eval("__import__('signal').raise_signal(2) or 'returned'") == "returned"
+            end = time.perf_counter() + 50 * RETRY
+            while time.perf_counter() < end:
+                pass
+            pytest.fail("the interrupt was lost")

@@ -378,9 +378,11 @@ def build_parser():
 
 
 def main(argv=None):
+    from .interrupt import handled
     try:
-        args = build_parser().parse_args(argv)
-        return args.func(args)
+        with handled():
+            args = build_parser().parse_args(argv)
+            return args.func(args)
     except ConfigError as exc:
         print(f"fwmav: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR

@@ -1,70 +1,180 @@
-"""Ctrl-C around compiled code: held back while numba's machine code runs, raised after.
+"""Ctrl-C that ends a run cleanly, whatever it is doing: compiling, integrating, writing.
 
-numba's compiled functions call back into Python now and then (``_numba_unpickle``,
-to rebuild a constant or an exception). A SIGINT that arrives while they run is
-handled by Python in that callback; the ``KeyboardInterrupt`` raised there cannot
-propagate through the compiled frames and comes out as ``SystemError: ... returned a
-result with an exception set``. Inside :func:`compiled_code` the signal is recorded
-instead and raised as the usual ``KeyboardInterrupt`` when the block ends, so a
-chunk of integration finishes (a fraction of a second) before the run stops.
+Python handles SIGINT between bytecodes of whatever Python code runs next, and raises
+``KeyboardInterrupt`` there. Some places cannot pass that exception on:
 
-While numba compiles or loads its cache (plain Python, possibly tens of seconds on
-a cold start) the interrupt is raised at once.
+- Python called back from numba's compiled code (``_numba_unpickle``, which rebuilds a
+  constant or an exception): the exception cannot cross the compiled frames and comes
+  out as ``SystemError: ... returned a result with an exception set``;
+- llvmlite, while numba compiles: LLVM calls back into it (``_raw_object_cache_notify``,
+  a ctypes callback; ctypes prints "Exception ignored" and numba then fails with
+  ``RuntimeError: no compiled object yet``), and an object interrupted while it is
+  built fails again when it is finalised;
+- a finaliser (``__del__``): Python prints "Exception ignored" and the run goes on;
+- code that ``eval``/``exec`` run from a string: CPython then ends the process by SIGINT
+  at exit, with status -2 instead of the command's 130.
+
+:func:`handled` (the command line runs every command in it) raises the interrupt at once,
+except in such a place: there it asks again :data:`RETRY` later. Python also drops an
+exception raised in a weakref callback or a finaliser that no name reveals; so a signal
+is asked again :data:`GRACE` after it raised, for as long as the command still runs.
+:func:`compiled_code` goes further around calls of compiled code, which may call back at
+any time: the interrupt is recorded and raised when the call has returned (an
+integration chunk, a fraction of a second), or at once if numba is still compiling the
+function. :func:`uninterrupted` holds it back over a few calls that belong together.
 """
+import _thread
+import os
 import signal
+import sys
 import threading
 from contextlib import contextmanager
 
+#: Python functions that C code calls and that must not raise (see the module notes);
+#: an exception raised in a finaliser (``__del__``) is lost.
+_CALLBACKS = ("_numba_unpickle", "__del__")
+#: llvmlite wraps LLVM's objects and calls (and LLVM calls back into it): an exception
+#: in the middle of one leaves a half-built object whose finaliser fails.
+_LLVMLITE = f"{os.sep}llvmlite{os.sep}"
+#: The file name of code that eval() or exec() runs from a string (namedtuple, dataclass,
+#: numpy): a KeyboardInterrupt leaving it makes CPython 3.11 end the process by SIGINT at
+#: exit (status -2), whatever the command returned.
+_EVAL = "<string>"
 #: numba's Python-level entry to compilation: frames below it are compiler code.
 _COMPILER_FRAMES = ("_compile_for_args", "compile")
+RETRY = 0.02     # s: ask again this soon after a signal that arrived where it cannot raise
+GRACE = 1.0      # s: ... and this long after one raised, in case the exception was lost
 
 
-def _compiling(frame):
-    """True if ``frame`` is inside numba's compiler (or its cache loader)."""
+def _in(frame, names, module):
+    """True if ``frame`` or a frame that called it runs a function of ``names`` (any if
+    None) in a file whose path contains ``module``."""
     while frame is not None:
         code = frame.f_code
-        if code.co_name in _COMPILER_FRAMES and "numba" in code.co_filename:
+        if (names is None or code.co_name in names) and module in code.co_filename:
             return True
         frame = frame.f_back
     return False
 
 
-@contextmanager
-def _hold(immediate):
-    """Record SIGINT while the block runs (raise it at once where ``immediate(frame)``)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.getsignal(signal.SIGINT)
-    if not callable(previous):
-        yield
-        return
-    pending = []
+def _in_eval(frame):
+    """True inside code run by eval() or exec() of a string (not ``python -c`` itself)."""
+    while frame is not None:
+        code = frame.f_code
+        if code.co_filename == _EVAL and code.co_name == "<module>" and frame.f_back:
+            return True
+        frame = frame.f_back
+    return False
 
-    def hold(signum, frame):
-        if immediate(frame):
+
+def _in_callback(frame):
+    """True inside a callback from C, a finaliser, llvmlite, or code run by eval/exec."""
+    return _in(frame, _CALLBACKS, "") or _in(frame, None, _LLVMLITE) or _in_eval(frame)
+
+
+def _compiling(frame):
+    return _in(frame, _COMPILER_FRAMES, "numba")
+
+
+def _flush():
+    """A Python call: the interpreter handles a pending signal on entering it."""
+
+
+class _Handler:
+    """The SIGINT handler while a block of fwmav runs: raise where safe, hold where asked."""
+
+    def __init__(self, previous):
+        self.previous = previous
+        self.holds = []          # "compiled" or "all", innermost last
+        self.pending = False
+        self.done = False
+        self.lock = threading.Lock()
+        self.timer = None
+
+    def __call__(self, signum, frame):
+        if self.done:
+            return
+        hold = self.holds[-1] if self.holds else None
+        if hold == "all" or (hold == "compiled" and not _compiling(frame)):
+            self.pending = True
+        elif _in_callback(frame):
+            self._ask_again(RETRY)
+        elif self.previous is not signal.default_int_handler:
+            self.previous(signum, frame)         # a handler of the program that called us
+        else:
+            self._ask_again(GRACE)
             raise KeyboardInterrupt
-        pending.append((signum, frame))
 
-    signal.signal(signal.SIGINT, hold)
+    def _ask_again(self, delay):
+        with self.lock:
+            if self.timer is not None:
+                self.timer.cancel()
+            self.timer = threading.Timer(delay, self._trip)
+            self.timer.daemon = True
+            self.timer.start()
+
+    def _trip(self):
+        with self.lock:
+            if not self.done:
+                _thread.interrupt_main()
+
+    def close(self):
+        with self.lock:
+            self.done = True
+            if self.timer is not None:
+                self.timer.cancel()
+        _flush()                 # a trip already sent is handled (and dropped) here
+        signal.signal(signal.SIGINT, self.previous)
+
+
+def _installable():
+    return (threading.current_thread() is threading.main_thread()
+            and callable(signal.getsignal(signal.SIGINT)))
+
+
+@contextmanager
+def handled():
+    """Raise Ctrl-C as ``KeyboardInterrupt`` where it can propagate, and never lose it.
+
+    Does nothing outside the main thread (Python runs signal handlers there only) or
+    when SIGINT is not handled by a Python function (ignored, or the default action).
+    """
+    if not _installable() or isinstance(signal.getsignal(signal.SIGINT), _Handler):
+        yield
+        return
+    handler = _Handler(signal.getsignal(signal.SIGINT))
+    signal.signal(signal.SIGINT, handler)
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
-    if pending:
-        previous(*pending[0])
+        handler.close()
+
+
+@contextmanager
+def _held(kind):
+    if not _installable():
+        yield
+        return
+    with handled():
+        handler = signal.getsignal(signal.SIGINT)
+        handler.holds.append(kind)
+        try:
+            yield
+        finally:
+            handler.holds.pop()
+        if handler.pending and not handler.holds:
+            handler.pending = False
+            handler(signal.SIGINT, sys._getframe())
 
 
 def compiled_code():
     """Hold SIGINT back while the block runs compiled code; raise it when the block ends.
 
-    Raised at once while numba compiles. Does nothing outside the main thread (Python
-    runs signal handlers there only) or when SIGINT is not handled by a Python
-    function (ignored, or the default action).
+    Raised at once (where safe) while numba compiles.
     """
-    return _hold(_compiling)
+    return _held("compiled")
 
 
 def uninterrupted():
     """Hold SIGINT back until the block ends (a few file-system calls that belong together)."""
-    return _hold(lambda frame: False)
+    return _held("all")
