@@ -156,3 +156,17 @@ def test_an_interrupt_inside_code_run_by_eval_is_raised_after_it():
             while time.perf_counter() < end:
                 pass
             pytest.fail("the interrupt was lost")
+
+
+def test_a_slow_cleanup_after_an_interrupt_is_not_interrupted_again():
+    cleaned = False
+    with pytest.raises(KeyboardInterrupt):
+        with handled():
+            try:
+                signal.raise_signal(signal.SIGINT)
+            finally:
+                end = time.perf_counter() + 3 * GRACE     # e.g. waiting for workers
+                while time.perf_counter() < end:
+                    pass
+                cleaned = True
+    assert cleaned

@@ -17,7 +17,8 @@ Python handles SIGINT between bytecodes of whatever Python code runs next, and r
 :func:`handled` (the command line runs every command in it) raises the interrupt at once,
 except in such a place: there it asks again :data:`RETRY` later. Python also drops an
 exception raised in a weakref callback or a finaliser that no name reveals; so a signal
-is asked again :data:`GRACE` after it raised, for as long as the command still runs.
+is asked again :data:`GRACE` after it raised, and raised again if the command still runs
+and is not handling it (cleaning up in ``finally`` or ``except``).
 :func:`compiled_code` goes further around calls of compiled code, which may call back at
 any time: the interrupt is recorded and raised when the call has returned (an
 integration chunk, a fraction of a second), or at once if numba is still compiling the
@@ -88,11 +89,16 @@ class _Handler:
         self.holds = []          # "compiled" or "all", innermost last
         self.pending = False
         self.done = False
+        self.asked = False       # the next call is our own retry
         self.lock = threading.Lock()
         self.timer = None
 
     def __call__(self, signum, frame):
         if self.done:
+            return
+        retry, self.asked = self.asked, False
+        if retry and isinstance(sys.exc_info()[1], KeyboardInterrupt):
+            self._ask_again(GRACE)               # not lost: still being handled (cleanup)
             return
         hold = self.holds[-1] if self.holds else None
         if hold == "all" or (hold == "compiled" and not _compiling(frame)):
@@ -116,6 +122,7 @@ class _Handler:
     def _trip(self):
         with self.lock:
             if not self.done:
+                self.asked = True
                 _thread.interrupt_main()
 
     def close(self):
