@@ -20,19 +20,30 @@ import sys
 import time
 from pathlib import Path
 
-from tqdm import tqdm
-
 from .errors import ConfigError
+from .progress import bar as _bar, write as _write
 
 EXIT_INPUT_ERROR = 2
 EXIT_RUN_FAILED = 1
 EXIT_INTERRUPTED = 130
 DEFAULT_OUT = Path("out")
+SWEEP_EPILOG = """\
+a sweep specification, for example:
 
+  [sweep]
+  scenarios = ["realistic-model-based", "realistic-nn-full-state"]
+  mode = "random"          # or "grid": the product of every parameter's values
+  samples = 200            # runs per scenario (random mode)
+  seed = 0
 
-def _bar(**options):
-    """A progress bar on stderr, shown only when stderr is a terminal (none in a log)."""
-    return tqdm(file=sys.stderr, disable=None, **options)
+  [parameters."model_error.inertia_scale"]   # any scenario field by its dotted name,
+  uniform = [0.8, 1.2]                       # or a vehicle field as "vehicle.mass"
+  size = 3                                   # one draw per axis
+  [parameters."sensors.seed"]
+  integers = [0, 1000000]
+
+every key, its type and default: docs/file-formats.md, "Sweep specifications"
+"""
 
 
 def _progress(desc, total):
@@ -58,9 +69,9 @@ def _warn_if_unstable(scenario, vehicle):
     from .analysis.stability import check
     report = check(scenario, vehicle)
     for c in report.violated:
-        tqdm.write(f"fwmav: warning: {report.scenario} on {report.vehicle} violates "
-                   f"{c.equation} {c.name}: margin {c.margin:.3g} "
-                   f"(see 'fwmav check {report.scenario}')", file=sys.stderr)
+        _write(f"fwmav: warning: {report.scenario} on {report.vehicle} violates "
+               f"{c.equation} {c.name}: margin {c.margin:.3g} "
+               f"(see 'fwmav check {report.scenario}')")
     return report
 
 
@@ -125,7 +136,7 @@ def _out(args, *parts):
 
 
 def cmd_simulate(args):
-    from .analysis.metrics import default_window, metrics_table, write_metrics
+    from .analysis.metrics import default_window, metrics_rows, write_metrics
     from .output import run_directory
     [scenario], vehicle, parameters = _prepare([args.scenario], args)
     out = _out(args, "simulate", _slug(f"{scenario.name}-{vehicle.name}"))
@@ -136,7 +147,7 @@ def cmd_simulate(args):
     with run_directory(out, _manifest("simulate", [scenario], vehicle, parameters, args.rtol,
                                       window)) as tmp:
         result.to_csv(tmp / "timeseries.csv")
-        write_metrics(metrics_table([result], *window), tmp / "metrics.csv")
+        write_metrics(metrics_rows([result], *window), tmp / "metrics.csv")
     print(f"{result.label} on {result.vehicle}: {result.message} "
           f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'} and "
           f"{out / 'metrics.csv'}")
@@ -186,8 +197,8 @@ def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
                 name = futures[future]
                 results[name] = future.result()
                 bar.update()
-                tqdm.write(f"{results[name].label}: {results[name].message} "
-                           f"({results[name].stats.get('steps', 0)} steps)", file=sys.stderr)
+                _write(f"{results[name].label}: {results[name].message} "
+                       f"({results[name].stats.get('steps', 0)} steps)")
     except BaseException:
         _stop(pool)
         raise
@@ -197,7 +208,7 @@ def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
 
 def cmd_reproduce(args):
     from .analysis.figures import comparison_figure, scenario_figures
-    from .analysis.metrics import default_window, metrics_table, write_metrics
+    from .analysis.metrics import default_window, metrics_rows, write_metrics
     from .output import run_directory
     from .scenarios.model import SCENARIO_SETS
     names = SCENARIO_SETS[args.set]
@@ -216,7 +227,7 @@ def cmd_reproduce(args):
         for result in _bar(iterable=results, desc="figures", leave=False):
             paths += scenario_figures(result, figdir)
         paths.append(comparison_figure(results, figdir))
-        write_metrics(metrics_table(results, *window), tmp / "metrics.csv")
+        write_metrics(metrics_rows(results, *window), tmp / "metrics.csv")
     failed = [r for r in results if not r.succeeded]
     for r in failed:
         print(f"fwmav: {r.label} on {r.vehicle}: {r.message}", file=sys.stderr)
@@ -236,12 +247,12 @@ def cmd_sweep(args):
     runs = spec.runs()
     out = Path(args.out)
     store = ResultStore(out, sweep_inputs(spec), len(runs), args.spec,
-                        warn=lambda line: tqdm.write(f"fwmav: warning: {line}", file=sys.stderr))
+                        warn=lambda line: _write(f"fwmav: warning: {line}"))
     t0 = time.perf_counter()
     with store.lock:        # one sweep per directory, released however this ends
         done = len(store.done_ids())
         failures = int((store.table().get("status", []) != 0).sum()) if done else 0
-        with tqdm(total=len(runs), initial=done, desc="runs", unit="run", file=sys.stderr,
+        with _bar(total=len(runs), initial=done, desc="runs", unit="run",
                   dynamic_ncols=True) as bar:
             bar.set_postfix(failed=failures)
 
@@ -365,7 +376,9 @@ def build_parser():
                         "(default: hummingbird-robot)")
     p.set_defaults(func=cmd_check)
     p = sub.add_parser("sweep", help="run a grid or random sample of scenario fields; "
-                                     "resumable, local or on a Dask cluster")
+                                     "resumable, local or on a Dask cluster",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       epilog=SWEEP_EPILOG)
     p.add_argument("spec", help="sweep specification TOML file")
     p.add_argument("--out", default="sweep-out", help="output directory (default: sweep-out)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),

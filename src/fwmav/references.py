@@ -59,11 +59,12 @@ def sinusoid(t, table):
 
 
 @njit(cache=True, error_model="numpy")
-def sinusoid_values(times, table):
-    """The values of :func:`sinusoid` at each of ``times``, shape ``(len(times), n)``."""
-    out = np.empty((times.shape[0], table.shape[1]))
+def sinusoid_samples(times, table):
+    """:func:`sinusoid` at each of ``times``: value, rate and acceleration, shape
+    ``(3, len(times), n)``."""
+    out = np.empty((3, times.shape[0], table.shape[1]))
     for i in range(times.shape[0]):
         for j in range(table.shape[1]):
-            out[i, j] = sinusoid_1(times[i], table[0, j], table[1, j], table[2, j],
-                                   table[3, j])[0]
+            out[0, i, j], out[1, i, j], out[2, i, j] = sinusoid_1(
+                times[i], table[0, j], table[1, j], table[2, j], table[3, j])
     return out

@@ -17,7 +17,6 @@ from .closed_loop.layout import (DQ, DQT, HGO, KIND_NAMES, NN_FULL_STATE, NN_OUT
                                  OBS_R, OBS_T, P_DISTURBANCE, P_TAYLOR_EVERY, P_TAYLOR_ORDER, PD,
                                  PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER, controller_state_end,
                                  gust_offset, parameter_vector, state_size, weights_offset)
-from .closed_loop.sampled import run_sampled
 from .controllers.backstepping import tracking_errors
 from .disturbances import gust_table, smooth_omega_max, taylor_span
 from .engine import radau as engine
@@ -25,7 +24,7 @@ from .engine.common import RHS_SIGNATURE
 from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
 from .interrupt import compiled_code
-from .references import sinusoid, sinusoid_values
+from .references import sinusoid_samples
 from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
 from .status import Outcome, describe
@@ -79,7 +78,7 @@ def build_run(scenario, vehicle):
 
     x0 = np.zeros(n)
     x0[:12] = scenario.initial
-    ref, dref, ddref = sinusoid(0.0, scenario.reference)
+    ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
     # Observers start from D̂(0) = 0: ê_3(0) = −K e_2(0) (13), (67).
     _, et2, _, _ = tracking_errors(x0[QT:QT + 3], x0[DQT:DQT + 3], ref[3:], dref[3:], ddref[3:],
                                    gp["K3"])
@@ -241,6 +240,7 @@ def simulate_sampled(run, rtol, callback=None):
         1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
     rhs, noise = dynamics.held_rhs(), measurement_noise(sc, n_samples + 1)
     with compiled_code():
+        from .closed_loop.sampled import run_sampled   # not loaded for continuous runs
         states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
             run.kind, rhs, dynamics.guard, run.x0, p, 1.0 / sc.sample_rate, n_samples,
             per_output, noise, delay, end, rtol, atol, MAX_STEPS)
@@ -364,7 +364,7 @@ def record(run, states, status, t_stop, stats, inputs=None):
         with compiled_code():
             inputs = dynamics.signals(run.kind, run.t, states, run.p)
     u_cmd, u, d, d_hat = inputs
-    ref = sinusoid_values(run.t, np.ascontiguousarray(run.scenario.reference, dtype=float))
+    ref = sinusoid_samples(run.t, np.ascontiguousarray(run.scenario.reference, dtype=float))[0]
     ref[~np.isfinite(states[:, 0])] = np.nan
     pose = np.concatenate([states[:, Q:Q + 3], states[:, QT:QT + 3]], axis=1)
     rates = np.concatenate([states[:, DQ:DQ + 3], states[:, DQT:DQT + 3]], axis=1)

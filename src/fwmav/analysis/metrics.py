@@ -17,12 +17,12 @@ label in ``status``, the words in ``message``.
 
 from __future__ import annotations
 
+import csv
 import math
 import os
 from collections.abc import Iterable
 
 import numpy as np
-import pandas as pd
 
 from fwmav.engine.result import (
     ATTITUDE_AXES,
@@ -152,10 +152,18 @@ def tracking_metrics(
     return rows
 
 
+def metrics_rows(
+    results: Iterable[SimulationResult], t_start: float | None = None,
+    t_end: float | None = None
+) -> list[dict]:
+    """The rows of :func:`metrics_table` as dicts, without pandas (the command line's path)."""
+    return [row for result in results for row in tracking_metrics(result, t_start, t_end)]
+
+
 def metrics_table(
     results: Iterable[SimulationResult], t_start: float | None = None,
     t_end: float | None = None
-) -> pd.DataFrame:
+) -> "pd.DataFrame":
     """Tracking metrics of several runs as one table.
 
     Parameters
@@ -171,22 +179,34 @@ def metrics_table(
     pandas.DataFrame
         Columns exactly :data:`METRIC_COLUMNS`; six rows per run.
     """
-    rows = [row for result in results for row in tracking_metrics(result, t_start, t_end)]
-    table = pd.DataFrame(rows, columns=list(METRIC_COLUMNS))
+    import pandas as pd
+    table = pd.DataFrame(metrics_rows(results, t_start, t_end), columns=list(METRIC_COLUMNS))
     return table.astype({"t_start": float, "t_end": float, "rms_error": float,
                          "max_error": float, "rms_input": float})
 
 
-def write_metrics(table: pd.DataFrame, path: str | os.PathLike) -> None:
+def _csv_field(value) -> str:
+    if isinstance(value, float):
+        return "" if math.isnan(value) else "%.17g" % value
+    return str(value)
+
+
+def write_metrics(table, path: str | os.PathLike) -> None:
     """Write a metrics table to CSV at full precision, atomically.
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        As returned by :func:`metrics_table`.
+    table : pandas.DataFrame or list of dict
+        As returned by :func:`metrics_table` or :func:`metrics_rows`.
     path : str or os.PathLike
-        Target file; replaced only once completely written. Floats are written with
-        17 significant digits (exact round trip), NaN as an empty field.
+        Target file; replaced only once completely written. Columns
+        :data:`METRIC_COLUMNS`; floats are written with 17 significant digits (exact
+        round trip), NaN as an empty field.
     """
+    rows = table.to_dict("records") if hasattr(table, "to_dict") else table
     with atomic_output(path) as tmp:
-        table.to_csv(tmp, index=False, float_format="%.17g", na_rep="", lineterminator="\n")
+        with open(tmp, "w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle, lineterminator="\n")
+            writer.writerow(METRIC_COLUMNS)
+            for row in rows:
+                writer.writerow([_csv_field(row[c]) for c in METRIC_COLUMNS])

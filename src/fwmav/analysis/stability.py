@@ -97,7 +97,7 @@ from . import lyapunov as ly
 from .stability_report import Condition, EnvelopeState, StabilityReport
 from .young import choose_weights, condition_tag, weights_note
 from ..errors import ConfigError
-from ..references import sinusoid
+from ..references import sinusoid_samples
 from ..scenarios.controller_model import high_gain_epsilon, nominal_inertia
 from ..scenarios.model import Scenario, load_scenario
 from ..vehicle.model import Vehicle, load_vehicle
@@ -132,8 +132,8 @@ def reference_envelope(scenario, samples=None, times=None):
     if times is None:
         times = np.linspace(0.0, scenario.duration, samples or sample_count(scenario))
     t = np.atleast_1d(np.asarray(times, dtype=float))
-    vals = [sinusoid(float(ti), scenario.reference) for ti in t]
-    q, dq, ddq = (np.array([v[j][:3] for v in vals]).reshape(-1, 3) for j in range(3))
+    q, dq, ddq = sinusoid_samples(t, np.ascontiguousarray(scenario.reference[:, :3],
+                                                            dtype=float))
     return Envelope(t, q, dq, ddq)
 
 
