@@ -10,7 +10,9 @@ outputs. This benchmark times, in one run on one machine and interleaved, the wa
    writing its states as CSV. It imports only NumPy and SciPy; the run's arrays are prepared
    beforehand, so it pays nothing for fwmav's loaders.
 
-It prints the median of each and their ratio. Usage::
+and, for scale, a process that only imports numba and calls one function from numba's cache (the
+least any process using numba's compiled code pays). It prints the median of each and the ratio.
+Usage::
 
     python benchmarks/bench_startup.py [--scenario paper-model-based] [--rtol 1e-6] [--repeat 5]
 """
@@ -28,6 +30,18 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from reference_numpy import Reference  # noqa: E402
+
+
+FLOOR = """from numba import njit
+
+
+@njit(cache=True)
+def one(x):
+    return x + 1.0
+
+
+one(1.0)
+"""
 
 
 def wall(cmd, env=None):
@@ -53,18 +67,25 @@ def main():
                      args.vehicle, "--rtol", str(args.rtol), "--out", str(Path(tmp) / "fwmav")]
         ref_cmd = [sys.executable, str(HERE / "reference_numpy.py"), str(arrays),
                    str(Path(tmp) / "reference.csv"), str(args.rtol)]
+        floor = Path(tmp) / "numba_floor.py"
+        floor.write_text(FLOOR)
+        floor_cmd = [sys.executable, str(floor)]
         env = dict(os.environ, PYTHONWARNINGS="ignore")
         wall(fwmav_cmd, env)            # numba's cache is warm from here on
-        times = {"fwmav": [], "reference": []}
+        wall(floor_cmd, env)
+        times = {"fwmav": [], "reference": [], "floor": []}
         for _ in range(args.repeat):
             times["fwmav"].append(wall(fwmav_cmd, env))
             times["reference"].append(wall(ref_cmd, env))
-    f, r = (statistics.median(times[k]) for k in ("fwmav", "reference"))
+            times["floor"].append(wall(floor_cmd, env))
+    f, r, n = (statistics.median(times[k]) for k in ("fwmav", "reference", "floor"))
     print(f"{args.scenario} on {args.vehicle}, rtol {args.rtol:g}, whole processes, median of "
           f"{args.repeat}:")
     print(f"  fwmav simulate        {f:6.2f} s   (all: {', '.join(f'{x:.2f}' for x in times['fwmav'])})")
     print(f"  NumPy + SciPy Radau   {r:6.2f} s   (all: {', '.join(f'{x:.2f}' for x in times['reference'])})")
     print(f"  fwmav is faster by    {r / f:6.1f}x")
+    print(f"  for scale: numba's own start-up (import, one cached function) {n:.2f} s; "
+          f"at 5x fwmav would have {r / 5 - n:.2f} s for everything else")
 
 
 if __name__ == "__main__":

@@ -74,7 +74,7 @@ def test_importing_the_schema_does_not_import_numpy_or_build_validators():
 
 def test_param_values_parse_without_tomllib_as_on_python_3_10():
     code = ("import sys, tomllib; sys.modules['tomli'] = tomllib; sys.modules['tomllib'] = None; "
-            "from fwmav.cli import _parameters; print(_parameters(['attitude.Kp=[1, 2, 3]']))")
+            "from fwmav.cli.commands import _parameters; print(_parameters(['attitude.Kp=[1, 2, 3]']))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "{'attitude.Kp': [1, 2, 3]}"

@@ -57,3 +57,14 @@ def test_a_drawn_sweep_parameter_is_checked_at_the_centre_of_its_distribution(tm
     with pytest.raises(ConfigError, match=r"uniform \(its centre\): attitude.Kp must be "
                                           r"positive definite"):
         load_spec(path)
+
+
+@pytest.mark.parametrize("scenario, field, value, words", [
+    ("paper-nn-output-feedback", "attitude.high_gain_observer.epsilon", "autx", '"auto"'),
+    ("paper-nn-full-state", "attitude.nominal_model.inertia", "principle",
+     '"principal", "true"'),
+])
+def test_a_misspelt_word_where_words_or_a_number_belong_is_refused_naming_the_words(
+        scenario, field, value, words):
+    with pytest.raises(ConfigError, match=rf'must be {words} or a .*, got "{value}"'):
+        load_scenario(scenario, {field: value})

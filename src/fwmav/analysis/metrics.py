@@ -21,6 +21,7 @@ import csv
 import math
 import os
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,6 +33,9 @@ from fwmav.engine.result import (
 )
 
 from fwmav.status import Outcome, outcome
+
+if TYPE_CHECKING:
+    import pandas
 
 METRIC_COLUMNS = ("scenario", "label", "loop", "axis", "t_start", "t_end", "rms_error",
                   "max_error", "rms_input", "status", "message")
@@ -163,7 +167,7 @@ def metrics_rows(
 def metrics_table(
     results: Iterable[SimulationResult], t_start: float | None = None,
     t_end: float | None = None
-) -> "pd.DataFrame":
+) -> pandas.DataFrame:
     """Tracking metrics of several runs as one table.
 
     Parameters

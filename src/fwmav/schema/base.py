@@ -88,8 +88,8 @@ def words_or(words, other):
         try:
             return handler(value)
         except ValidationError as exc:
-            other = [e for e in exc.errors() if e["type"] != "literal_error"]
-            raise ValueError(value_message(other[0] if other else exc.errors()[0])) from None
+            errors = [e for e in exc.errors() if e["type"] != "literal_error"]
+            raise ValueError(value_message(errors[0] if errors else exc.errors()[0])) from None
     return WrapValidator(check)
 
 
