@@ -12,6 +12,8 @@ outputs. This benchmark times, in one run on one machine and interleaved, the wa
 
 and, for scale, a process that only imports numba and calls one function from numba's cache (the
 least any process using numba's compiled code pays). It prints the median of each and the ratio.
+Both run with Python's bytecode cache allowed, as on a user's machine (``PYTHONDONTWRITEBYTECODE``
+is removed from their environment).
 Usage::
 
     python benchmarks/bench_startup.py [--scenario paper-model-based] [--rtol 1e-6] [--repeat 5]
@@ -70,7 +72,10 @@ def main():
         floor = Path(tmp) / "numba_floor.py"
         floor.write_text(FLOOR)
         floor_cmd = [sys.executable, str(floor)]
-        env = dict(os.environ, PYTHONWARNINGS="ignore")
+        # As on a user's machine, Python may cache the bytecode of fwmav's own modules (the
+        # installed packages the reference imports have theirs already).
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        env["PYTHONWARNINGS"] = "ignore"
         wall(fwmav_cmd, env)            # numba's cache is warm from here on
         wall(floor_cmd, env)
         times = {"fwmav": [], "reference": [], "floor": []}

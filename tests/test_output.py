@@ -1,5 +1,6 @@
 """Run directories: replaced whole, never a mix of two runs, nothing left by a failed write."""
 import json
+import os
 
 import pytest
 
@@ -42,3 +43,21 @@ def test_a_directory_with_a_file_fwmav_did_not_list_is_refused(tmp_path):
     (target / MANIFEST).write_text("{not json")
     with pytest.raises(ConfigError, match="did not write"):
         check_target(target)
+
+
+def test_the_leftovers_of_a_killed_command_are_removed_by_the_next_one(tmp_path):
+    import subprocess
+    import sys
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()
+    target = tmp_path / "run"
+    stale = [tmp_path / f".run.{dead}-0123abcd.tmp", tmp_path / f".run.{dead}-0123abcd.old"]
+    alive = tmp_path / f".run.{os.getpid()}-89abcdef.tmp"      # a command still running
+    other = tmp_path / f".other.{dead}-0123abcd.tmp"           # another directory's
+    for d in (*stale, alive, other):
+        d.mkdir()
+        (d / "timeseries.csv").write_text("t\n")
+    with run_directory(target, {"command": "test"}) as tmp:
+        (tmp / "a.txt").write_text("a")
+    assert not any(d.exists() for d in stale)
+    assert alive.is_dir() and other.is_dir() and (target / "a.txt").is_file()

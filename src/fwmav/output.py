@@ -5,12 +5,15 @@ A command writes all its files into a temporary sibling of the target directory
 vehicle, parameters, metrics window, fwmav version and the list of files), and only
 then swaps it into place. A reader therefore finds either the previous run whole, or
 the new one whole, never a mix of the two; an interrupted or failed command removes
-its temporary directory and leaves the target as it was.
+its temporary directory and leaves the target as it was. A command killed outright
+(``kill -9``) cannot clean up: the next command into the same directory removes the
+temporary siblings of processes that no longer run.
 
 A directory is replaced only if fwmav wrote it: it is empty, or holds ``run.json``
 and nothing but the files listed there. Anything else (``--out .``, a home directory,
 a run directory with a file added by hand) is refused before a run starts.
 """
+import glob
 import json
 import os
 import shutil
@@ -77,6 +80,30 @@ def check_target(path):
     return target
 
 
+def _process_gone(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except (PermissionError, OverflowError):
+        return False
+    return False
+
+
+def remove_stale(target):
+    """Remove the temporary siblings ``.NAME.PID-XXXXXXXX.tmp|.old`` of ``target`` left by
+    commands that were killed (their process no longer runs); return their names."""
+    removed = []
+    prefix = f".{target.name}."
+    for entry in target.parent.glob(f".{glob.escape(target.name)}.*-*.*"):
+        pid, sep, rest = entry.name[len(prefix):].partition("-")
+        if (sep and pid.isdigit() and rest.endswith((".tmp", ".old")) and entry.is_dir()
+                and _process_gone(int(pid))):
+            shutil.rmtree(entry, ignore_errors=True)
+            removed.append(entry.name)
+    return removed
+
+
 def _version():
     from . import __version__
     return __version__
@@ -102,6 +129,7 @@ def run_directory(path, manifest):
     target = check_target(path)
     created = [p for p in (target.parent, *target.parent.parents) if not p.exists()]
     target.parent.mkdir(parents=True, exist_ok=True)
+    remove_stale(target)
     tag = f"{os.getpid()}-{uuid.uuid4().hex[:8]}"
     tmp = target.with_name(f".{target.name}.{tag}.tmp")
     try:
