@@ -164,6 +164,9 @@ def test_recorded_references_are_the_sinusoids_78_79_at_the_samples():
     (dict(scenario=5), "scenario must be a name"),
     (dict(vehicle=3.0), "vehicle must be a name"),
     (dict(duration=1e9), "--duration"),
+    (dict(duration=10 ** 400), "too large for a float"),
+    (dict(rtol=10 ** 400), "too large for a float"),
+    (dict(duration=0.015), "not a whole number of output steps .* end at 0.02 s"),
 ])
 def test_bad_arguments_raise_config_error(arguments, message):
     from fwmav.errors import ConfigError
@@ -183,3 +186,17 @@ def test_what_a_run_allocates_is_bounded_before_it_starts(monkeypatch):
     monkeypatch.setattr(simulation, "build_run", None)         # never reached
     with pytest.raises(ConfigError, match="shorter duration .* larger output step"):
         simulate("paper-pd", "unit", duration=1.0)
+
+
+@pytest.mark.parametrize("scenario, overrides", [
+    ("paper-nn-full-state", {"attitude.network.nodes": 100000}),          # the Jacobian
+    ("paper-model-based", {"disturbance.attitude.gust.std": 1.0,
+                           "disturbance.attitude.gust.components": 10 ** 12}),
+])
+def test_what_does_not_grow_with_the_horizon_is_bounded_too(scenario, overrides, monkeypatch):
+    from fwmav import simulation
+    from fwmav.errors import ConfigError
+    from fwmav.scenarios.model import load_scenario
+    monkeypatch.setattr(simulation, "build_run", None)         # never reached
+    with pytest.raises(ConfigError, match="GiB.*network nodes or fewer gust components"):
+        simulate(load_scenario(scenario, overrides), "unit", duration=0.1)

@@ -121,7 +121,10 @@ def _finite(value, name):
     """``value`` as a float; ConfigError unless it is a finite real number (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ConfigError(f"{name} must be a number, got {value!r}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ConfigError(f"{name} must be finite, got a number too large for a float") from None
     if not math.isfinite(value):
         raise ConfigError(f"{name} must be finite, got {value!r}")
     return value
@@ -143,7 +146,11 @@ def run_bytes(scenario):
     values = 1 + 2 * n + 2 * len(SIGNAL_NAMES) + 30
     if scenario.sample_rate is not None:
         values += PLANT_SIZE * scenario.output_step * scenario.sample_rate + 24
-    return 8.0 * samples * values
+    # Independent of the horizon: the integrator's Jacobian and its real and complex LU
+    # factors (about 10 n^2), the gust table and the Taylor work of the disturbance.
+    extra = scenario.disturbance_extras
+    gusts = extra.gust_components if np.any(extra.gust_std > 0) else 0
+    return 8.0 * (samples * values + 10.0 * n * n + 64.0 * gusts)
 
 
 def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
@@ -166,6 +173,14 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
                 f"{scenario.output_step:g} s of {scenario.name}: nothing would be recorded "
                 f"after t = 0 (give a duration of at least {scenario.output_step:g} s)")
         scenario = replace(scenario, duration=duration)
+    steps = scenario.duration / scenario.output_step
+    if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+        raise ConfigError(
+            f"duration {scenario.duration:g} s of {scenario.name} is not a whole number of "
+            f"output steps ({scenario.output_step:g} s): the run would end at "
+            f"{round(steps) * scenario.output_step:g} s (give a duration of "
+            f"{math.floor(steps) * scenario.output_step:g} or "
+            f"{math.ceil(steps) * scenario.output_step:g} s)")
     rtol = scenario.rtol if rtol is None else _finite(rtol, "rtol")
     if not MIN_RTOL <= rtol < 1:
         raise ConfigError(f"rtol must be in [{MIN_RTOL:g}, 1), got {rtol:g}")
@@ -177,8 +192,9 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
             f"{scenario.name} over {scenario.duration:g} s, sampled every "
             f"{scenario.output_step:g} s, would need about {need / 1024 ** 3:.3g} GiB, more "
             f"than the {MAX_RUN_BYTES / 1024 ** 3:g} GiB a run may take: give a shorter "
-            f"duration (--duration) or a larger output step "
-            f"(--param scenario.output_step=...)")
+            f"duration (--duration), a larger output step "
+            f"(--param scenario.output_step=...), fewer network nodes or fewer gust "
+            f"components")
     return scenario, vehicle, rtol
 
 

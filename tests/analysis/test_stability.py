@@ -418,3 +418,10 @@ def test_lyapunov_derivative_is_below_the_reported_bound(scenario, vehicle, loop
     # not vacuous: the slowest draws decay at less than twice the reported rate, and near the
     # reference some draws need C (V̇ > −ρV)
     assert np.any(vdot > -2.0 * rho * v) and np.any(vdot > -rho * v)
+
+
+def test_gains_beyond_double_precision_are_one_config_error_not_a_linalg_traceback():
+    from fwmav.errors import ConfigError
+    from fwmav.scenarios.model import load_scenario
+    with pytest.raises(ConfigError, match="cannot be evaluated .*beyond double precision"):
+        check(load_scenario("paper-model-based", {"attitude.K1": 1e308}), "hummingbird-robot")

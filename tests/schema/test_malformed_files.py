@@ -76,3 +76,19 @@ def test_the_installed_command_refuses_a_table_set_to_a_value_with_exit_2(tmp_pa
     assert proc.stderr.strip().splitlines() == [
         f"fwmav: error: {DATA_DIR / 'paper-pd.toml'}: cannot set 'attitude': it is a table, "
         "not a value; set its fields, e.g. 'attitude.Kp'"]
+
+
+def test_an_inertia_that_overflows_with_its_scale_is_one_config_error(tmp_path):
+    path = tmp_path / "v.toml"
+    path.write_text("[vehicle]\nmass = 1.0\ninertia = 1e308\ninertia_scale = 1e10\n")
+    with pytest.raises(ConfigError, match=r"\[vehicle\] inertia must be finite in double "
+                                          r"precision"):
+        load_vehicle(path)
+
+
+def test_a_param_value_that_smuggles_in_more_toml_is_refused():
+    from fwmav.cli.commands import _parameters
+    with pytest.raises(ConfigError, match="is not a TOML value"):
+        _parameters(["attitude.Kp=1\n[attitude]\nKd=-1"])
+    with pytest.raises(ConfigError, match="is not a TOML value"):
+        _parameters(["attitude.Kp=" + "[" * 5000 + "]" * 5000])

@@ -188,3 +188,24 @@ def test_an_input_file_edited_while_the_sweep_runs_is_reported(tmp_path):
             f.write("\n# edited\n")
     execute(spec.runs(), store, jobs=1, batch=1, progress=edit_after_the_first_run)
     assert len(warnings) == 1 and f"{scenario} changed while the sweep ran" in warnings[0]
+
+
+def test_a_sweep_is_not_written_into_a_file_or_a_directory_that_is_not_a_sweeps(tmp_path):
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(ConfigError, match="is a file, not a directory"):
+        ResultStore(tmp_path / "f", "fp", 2)
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("keep")
+    with pytest.raises(ConfigError, match=r"holds files that are not a sweep's \(notes.txt\)"):
+        ResultStore(tmp_path / "mine", "fp", 2)
+    assert sorted(p.name for p in (tmp_path / "mine").iterdir()) == ["notes.txt"]
+
+
+def test_a_sweep_whose_every_run_is_refused_still_ends_with_its_table(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nscenarios = ["paper-pd"]\nduration = 0.1\n'
+                    '[parameters."vehicle.inertia"]\nvalues = [-1.0]\n')
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--jobs", "1"]) == 0
+    table = pd.read_parquet(tmp_path / "o" / "results.parquet")
+    assert len(table) == 1 and table["status"].iloc[0] == -1
+    assert "1 failed" in capsys.readouterr().out

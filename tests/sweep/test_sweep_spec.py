@@ -75,3 +75,21 @@ def test_a_field_the_scenario_would_ignore_is_refused_before_running(tmp_path):
     path.write_text('[sweep]\nscenarios = ["paper-pd"]\n[parameters."attitude.Kp"]\n'
                     'values = [1.0]\n[parameters."vehicle.mass"]\nvalues = [1.0]\n')
     assert len(load_spec(path).runs()) == 1
+
+
+@pytest.mark.parametrize("body, message", [
+    ('mode = "random"\nsamples = 1000000000\n[parameters."sensors.seed"]\nintegers = [0, 9]\n',
+     "more than the 1,000,000 a sweep may list"),
+    ('mode = "grid"\n' + "".join(f'[parameters."{f}"]\nvalues = [{", ".join(["1.0"] * 300)}]\n'
+                                 for f in ("attitude.Kp", "attitude.Kd", "position.K3",
+                                           "position.K4")), "more than the 1,000,000"),
+    ('mode = "random"\nsamples = 2\n[parameters."model_error.inertia_scale"]\n'
+     'uniform = [0.9, 1.1]\nsize = 1000000000\n', "size must be at most 9"),
+    ('rtol = 2.0\n', r"rtol must be less than 1"),
+])
+def test_a_sweep_too_large_to_list_or_with_a_bad_tolerance_is_refused_at_load_time(
+        tmp_path, body, message):
+    path = tmp_path / "s.toml"
+    path.write_text('[sweep]\nscenarios = ["paper-pd"]\n' + body)
+    with pytest.raises(ConfigError, match=message):
+        load_spec(path)

@@ -336,12 +336,30 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
                "K(e_r2) = the constant attitude observer gain K; K_d = the position observer gain"]}
     unchecked = []
     kind = sc.attitude_controller
+    try:
+        with np.errstate(all="ignore"):
+            _conditions(sc, veh, env, bad, out, unchecked, psi, young)
+    except np.linalg.LinAlgError as exc:
+        raise ConfigError(f"the stability conditions of {sc.name} on {veh.name} cannot be "
+                          f"evaluated ({exc}): a gain or an inertia beyond double precision?"
+                          ) from None
+    return StabilityReport(
+        scenario=sc.name, vehicle=veh.name, attitude_controller=kind,
+        conditions=out["conditions"], rates=out["rates"], bounds=out["bounds"],
+        assumptions=out["assumptions"], unchecked=unchecked, parameters=out["parameters"],
+        samples=int(env.t.size),
+        t_range=(float(env.t[0]), float(env.t[-1])))
+
+
+def _conditions(sc, veh, env, bad, out, unchecked, psi, young):
+    """Fill ``out`` with the conditions, rates and bounds of every loop (:func:`check`)."""
+    kind = sc.attitude_controller
     if kind == "pd":
         unchecked.append("PD (81): the paper states no stability condition (not checked)")
     else:
         out["assumptions"].append(
             "beta_r = |A| omega of the attitude disturbance = "
-            f"{np.array2string(beta_r, precision=4)} "
+            f"{np.array2string(out['parameters']['beta_r'], precision=4)} "
             "(bound of |dD_r/dt|, used where the paper writes beta_r)")
         if kind == "model-based":
             _model_based(sc, veh, env, bad, out, young)
@@ -361,9 +379,3 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
         if c in out["bounds"] and out["rates"][r] > 0 and np.isfinite(out["bounds"][c]):
             out["bounds"][f"{c}/{r}"] = out["bounds"][c] / out["rates"][r]
     out["parameters"].update({f"young_{loop}": w for loop, w in out["weights"].items()})
-    return StabilityReport(
-        scenario=sc.name, vehicle=veh.name, attitude_controller=kind,
-        conditions=out["conditions"], rates=out["rates"], bounds=out["bounds"],
-        assumptions=out["assumptions"], unchecked=unchecked, parameters=out["parameters"],
-        samples=int(env.t.size),
-        t_range=(float(env.t[0]), float(env.t[-1])))

@@ -34,7 +34,11 @@ def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
 def _warn_if_unstable(scenario, vehicle):
     """Warn (not fail) when a scenario violates one of the paper's stability conditions."""
     from ..analysis.stability import check
-    report = check(scenario, vehicle)
+    try:
+        report = check(scenario, vehicle)
+    except ConfigError as exc:        # the run may still say what happens: warn, go on
+        _write(f"fwmav: warning: {exc}")
+        return None
     for c in report.violated:
         _write(f"fwmav: warning: {report.scenario} on {report.vehicle} violates "
                f"{c.equation} {c.name}: margin {c.margin:.3g} "
@@ -59,10 +63,13 @@ def _parameters(pairs):
         if not sep or not name.strip():
             raise ConfigError(f"--param needs NAME=VALUE, got {pair!r}")
         try:
-            overrides[name.strip()] = tomllib.loads(f"value = {text.strip()}")["value"]
-        except tomllib.TOMLDecodeError:
-            raise ConfigError(f"--param {name.strip()}: {text.strip()!r} is not a TOML value "
-                              f"(e.g. 1.5, [0.9, 1.0, 1.1], true, \"text\")") from None
+            parsed = tomllib.loads(f"value = {text.strip()}")
+        except (tomllib.TOMLDecodeError, RecursionError):
+            parsed = None
+        if parsed is None or list(parsed) != ["value"]:    # not one value (e.g. a newline
+            raise ConfigError(f"--param {name.strip()}: {text.strip()[:80]!r} is not a TOML value "
+                              f"(e.g. 1.5, [0.9, 1.0, 1.1], true, \"text\")")   # and a table)
+        overrides[name.strip()] = parsed["value"]
     return overrides
 
 

@@ -7,6 +7,7 @@ conditions and horizon. The paper's four simulations (Sec. V) are shipped as
 ``paper-nn-output-feedback``; any scenario runs on any vehicle. The file format is
 declared once in :mod:`fwmav.schema.scenario` (docs/file-formats.md).
 """
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -242,6 +243,9 @@ def load_scenario(name_or_path, overrides=None):
     """
     path = resolve_data_file(name_or_path, DATA_DIR, "scenario")
     data = read_toml(path)
+    if overrides is not None and not isinstance(overrides, Mapping):
+        raise ConfigError(f"overrides must map dotted field names to values, e.g. "
+                          f"{{'attitude.K1': 300.0}}; got {type(overrides).__name__}")
     if overrides:
         check_override_names(overrides, data, path)
         data = apply_overrides(data, overrides)

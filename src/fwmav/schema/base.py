@@ -9,7 +9,7 @@ arrays for the records the rest of fwmav uses.
 from dataclasses import dataclass
 from typing import Annotated, Union
 
-from annotated_types import Ge, Gt, Len
+from annotated_types import Ge, Gt, Len, Lt
 from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationError, WrapValidator
 
 
@@ -65,6 +65,8 @@ def value_message(error):
     if kind == "greater_than_equal":
         return f"must not be negative, got {got}" if ctx["ge"] == 0 else \
             f"must be at least {ctx['ge']}, got {got}"
+    if kind == "less_than":
+        return f"must be less than {ctx['lt']}, got {got}"
     if kind == "literal_error":
         return f"must be {ctx['expected']}, got {got}"
     if kind in ("too_short", "too_long"):
@@ -111,6 +113,8 @@ def matrix(value):
 def spd_problem(a):
     """Why the 3×3 matrix ``a`` is not symmetric positive definite, or None."""
     import numpy as np
+    if not np.all(np.isfinite(a)):
+        return "must be finite in double precision (an entry overflows)"
     if not np.allclose(a, a.T, rtol=1e-12, atol=0.0):
         return "must be symmetric"
     smallest = np.linalg.eigvalsh(a).min()
@@ -143,6 +147,8 @@ def _increasing(value):
 Number = float
 Positive = Annotated[float, Gt(0)]
 NonNegative = Annotated[float, Ge(0)]
+#: A relative tolerance of the integrators: from a few hundred units in the last place to 1.
+Tolerance = Annotated[float, one_message("a number in [1e-13, 1)"), Ge(1e-13), Lt(1)]
 Count = Annotated[int, Ge(1)]
 Seed = Annotated[int, Ge(0)]
 

@@ -9,8 +9,8 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
-from .base import (Count, Interval, Positive, PositiveVector, SPDMatrix, Table, Vector,
-                   vector, words_or)
+from .base import (Count, Interval, Positive, PositiveVector, SPDMatrix, Table, Tolerance,
+                   Vector, vector, words_or)
 from .realism import Actuators, Control, Gust, ModelError, Sensors, Step
 
 
@@ -21,7 +21,7 @@ class ScenarioMeta(Table):
     description: str = Field("", description="one line shown by `fwmav list`")
     duration: Positive = Field(20.0, description="s, horizon of the run")
     output_step: Positive = Field(0.01, description="s, sampling of the recorded signals")
-    rtol: Positive = Field(1e-8, description="default relative tolerance of the integrator")
+    rtol: Tolerance = Field(1e-8, description="default relative tolerance of the integrator")
     pitch_limit_deg: Positive = Field(
         85.0, description="deg, |pitch| at which the run is stopped (T is singular at 90 deg)")
 

@@ -5,7 +5,7 @@ from typing import Annotated, Any, Literal, Optional, Union
 from annotated_types import Len
 from pydantic import Field, model_validator
 
-from .base import Count, Positive, Seed, Shape, Table, one_message, toml_text
+from .base import Count, Positive, Seed, Shape, Table, Tolerance, one_message, toml_text
 
 Pair = Annotated[list[float], Len(2, 2)]
 
@@ -27,7 +27,7 @@ class SweepMeta(Table):
     seed: Seed = Field(0, description="random: seed of the sample")
     duration: Optional[Positive] = Field(None, description="s, overrides the scenarios' "
                                                            "horizon; none: theirs")
-    rtol: Optional[Positive] = Field(None, description="overrides the scenarios' tolerance; "
+    rtol: Optional[Tolerance] = Field(None, description="overrides the scenarios' tolerance; "
                                                        "none: theirs")
 
 

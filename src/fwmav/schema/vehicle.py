@@ -30,7 +30,9 @@ class VehicleTable(Table):
 
     @model_validator(mode="after")
     def _inertia_is_spd(self):
-        problem = spd_problem(matrix(self.inertia) * self.inertia_scale)
+        import numpy as np
+        with np.errstate(over="ignore"):
+            problem = spd_problem(matrix(self.inertia) * self.inertia_scale)
         if problem:
             raise ValueError(f"inertia {problem}")
         return self

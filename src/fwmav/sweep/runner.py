@@ -245,6 +245,8 @@ def summary(table):
     """Counts per scenario: runs, failures, median and 95th percentile attitude error."""
     if table.empty or "status" not in table:
         return table
+    if "attitude_rms_error" not in table:      # no run got as far as its metrics
+        table = table.assign(attitude_rms_error=np.nan)
     ok = table["status"] == 0
     grouped = table.assign(ok=ok).groupby("scenario")
     return grouped.agg(runs=("run_id", "size"), failed=("ok", lambda s: int((~s).sum())),

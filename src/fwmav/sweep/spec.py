@@ -29,6 +29,8 @@ execute anywhere.
 import hashlib
 import itertools
 import json
+import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -132,18 +134,42 @@ def _parameter(table):
     return {"kind": kind, "args": args, "size": table.size, "values": table.values}
 
 
+#: The most runs a sweep may list (about a month of 20 s runs on two cores); and the most
+#: numbers one drawn parameter may take per run (a 3x3 matrix).
+MAX_RUNS = 1_000_000
+MAX_SIZE = 9
+
+
+def _check_size(meta, parameters, scenarios, source):
+    where = f"{source} [sweep]"
+    for name, p in parameters.items():
+        if p["size"] > MAX_SIZE:
+            raise ConfigError(f'{source} [parameters."{name}"] size must be at most {MAX_SIZE} '
+                              f"(the numbers of a 3x3 matrix), got {p['size']}")
+    if meta.mode == "grid":
+        runs = math.prod(len(p["values"]) for p in parameters.values()) if parameters else 1
+    else:
+        runs = meta.samples
+    runs *= len(scenarios)
+    if runs > MAX_RUNS:
+        raise ConfigError(f"{where}: {runs:.3g} runs, more than the {MAX_RUNS:,} a sweep may "
+                          f"list: give fewer samples or values, or split the sweep")
+
+
 def spec_from_dict(data, source="sweep"):
     """Validate a parsed sweep file against :class:`fwmav.schema.sweep.SweepFile` (see the
     module docstring)."""
     file = validate(SweepFile, data, source)
     meta = file.sweep
     scenarios = [meta.scenarios] if isinstance(meta.scenarios, str) else meta.scenarios
+    parameters = {name: _parameter(p) for name, p in file.parameters.items()}
+    _check_size(meta, parameters, scenarios, source)
     return SweepSpec(
         source=str(source), scenarios=tuple(scenarios), vehicle=meta.vehicle, mode=meta.mode,
         samples=meta.samples, seed=meta.seed,
         duration=None if meta.duration is None else float(meta.duration),
         rtol=None if meta.rtol is None else float(meta.rtol),
-        parameters={name: _parameter(p) for name, p in file.parameters.items()})
+        parameters=parameters)
 
 
 def _examples(p):
@@ -180,6 +206,8 @@ def check_fields(spec):
 
 def load_spec(path):
     """Read and validate a sweep file, its parameter names included."""
+    if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
+        raise ConfigError(f"a sweep specification is a path to a TOML file, got {path!r}")
     path = Path(path)
     spec = spec_from_dict(read_toml(path), source=str(path))
     check_fields(spec)

@@ -87,6 +87,27 @@ def _consistent(frames):
     return frames
 
 
+#: What a sweep directory holds; anything else there means the directory is not a sweep's.
+SWEEP_ENTRIES = {"parts", "sweep.json", "results.parquet", "figures", ".lock"}
+
+
+def _check_directory(directory):
+    """Refuse a file, or a directory holding anything but a sweep (``--out .``, a run of
+    ``fwmav simulate``), before anything is written there."""
+    if directory.exists() and not directory.is_dir():
+        raise ConfigError(f"output {directory}: is a file, not a directory")
+    if directory.is_dir():
+        own = tuple(f"{prefix}{name}." for name in ("sweep.json", "results.parquet")
+                    for prefix in ("", "."))   # sweep.json.corrupt, files being written
+        foreign = sorted(p.name for p in directory.iterdir()
+                         if p.name not in SWEEP_ENTRIES and not p.name.startswith(own))
+        if foreign:
+            shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+            raise ConfigError(f"refusing to write a sweep into {directory}: it holds files "
+                              f"that are not a sweep's ({shown}); give a new or empty "
+                              f"directory with --out")
+
+
 class ResultStore:
     """The rows of one sweep in ``outdir`` (created if missing).
 
@@ -109,6 +130,7 @@ class ResultStore:
     def __init__(self, outdir, fingerprint, n_runs, source="", warn=None):
         self.dir = Path(outdir)
         self.parts = self.dir / "parts"
+        _check_directory(self.dir)
         self.parts.mkdir(parents=True, exist_ok=True)
         self.inputs = fingerprint if isinstance(fingerprint, SweepInputs) else \
             SweepInputs(str(fingerprint))
