@@ -101,6 +101,8 @@ def {name}():
     ("_numba_unpickle", __file__),
     # llvmlite runs while numba compiles; LLVM calls back into it from ctypes
     ("_raw_object_cache_notify", os.path.join(os.sep, "site", "llvmlite", "binding", "x.py")),
+    # a WeakKeyDictionary's callback, run from C at any allocation
+    ("remove", os.path.join(os.sep, "lib", "python3", "weakref.py")),
 ])
 def test_an_interrupt_inside_a_callback_from_c_is_raised_just_after_it(name, filename):
     space = {"signal": signal}
@@ -170,3 +172,15 @@ def test_a_slow_cleanup_after_an_interrupt_is_not_interrupted_again():
                     pass
                 cleaned = True
     assert cleaned
+
+
+def test_once_a_whole_command_has_ended_a_late_ctrl_c_cannot_kill_its_shutdown():
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        with handled(final=True):
+            pass
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+        with handled():
+            pass
+    finally:
+        signal.signal(signal.SIGINT, previous)

@@ -61,3 +61,25 @@ def test_the_leftovers_of_a_killed_command_are_removed_by_the_next_one(tmp_path)
         (tmp / "a.txt").write_text("a")
     assert not any(d.exists() for d in stale)
     assert alive.is_dir() and other.is_dir() and (target / "a.txt").is_file()
+
+
+def test_a_path_through_dot_dot_or_a_link_names_the_run_directory_itself(tmp_path):
+    base = tmp_path / "base"
+    with run_directory(base, {"command": "first"}) as d:
+        (d / "a.csv").write_text("1")
+    with run_directory(tmp_path / "base" / ".." / "base", {"command": "second"}) as d:
+        (d / "b.csv").write_text("2")
+    assert sorted(p.name for p in base.iterdir()) == ["b.csv", MANIFEST]
+    link = tmp_path / "link"
+    link.symlink_to(base)
+    with run_directory(link, {"command": "third"}) as d:
+        (d / "c.csv").write_text("3")
+    assert link.is_symlink() and sorted(p.name for p in link.iterdir()) == ["c.csv", MANIFEST]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["base", "link"]      # nothing aside
+
+
+def test_a_sweep_directory_is_refused_as_a_sweeps_results(tmp_path):
+    (tmp_path / "sw").mkdir()
+    (tmp_path / "sw" / "sweep.json").write_text("{}")
+    with pytest.raises(ConfigError, match="it holds a sweep's results"):
+        check_target(tmp_path / "sw")

@@ -10,7 +10,8 @@ Python handles SIGINT between bytecodes of whatever Python code runs next, and r
   a ctypes callback; ctypes prints "Exception ignored" and numba then fails with
   ``RuntimeError: no compiled object yet``), and an object interrupted while it is
   built fails again when it is finalised;
-- a finaliser (``__del__``): Python prints "Exception ignored" and the run goes on;
+- a finaliser (``__del__``) or a weak reference's callback: Python prints "Exception
+  ignored" and the run goes on;
 - code that ``eval``/``exec`` run from a string: CPython then ends the process by SIGINT
   at exit, with status -2 instead of the command's 130.
 
@@ -34,6 +35,9 @@ from contextlib import contextmanager
 #: Python functions that C code calls and that must not raise (see the module notes);
 #: an exception raised in a finaliser (``__del__``) is lost.
 _CALLBACKS = ("_numba_unpickle", "__del__")
+#: Callbacks of weak references (``WeakKeyDictionary``, ``WeakSet``) run from C, where an
+#: exception is printed and lost like a finaliser's.
+_WEAKREF = (f"{os.sep}weakref.py", f"{os.sep}_weakrefset.py")
 #: llvmlite wraps LLVM's objects and calls (and LLVM calls back into it): an exception
 #: in the middle of one leaves a half-built object whose finaliser fails.
 _LLVMLITE = f"{os.sep}llvmlite{os.sep}"
@@ -70,7 +74,8 @@ def _in_eval(frame):
 
 def _in_callback(frame):
     """True inside a callback from C, a finaliser, llvmlite, or code run by eval/exec."""
-    return _in(frame, _CALLBACKS, "") or _in(frame, None, _LLVMLITE) or _in_eval(frame)
+    return (_in(frame, _CALLBACKS, "") or _in(frame, None, _LLVMLITE) or _in_eval(frame)
+            or any(_in(frame, None, module) for module in _WEAKREF))
 
 
 def _compiling(frame):
@@ -125,13 +130,13 @@ class _Handler:
                 self.asked = True
                 _thread.interrupt_main()
 
-    def close(self):
+    def close(self, then=None):
         with self.lock:
             self.done = True
             if self.timer is not None:
                 self.timer.cancel()
         _flush()                 # a trip already sent is handled (and dropped) here
-        signal.signal(signal.SIGINT, self.previous)
+        signal.signal(signal.SIGINT, self.previous if then is None else then)
 
 
 def _installable():
@@ -140,11 +145,14 @@ def _installable():
 
 
 @contextmanager
-def handled():
+def handled(final=False):
     """Raise Ctrl-C as ``KeyboardInterrupt`` where it can propagate, and never lose it.
 
     Does nothing outside the main thread (Python runs signal handlers there only) or
     when SIGINT is not handled by a Python function (ignored, or the default action).
+    ``final=True`` (a whole command): once the block has ended, SIGINT is ignored, so
+    that a late Ctrl-C cannot kill the interpreter by signal while it reports and shuts
+    down; the command's outcome is decided by then.
     """
     if not _installable() or isinstance(signal.getsignal(signal.SIGINT), _Handler):
         yield
@@ -154,7 +162,7 @@ def handled():
     try:
         yield
     finally:
-        handler.close()
+        handler.close(signal.SIG_IGN if final else None)
 
 
 @contextmanager

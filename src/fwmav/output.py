@@ -22,7 +22,7 @@ from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
 
-from .engine.result import atomic_output
+from .engine.result import atomic_output, process_gone
 from .errors import ConfigError
 from .interrupt import uninterrupted
 
@@ -54,7 +54,7 @@ def check_target(path):
     Returns
     -------
     pathlib.Path
-        ``path``, absolute.
+        ``path``, absolute, with links and ``..`` resolved.
 
     Raises
     ------
@@ -62,32 +62,26 @@ def check_target(path):
         If ``path`` is a file, a directory that fwmav did not write, or lies under a
         directory that cannot be written.
     """
-    target = Path(path).expanduser().absolute()
+    # The real place: ``run/../run`` and a link to a run directory name the directory
+    # itself, beside which the new run is written and swapped in.
+    target = Path(os.path.realpath(Path(path).expanduser()))
     if target.exists() and not target.is_dir():
         raise ConfigError(f"output {path}: is a file, not a directory")
     if target.is_dir():
         foreign = _foreign(target)
         if foreign:
             shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+            what = ("a sweep's results" if (target / "sweep.json").exists() else
+                    "files that fwmav did not write")
             raise ConfigError(
-                f"refusing to replace {path}: it holds files that fwmav did not write "
-                f"({shown}); give a new or empty directory with --out")
+                f"refusing to replace {path}: it holds {what} ({shown}); give a new or "
+                f"empty directory with --out")
     ancestor = target.parent
     while not ancestor.exists():
         ancestor = ancestor.parent
     if not (ancestor.is_dir() and os.access(ancestor, os.W_OK | os.X_OK)):
         raise ConfigError(f"cannot write output {path}: {ancestor} is not a writable directory")
     return target
-
-
-def _process_gone(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return True
-    except (PermissionError, OverflowError):
-        return False
-    return False
 
 
 def remove_stale(target):
@@ -98,7 +92,7 @@ def remove_stale(target):
     for entry in target.parent.glob(f".{glob.escape(target.name)}.*-*.*"):
         pid, sep, rest = entry.name[len(prefix):].partition("-")
         if (sep and pid.isdigit() and rest.endswith((".tmp", ".old")) and entry.is_dir()
-                and _process_gone(int(pid))):
+                and process_gone(int(pid))):
             shutil.rmtree(entry, ignore_errors=True)
             removed.append(entry.name)
     return removed

@@ -93,3 +93,20 @@ def test_a_table_without_positive_errors_still_draws(tmp_path):
     table = sweep_table({"sweep-a": []}, failed={"sweep-a": 2})
     assert error_distributions(table, tmp_path).stat().st_size > 5000
     assert failure_map(table, tmp_path).stat().st_size > 5000
+
+
+def test_errors_within_a_decade_get_distinct_axis_labels(tmp_path, monkeypatch):
+    import matplotlib.figure
+    seen = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig",
+                        lambda self, *a, **k: seen.append(self) or open(a[0], "wb").close())
+    table = pd.DataFrame({"run_id": range(4), "scenario": ["s"] * 4, "status": [0] * 4,
+                          "attitude_rms_error": [4.1e-3, 4.5e-3, 5.2e-3, 6.8e-3],
+                          "position_rms_error": [1.01e-2, 1.02e-2, 1.03e-2, 1.015e-2]})
+    error_distributions(table, tmp_path)
+    figure = seen[-1]
+    figure.canvas.draw()
+    for panel in figure.axes:
+        labels = [t.get_text() for t in panel.get_xticklabels() if t.get_text()]
+        if labels:
+            assert len(set(labels)) == len(labels), labels

@@ -222,3 +222,19 @@ def test_csv_round_trip_of_an_empty_run(tmp_path):
     make_result(n=0, t=np.array([]), signals={n: [] for n in SIGNAL_NAMES}).to_csv(path)
     back = SimulationResult.from_csv(path)
     assert back.t.shape == (0,) and back.names == SIGNAL_NAMES
+
+
+def test_the_temporaries_of_a_killed_writer_are_removed_and_a_live_ones_kept(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from fwmav.engine.result import remove_stale_temporaries
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()
+    stale = tmp_path / f".errors.png.{dead}-0123abcd.tmp"
+    live = tmp_path / f".failures.png.{os.getpid()}-89abcdef.tmp"
+    mine = tmp_path / ".notes.tmp"
+    for f in (stale, live, mine):
+        f.write_text("x")
+    assert remove_stale_temporaries(tmp_path) == [stale.name]
+    assert not stale.exists() and live.exists() and mine.exists()

@@ -84,12 +84,18 @@ def error_distributions(table, outdir):
             panel.set_ylabel("runs")
         if bins is not None:
             axis = panels[0, column].xaxis  # shared by the column
-            panels[0, column].set_xscale("log")
-            # A range of a decade or two gets labels at 1, 2 and 5 of each decade.
-            subs = (1.0, 2.0, 5.0) if high - low < 1.5 else (1.0,)
-            axis.set_major_locator(LogLocator(subs=subs, numticks=7))
-            axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.0e}"))
-            axis.set_minor_formatter(NullFormatter())
+            if high - low < 1.0:
+                # Within a decade a log axis has no labels of its own to give: a linear
+                # one with a common power of ten tells the values apart.
+                panels[0, column].ticklabel_format(axis="x", style="sci", scilimits=(0, 0),
+                                                   useOffset=False)
+            else:
+                panels[0, column].set_xscale("log")
+                # A range of a decade or two gets labels at 1, 2 and 5 of each decade.
+                subs = (1.0, 2.0, 5.0) if high - low < 1.5 else (1.0,)
+                axis.set_major_locator(LogLocator(subs=subs, numticks=7))
+                axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.0e}"))
+                axis.set_minor_formatter(NullFormatter())
         panels[-1, column].set_xlabel(f"RMS {loop} error norm in the metrics window ({unit})")
     figure.suptitle("Error distributions per scenario")
     figure.tight_layout()

@@ -150,9 +150,14 @@ def build_parser():
 
 
 def main(argv=None):
+    """Run the command line ``argv`` (default: the process's own); return the exit code.
+
+    Run as the process's command (``argv=None``), a Ctrl-C after the command has ended is
+    ignored while the process reports and exits (:func:`fwmav.interrupt.handled`).
+    """
     from ..interrupt import handled
     try:
-        with handled():
+        with handled(final=argv is None):
             args = build_parser().parse_args(argv)
             return args.func(args)
     except ConfigError as exc:

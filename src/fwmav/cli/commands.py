@@ -212,6 +212,7 @@ def cmd_reproduce(args):
 
 def cmd_sweep(args):
     from ..analysis.sweep_figures import error_distributions, failure_map
+    from ..engine.result import remove_stale_temporaries
     from ..sweep.fingerprint import sweep_inputs
     from ..sweep.runner import check_options, execute, summary
     from ..sweep.spec import load_spec
@@ -240,6 +241,8 @@ def cmd_sweep(args):
         table = store.consolidate()
     figdir = out / "figures"
     figdir.mkdir(exist_ok=True)
+    for directory in (out, figdir):        # what a sweep killed while writing left there
+        remove_stale_temporaries(directory)
     error_distributions(table, figdir)
     failure_map(table, figdir)
     print(summary(table).to_string())

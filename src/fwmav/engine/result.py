@@ -75,6 +75,29 @@ def atomic_output(path: str | os.PathLike) -> Iterator[Path]:
         raise
 
 
+def process_gone(pid: int) -> bool:
+    """True if no process ``pid`` runs (its temporary files can be removed)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except (PermissionError, OverflowError):
+        return False
+    return False
+
+
+def remove_stale_temporaries(directory: str | os.PathLike) -> list[str]:
+    """Remove the temporary files of :func:`atomic_output` in ``directory`` whose process
+    was killed (``.NAME.PID-XXXXXXXX.tmp``, the process gone); return their names."""
+    removed = []
+    for entry in Path(directory).glob(".*.*-*.tmp"):
+        pid = entry.name[:-len(".tmp")].rsplit(".", 1)[-1].partition("-")[0]
+        if pid.isdigit() and entry.is_file() and process_gone(int(pid)):
+            entry.unlink(missing_ok=True)
+            removed.append(entry.name)
+    return removed
+
+
 def _format_row(values: list[float]) -> str:
     # repr() is the shortest string that round-trips exactly; NaN becomes an empty field
     # (no finite or infinite float's repr contains "nan").

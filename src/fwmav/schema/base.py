@@ -9,7 +9,7 @@ arrays for the records the rest of fwmav uses.
 from dataclasses import dataclass
 from typing import Annotated, Union
 
-from annotated_types import Ge, Gt, Len, Lt
+from annotated_types import Ge, Gt, Le, Len, Lt
 from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationError, WrapValidator
 
 
@@ -65,6 +65,8 @@ def value_message(error):
     if kind == "greater_than_equal":
         return f"must not be negative, got {got}" if ctx["ge"] == 0 else \
             f"must be at least {ctx['ge']}, got {got}"
+    if kind == "less_than_equal":
+        return f"must be at most {ctx['le']}, got {got}"
     if kind == "less_than":
         return f"must be less than {ctx['lt']}, got {got}"
     if kind == "literal_error":
@@ -149,8 +151,10 @@ Positive = Annotated[float, Gt(0)]
 NonNegative = Annotated[float, Ge(0)]
 #: A relative tolerance of the integrators: from a few hundred units in the last place to 1.
 Tolerance = Annotated[float, one_message("a number in [1e-13, 1)"), Ge(1e-13), Lt(1)]
-Count = Annotated[int, Ge(1)]
-Seed = Annotated[int, Ge(0)]
+#: TOML's integers are 64-bit; a larger one could not be stored with the results.
+_INT64 = Le(2 ** 63 - 1)
+Count = Annotated[int, Ge(1), _INT64]
+Seed = Annotated[int, Ge(0), _INT64]
 
 _List3 = Annotated[list[float], Len(3, 3)]
 Vector = Annotated[Union[float, _List3], one_message("a number or a list of 3 numbers"),

@@ -267,7 +267,7 @@ class ResultStore:
         import pyarrow.parquet as pq
         try:
             table = pa.Table.from_pandas(frame, preserve_index=False)
-        except (pa.ArrowException, TypeError, ValueError):   # never lose rows to a type
+        except (pa.ArrowException, TypeError, ValueError, OverflowError):   # never lose rows
             frame = frame.copy()
             for c in frame.columns:
                 if not _plain(frame[c]):
