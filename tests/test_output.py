@@ -83,3 +83,8 @@ def test_a_sweep_directory_is_refused_as_a_sweeps_results(tmp_path):
     (tmp_path / "sw" / "sweep.json").write_text("{}")
     with pytest.raises(ConfigError, match="it holds a sweep's results"):
         check_target(tmp_path / "sw")
+
+
+def test_an_output_name_the_system_refuses_is_one_config_error(tmp_path):
+    with pytest.raises(ConfigError, match="output a+"):
+        check_target(tmp_path / ("a" * 300))

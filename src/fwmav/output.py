@@ -49,6 +49,15 @@ def _foreign(directory):
 
 
 def check_target(path):
+    """Check that ``path`` may receive a run (see :func:`_check_target`); a path the
+    system cannot even look at (a name too long, a loop of links) is a ConfigError too."""
+    try:
+        return _check_target(path)
+    except OSError as exc:
+        raise ConfigError(f"output {str(path)[:120]}: {exc.strerror or exc}") from None
+
+
+def _check_target(path):
     """Check that ``path`` may receive a run, before anything is computed or created.
 
     Returns
