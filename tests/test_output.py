@@ -86,5 +86,5 @@ def test_a_sweep_directory_is_refused_as_a_sweeps_results(tmp_path):
 
 
 def test_an_output_name_the_system_refuses_is_one_config_error(tmp_path):
-    with pytest.raises(ConfigError, match="output a+"):
+    with pytest.raises(ConfigError, match="output .*aaaa.*: File name too long"):
         check_target(tmp_path / ("a" * 300))
