@@ -7,7 +7,7 @@ zero, ``samlpes = 3`` ran one sample.
 import pytest
 
 from fwmav.errors import ConfigError
-from fwmav.scenarios.model import load_scenario
+from fwmav.scenarios.model import DATA_DIR, load_scenario
 from fwmav.sweep.spec import load_spec
 from fwmav.vehicle.model import load_vehicle
 
@@ -71,3 +71,13 @@ def test_a_misspelt_sweep_key_is_refused(tmp_path):
 def test_a_misspelt_param_is_refused_with_the_nearest_field(overrides, message):
     with pytest.raises(ConfigError, match=message):
         load_scenario("paper-pd", overrides)
+
+
+def test_a_key_in_the_wrong_case_is_pointed_to_its_declared_name(tmp_path):
+    path = tmp_path / "s.toml"
+    text = (DATA_DIR / "paper-model-based.toml").read_text().replace("\nK1 = ", "\nk1 = ", 1)
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=r"unknown key 'k1'; did you mean 'K1'\?"):
+        load_scenario(path)
+    with pytest.raises(ConfigError, match=r"did you mean 'attitude.K1'"):
+        load_scenario("paper-model-based", {"attitude.k1": 300.0})

@@ -3,13 +3,12 @@
 >>> "attitude.Kp" in scenario_fields("pd"), "attitude.K1" in scenario_fields("pd")
 (True, False)
 """
-import difflib
 import typing
 from functools import lru_cache
 
 from .base import value_message
 from .scenario import ATTITUDE_TABLES, ScenarioFile
-from .tree import leaves, tables
+from .tree import closest, leaves, tables
 from .vehicle import VehicleFile
 
 #: The attitude controllers a scenario may name, from the declaration.
@@ -43,13 +42,14 @@ def vehicle_tables():
 def nearest_field(name, known):
     """``; did you mean 'x'?`` for the dotted name nearest to ``name`` (by its whole text, or
     else by its last part: ``duraton`` -> ``scenario.duration``), or ``""``."""
-    close = difflib.get_close_matches(name, sorted(known), n=1)
-    if not close:
+    near = closest(name, sorted(known))
+    if near is None:
         last = {}
         for k in sorted(known):
             last.setdefault(k.rsplit(".", 1)[-1], k)
-        close = [last[c] for c in difflib.get_close_matches(name.rsplit(".", 1)[-1], last, n=1)]
-    return f"; did you mean {close[0]!r}?" if close else ""
+        part = closest(name.rsplit(".", 1)[-1], last)
+        near = None if part is None else last[part]
+    return f"; did you mean {near!r}?" if near else ""
 
 
 @lru_cache(maxsize=None)

@@ -16,7 +16,7 @@ from pydantic import ValidationError
 
 from ..errors import ConfigError
 from .base import toml_text, value_message
-from .tree import Mapping, Tagged, is_table, keys, table_kind
+from .tree import Mapping, Tagged, closest, is_table, keys, table_kind
 
 
 def validate(model, data, source):
@@ -48,9 +48,8 @@ def suggestion(name, candidates, where=(), tables=()):
     """``; did you mean 'x'?`` (``[t.x]`` for a table), or the valid names if none is close."""
     if not candidates:
         return ""
-    close = difflib.get_close_matches(str(name), list(candidates), n=1)
-    if close:
-        c = close[0]
+    c = closest(name, candidates)
+    if c is not None:
         return f"; did you mean {f'[{table_name([*where, c])}]' if c in tables else repr(c)}?"
     return f" (valid: {', '.join(candidates)})"
 

@@ -4,6 +4,7 @@ Everything that names a field (``--param``, sweep parameters, the messages about
 keys, docs/file-formats.md) asks these functions, so the names come from the one
 declaration of each file format.
 """
+import difflib
 import types
 import typing
 from dataclasses import dataclass
@@ -100,3 +101,14 @@ def tables(model, choose=None, prefix=""):
             if isinstance(kind, type):
                 out |= tables(kind, choose, name + ".")
     return out
+
+
+def closest(name, candidates):
+    """The candidate nearest to ``name``: one that differs only in case (``k1`` -> ``K1``),
+    else the nearest by :func:`difflib.get_close_matches`; None if none is near."""
+    candidates = list(candidates)
+    same = [c for c in candidates if c.lower() == str(name).lower()]
+    if same:
+        return same[0]
+    close = difflib.get_close_matches(str(name), candidates, n=1)
+    return close[0] if close else None
