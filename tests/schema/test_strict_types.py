@@ -68,3 +68,8 @@ def test_a_misspelt_word_where_words_or_a_number_belong_is_refused_naming_the_wo
         scenario, field, value, words):
     with pytest.raises(ConfigError, match=rf'must be {words} or a .*, got "{value}"'):
         load_scenario(scenario, {field: value})
+
+
+def test_a_controller_that_is_not_a_name_is_shown_as_written():
+    with pytest.raises(ConfigError, match=r'controller must be one of "pd", .*; got 1$'):
+        load_scenario("paper-pd", {"attitude.controller": 1})

@@ -112,8 +112,9 @@ def _one(error, model):
             return f"{where}: unknown key {near[0]!r}; did you mean {tagged.tag!r}?"
         return f"{where}: missing field {tagged.tag!r} (one of {_tags(tagged)})"
     if kind == "union_tag_invalid":
-        return (f"{where} {tagged.tag} must be one of {_tags(tagged)}; "
-                f"got {toml_text(error['ctx']['tag'])}")
+        value = got.get(tagged.tag, error["ctx"]["tag"]) if isinstance(got, dict) else \
+            error["ctx"]["tag"]                  # pydantic gives the tag as text
+        return f"{where} {tagged.tag} must be one of {_tags(tagged)}; got {toml_text(value)}"
     if kind in ("model_type", "model_attributes_type", "dict_type") and not rest:
         return f"{where} must be a table, got {toml_text(got)}"
     name = "".join(f"[{r}]" if isinstance(r, int) else (f" {r}" if j == 0 else f".{r}")
