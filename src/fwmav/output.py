@@ -13,7 +13,6 @@ A directory is replaced only if fwmav wrote it: it is empty, or holds ``run.json
 and nothing but the files listed there. Anything else (``--out .``, a home directory,
 a run directory with a file added by hand) is refused before a run starts.
 """
-import glob
 import json
 import os
 import shutil
@@ -22,7 +21,7 @@ from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
 
-from .engine.result import atomic_output, process_gone
+from .engine.result import atomic_output, remove_stale_temporaries
 from .errors import ConfigError
 from .interrupt import uninterrupted
 
@@ -93,20 +92,6 @@ def _check_target(path):
     return target
 
 
-def remove_stale(target):
-    """Remove the temporary siblings ``.NAME.PID-XXXXXXXX.tmp|.old`` of ``target`` left by
-    commands that were killed (their process no longer runs); return their names."""
-    removed = []
-    prefix = f".{target.name}."
-    for entry in target.parent.glob(f".{glob.escape(target.name)}.*-*.*"):
-        pid, sep, rest = entry.name[len(prefix):].partition("-")
-        if (sep and pid.isdigit() and rest.endswith((".tmp", ".old")) and entry.is_dir()
-                and process_gone(int(pid))):
-            shutil.rmtree(entry, ignore_errors=True)
-            removed.append(entry.name)
-    return removed
-
-
 def _version():
     from . import __version__
     return __version__
@@ -132,7 +117,7 @@ def run_directory(path, manifest):
     target = check_target(path)
     created = [p for p in (target.parent, *target.parent.parents) if not p.exists()]
     target.parent.mkdir(parents=True, exist_ok=True)
-    remove_stale(target)
+    remove_stale_temporaries(target.parent, target.name)   # of killed commands
     tag = f"{os.getpid()}-{uuid.uuid4().hex[:8]}"
     tmp = target.with_name(f".{target.name}.{tag}.tmp")
     try:

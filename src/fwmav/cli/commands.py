@@ -155,7 +155,7 @@ def _stop(pool):
 def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
     """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
-    from ..simulation import precompile_on, precompile_parts
+    from ..precompile import precompile_on, precompile_parts
     names = [s.name for s in scenarios]
     results = {}
     pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupt)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
 import uuid
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -86,14 +87,23 @@ def process_gone(pid: int) -> bool:
     return False
 
 
-def remove_stale_temporaries(directory: str | os.PathLike) -> list[str]:
-    """Remove the temporary files of :func:`atomic_output` in ``directory`` whose process
-    was killed (``.NAME.PID-XXXXXXXX.tmp``, the process gone); return their names."""
+def remove_stale_temporaries(directory: str | os.PathLike,
+                             name: str | None = None) -> list[str]:
+    """Remove what killed writers left in ``directory``: the temporary files of
+    :func:`atomic_output` and the temporary run directories of :mod:`fwmav.output`
+    (``.NAME.PID-XXXXXXXX.tmp`` or ``.old``) whose process no longer runs, only those of
+    ``NAME = name`` if given; return their names."""
     removed = []
-    for entry in Path(directory).glob(".*.*-*.tmp"):
-        pid = entry.name[:-len(".tmp")].rsplit(".", 1)[-1].partition("-")[0]
-        if pid.isdigit() and entry.is_file() and process_gone(int(pid)):
-            entry.unlink(missing_ok=True)
+    for entry in Path(directory).glob(".*.*-*.*"):
+        stem, _, suffix = entry.name[1:].rpartition(".")
+        own, _, tag = stem.rpartition(".")
+        pid = tag.partition("-")[0]
+        if (suffix in ("tmp", "old") and pid.isdigit() and (name is None or own == name)
+                and process_gone(int(pid))):
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry, ignore_errors=True)
+            else:
+                entry.unlink(missing_ok=True)
             removed.append(entry.name)
     return removed
 

@@ -200,7 +200,7 @@ def _interrupts_deferred():
 
 def _on_processes(todo, jobs, batch, collect):
     from ..scenarios.model import load_scenario
-    from ..simulation import precompile_on, precompile_parts
+    from ..precompile import precompile_on, precompile_parts
 
     def warm_up(pool):
         # a cold start: compile the independent parts on different workers at once
