@@ -10,17 +10,15 @@ process dies is a ``worker_lost`` row (:mod:`.workers`).
 """
 import math
 import re
-import signal
-import threading
 import time
 import traceback
 from collections import deque
-from contextlib import contextmanager
 
 import numpy as np
 
 from ..analysis.metrics import LOOPS, default_window, metrics_table
 from ..errors import ConfigError
+from ..interrupt import uninterrupted
 from ..status import Outcome
 from .workers import run_alone, run_pool
 
@@ -174,28 +172,12 @@ def execute(runs, store, *, jobs=2, scheduler=None, batch=2, progress=None,
             else:
                 _on_processes(todo, jobs, batch, collect)
         finally:
-            with _interrupts_deferred():    # a second Ctrl-C waits for the rows to be saved
+            with uninterrupted():           # a second Ctrl-C waits for the rows to be saved
                 store.append(buffer)        # whatever finished, also on interruption
     for path in store.inputs.edited():
         store.warn(f"{path} changed while the sweep ran: its rows may mix both versions, and "
                    f"{store.dir} will not resume; run the sweep again into another --out")
     return len(todo)
-
-
-@contextmanager
-def _interrupts_deferred():
-    """Hold SIGINT back for the duration of the block (in the main thread)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    received = []
-    previous = signal.signal(signal.SIGINT, lambda *args: received.append(args))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if received:
-        raise KeyboardInterrupt
 
 
 def _on_processes(todo, jobs, batch, collect):
