@@ -135,30 +135,14 @@ def _run_scenario(name, parameters, vehicle, rtol, duration):
     return simulate(load_scenario(name, parameters), vehicle, rtol=rtol, duration=duration)
 
 
-def _ignore_interrupt():
-    """Workers leave Ctrl-C to the main process, which stops them."""
-    import signal
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _stop(pool):
-    """Cancel what has not started and end the workers now (Ctrl-C, or an error)."""
-    if hasattr(pool, "terminate_workers"):          # Python >= 3.14
-        pool.terminate_workers()
-        return
-    workers = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)   # (forgets the processes)
-    for process in workers:
-        process.terminate()
-
-
 def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
     """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios."""
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
     from ..precompile import precompile_on, precompile_parts
+    from ..sweep.workers import new_pool, stop
     names = [s.name for s in scenarios]
     results = {}
-    pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupt)
+    pool = new_pool(jobs)       # workers leave Ctrl-C to this process and end with it
     try:
         with _bar(total=len(names), desc="scenarios", unit="scenario") as bar:
             # A cold start compiles the parts of the simulation path on different processes
@@ -174,7 +158,7 @@ def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
                 _write(f"{results[name].label}: {results[name].message} "
                        f"({results[name].stats.get('steps', 0)} steps)")
     except BaseException:
-        _stop(pool)
+        stop(pool, now=True)
         raise
     pool.shutdown()
     return [results[n] for n in names]
