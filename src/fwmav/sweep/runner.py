@@ -16,7 +16,7 @@ from collections import deque
 
 import numpy as np
 
-from ..analysis.metrics import LOOPS, default_window, metrics_table
+from ..analysis.metrics import LOOPS, tracking_metrics
 from ..errors import ConfigError
 from ..interrupt import uninterrupted
 from ..status import Outcome
@@ -43,11 +43,10 @@ def flatten(overrides):
 
 
 def _metrics(result):
-    table = metrics_table([result], *default_window(result.t[-1]))
     row = {}
-    for rec in table.itertuples():
+    for rec in tracking_metrics(result):        # the command line's window
         for what in ("rms_error", "max_error", "rms_input"):
-            row[f"{what}_{rec.axis}"] = getattr(rec, what)
+            row[f"{what}_{rec['axis']}"] = rec[what]
     for loop, axes in LOOPS:
         rms = [row[f"rms_error_{a}"] for a in axes]
         row[f"{loop}_rms_error"] = math.sqrt(sum(r * r for r in rms))   # of the error norm
