@@ -40,10 +40,17 @@ def skew(v):
 class Reference:
     """The closed loop of one scenario on one vehicle as a NumPy right-hand side."""
 
-    def __init__(self, scenario, vehicle, run=None):
+    def __init__(self, scenario, vehicle, run=None, nominal=None):
         if run is None:
             from fwmav.simulation import build_run
-            run = build_run(scenario, vehicle)   # only for x0 and the nominal/HGO parameters
+            run = build_run(scenario, vehicle)   # only for x0
+        if nominal is None:                      # the NN controllers' I_0 and the HGO's ε, λ
+            from fwmav.scenarios.controller_model import high_gain_epsilon, nominal_inertia
+            nn = scenario.network is not None
+            nominal = (nominal_inertia(scenario, vehicle) if nn else np.eye(3),
+                       high_gain_epsilon(scenario, vehicle)
+                       if scenario.attitude_controller == "nn-output-feedback" else 1.0,
+                       scenario.hgo_lambda)
         self.run, self.sc, self.v = run, scenario, vehicle
         g, gp = scenario.attitude_gains, scenario.position_gains
         self.kind = scenario.attitude_controller
@@ -51,9 +58,7 @@ class Reference:
         self.k2 = g["Kd"] if self.kind == "pd" else g["K2"]
         self.k = None if self.kind == "pd" else g["observer_gain"]
         self.k3, self.k4, self.kd = gp["K3"], gp["K4"], gp["observer_gain"]
-        p = run.p
-        self.i0 = p[9:18].reshape(3, 3)
-        self.eps, self.lam = p[81], p[82]
+        self.i0, self.eps, self.lam = nominal
         if scenario.network is not None:
             self.centres, self.width = scenario.network.centres(), scenario.network.width
             self.gamma, self.sigma = scenario.network.gamma, scenario.network.sigma
@@ -64,8 +69,8 @@ class Reference:
         out = dict(kind=self.kind, reference=sc.reference, disturbance=sc.disturbance,
                    gains=np.stack([self.k1, self.k2, np.eye(3) if self.k is None else self.k,
                                    self.k3, self.k4, self.kd]),
-                   inertia=v.inertia, mass=v.mass, gravity=v.gravity, p=self.run.p,
-                   x0=self.run.x0, t=self.run.t)
+                   inertia=v.inertia, mass=v.mass, gravity=v.gravity, x0=self.run.x0,
+                   t=self.run.t, i0=self.i0, eps=self.eps, lam=self.lam)
         if net is not None:
             out.update(centres=net.centres(), width=net.width, gamma=net.gamma,
                        sigma=net.sigma)
@@ -87,7 +92,8 @@ class Reference:
                              network=network)
         v = SimpleNamespace(inertia=a["inertia"], mass=float(a["mass"]),
                             gravity=float(a["gravity"]))
-        return cls(sc, v, SimpleNamespace(p=a["p"], x0=a["x0"], t=a["t"]))
+        return cls(sc, v, SimpleNamespace(x0=a["x0"], t=a["t"]),
+                   (a["i0"], float(a["eps"]), float(a["lam"])))
 
     def ref(self, t):
         a, w, ph, c = self.sc.reference

@@ -124,8 +124,8 @@ def test_radau_and_the_independent_rodas_engine_agree_on_the_paper_loop():
     run = build_run(replace(load_scenario("paper-model-based"), duration=0.5),
                     load_vehicle("hummingbird-robot"))
     rtol = 1e-9
-    x, status, _, _ = rodas.integrate(dynamics.rhs(run.kind), dynamics.guard, run.x0, run.t,
-                                      run.p, rtol, absolute_tolerance(run.kind, run.x0.size, rtol),
+    x, status, _, _ = rodas.integrate(run.loop.rhs(), dynamics.guard, run.x0, run.t,
+                                      run.p, rtol, absolute_tolerance(run, rtol),
                                       0.0, np.inf, 10_000_000)
     assert status == rodas.SUCCESS
     ours = simulate("paper-model-based", duration=0.5, rtol=1e-10)
@@ -179,8 +179,13 @@ def test_what_a_run_allocates_is_bounded_before_it_starts(monkeypatch):
     from fwmav import simulation
     from fwmav.errors import ConfigError
     from fwmav.scenarios.model import load_scenario
-    paper = simulation.run_bytes(load_scenario("paper-nn-output-feedback"))
-    sampled = simulation.run_bytes(load_scenario("realistic-nn-output-feedback"))
+    from fwmav.vehicle.model import load_vehicle
+    unit = load_vehicle("unit")
+
+    def need(name):
+        scenario = load_scenario(name)
+        return simulation.run_bytes(scenario, simulation.state_count(scenario, unit))
+    paper, sampled = need("paper-nn-output-feedback"), need("realistic-nn-output-feedback")
     assert 1e6 < paper < sampled < 100e6                        # 20 s runs: megabytes
     monkeypatch.setattr(simulation, "MAX_RUN_BYTES", 1e4)
     monkeypatch.setattr(simulation, "build_run", None)         # never reached

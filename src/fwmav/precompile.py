@@ -40,12 +40,12 @@ def precompile(part):
         decay = cfunc(RHS_SIGNATURE, cache=True)(_decay)
         x0 = np.zeros(run.x0.size)
         radau.integrate(decay, dynamics.guard, x0, run.t[:2], run.p, 1e-6,
-                         absolute_tolerance(run.kind, x0.size, 1e-6), 0.0, np.inf, MAX_STEPS)
+                         absolute_tolerance(run, 1e-6), 0.0, np.inf, MAX_STEPS)
     elif part == "loops":
         for name in PAPER_SCENARIOS:
             run = build_run(load_scenario(name), vehicle)
-            dynamics.rhs(run.kind)(0.0, run.x0, run.p)
-            dynamics.signals(run.kind, run.t[:1], run.x0[None, :], run.p)
+            run.loop.rhs()(0.0, run.x0, run.p)
+            dynamics.signals(run.loop.evaluate(), run.t[:1], run.x0[None, :], run.p)
     elif part == "sampled":
         simulate(REALISTIC_SCENARIOS[0], vehicle, duration=0.01)
     else:

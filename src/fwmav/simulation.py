@@ -12,92 +12,135 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .closed_loop import dynamics
-from .closed_loop.control import control
-from .closed_loop.layout import (DQ, DQT, HGO, KIND_NAMES, NN_FULL_STATE, NN_OUTPUT_FEEDBACK,
-                                 OBS_R, OBS_T, P_DISTURBANCE, P_TAYLOR_EVERY, P_TAYLOR_ORDER, PD,
-                                 PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER, controller_state_end,
-                                 gust_offset, parameter_vector, state_size, weights_offset)
-from .controllers.backstepping import tracking_errors
+from .closed_loop.compose import compose
+from .closed_loop.layout import (ATTITUDE_STATES, DQ, DQT, OBS_T, P_DISTURBANCE, P_TAYLOR_EVERY,
+                                 P_GUSTS, P_TAYLOR_ORDER, PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER,
+                                 attitude_start, gust_offset, parameter_vector)
+from .components.base import ATOL_PER_RTOL, Context, pack_block
 from .disturbances import gust_table, smooth_omega_max, taylor_span
 from .engine import radau as engine
 from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
 from .interrupt import compiled_code
+from .observers.disturbance import observer_start
 from .references import sinusoid_samples
 from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
 from .status import Outcome, describe
 from .vehicle.model import Vehicle, load_vehicle
 
-ATOL_PER_RTOL = 1e-3     # absolute tolerance = ATOL_PER_RTOL * rtol on every state ...
-WEIGHT_ATOL_PER_RTOL = 1.0   # ... but the RBF weights (see absolute_tolerance)
 STATE_LIMIT = 1e6        # |plant state| beyond which a run is called diverged
+
+
+PLANT_STATES = ("roll", "pitch", "yaw", "roll_rate", "pitch_rate", "yaw_rate",
+                "x", "y", "z", "vx", "vy", "vz")
 
 
 @dataclass(frozen=True)
 class Run:
-    """Everything the integrator needs for one scenario on one vehicle."""
+    """Everything the integrator needs for one scenario on one vehicle.
+
+    ``state_names`` names every entry of the closed-loop state (the plant's, then
+    ``position.observer[i]``, ``attitude.<state>[i]`` of the attitude controller's
+    declaration, ``actuator[i]``); ``atol`` is each one's absolute tolerance per unit of
+    rtol; ``controller_end`` ends the controller states ``x[OBS_T:controller_end]``.
+    """
     scenario: Scenario
     vehicle: Vehicle
-    kind: int
     p: np.ndarray
     x0: np.ndarray
     t: np.ndarray
+    state_names: tuple
+    atol: np.ndarray
+    controller_end: int
+
+    @property
+    def loop(self):
+        """The compiled closed loop of the scenario's attitude controller
+        (:mod:`.closed_loop.compose`)."""
+        return compose(self.scenario.attitude_controller)
+
+    def states(self, prefix):
+        """The indices in ``x`` of the states whose names start with ``prefix``
+        (``"attitude.observer"``, ``"attitude."``, ``"actuator"``), as a slice."""
+        at = [i for i, n in enumerate(self.state_names) if n.startswith(prefix)]
+        if not at or at != list(range(at[0], at[-1] + 1)):
+            raise KeyError(f"no contiguous states named {prefix}...: {self.state_names}")
+        return slice(at[0], at[-1] + 1)
+
+    def evaluate(self, t, x, dx):
+        """The continuous-time loop at ``(t, x)``: ``ẋ`` into ``dx``; returns
+        ``(u_cmd, u_applied, D, D̂)``, NaN in ``D̂`` where a controller has no observer."""
+        with compiled_code():
+            return self.loop.evaluate_values(float(t), x, self.p, dx)
+
+
+def _attitude_block(scenario, vehicle, n_gusts):
+    """The attitude controller's states and parameters laid out from its declarations."""
+    component, table = scenario.attitude_component, scenario.attitude
+    ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
+    context = Context(scenario, vehicle, np.array(scenario.initial, dtype=float),
+                      (ref[:3].copy(), dref[:3].copy(), ddref[:3].copy()))
+    values = component.values(table, context)
+    return pack_block(component, values, component.dims(table, context),
+                      component.initial(table, context, values), ATTITUDE_STATES,
+                      attitude_start(n_gusts))
+
+
+def _gusts(scenario):
+    extra = scenario.disturbance_extras
+    return (gust_table(extra.gust_std, extra.gust_band, extra.gust_components, extra.gust_seed)
+            if np.any(extra.gust_std > 0) else None)
 
 
 def build_run(scenario, vehicle):
     """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
-    g = scenario.attitude_gains
     gp = scenario.position_gains
-    kind = scenario.kind
-    net = scenario.network
-    eye = np.eye(3)
-    k1 = g["Kp"] if kind == PD else g["K1"]
-    k2 = g["Kd"] if kind == PD else g["K2"]
-    k_obs_r = eye if kind == PD else g["observer_gain"]
     act = scenario.actuators
     extra = scenario.disturbance_extras
-    n = state_size(kind, net.nodes if net else 0, act.has_lag)
-    gusts = (gust_table(extra.gust_std, extra.gust_band, extra.gust_components, extra.gust_seed)
-             if np.any(extra.gust_std > 0) else None)
+    gusts = _gusts(scenario)
+    block = _attitude_block(scenario, vehicle, 0 if gusts is None else gusts.shape[0])
+    end = ATTITUDE_STATES + block.state_size
+    n = end + (6 if act.has_lag else 0)
     p = parameter_vector(
-        inertia=vehicle.inertia, inertia0=nominal_inertia(scenario, vehicle), mass=vehicle.mass,
-        gravity=vehicle.gravity, mass0=scenario.model_error.mass_scale * vehicle.mass,
-        inertia_c=controller_inertia(scenario, vehicle), limit=act.limit,
-        dead_zone=act.dead_zone, lag=act.lag, actuator_offset=n - 6 if act.has_lag else -1,
+        inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity,
+        mass0=scenario.model_error.mass_scale * vehicle.mass, limit=act.limit,
+        dead_zone=act.dead_zone, lag=act.lag, actuator_offset=end if act.has_lag else -1,
         step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
-        weight_r=g.get("e1_weight", eye), weight_t=gp["e1_weight"],
-        k1=k1, k2=k2, k_obs_r=k_obs_r,
-        k3=gp["K3"], k4=gp["K4"], k_obs_t=gp["observer_gain"],
-        gamma=net.gamma if net else 0.0, sigma=net.sigma if net else 0.0,
-        epsilon=high_gain_epsilon(scenario, vehicle) if kind == NN_OUTPUT_FEEDBACK else 1.0,
-        lam=scenario.hgo_lambda, pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
+        weight_t=gp["e1_weight"], k3=gp["K3"], k4=gp["K4"], k_obs_t=gp["observer_gain"],
+        pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
         reference=scenario.reference, disturbance=scenario.disturbance,
-        centres=net.centres() if net else np.zeros((0, 12)), width=net.width if net else 1.0)
+        attitude_header=block.header, attitude_data=block.data,
+        attitude_work=block.scratch_size)
 
     x0 = np.zeros(n)
-    x0[:12] = scenario.initial
+    x0[:PLANT_SIZE] = scenario.initial
     ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
-    # Observers start from D̂(0) = 0: ê_3(0) = −K e_2(0) (13), (67).
-    _, et2, _, _ = tracking_errors(x0[QT:QT + 3], x0[DQT:DQT + 3], ref[3:], dref[3:], ddref[3:],
-                                   gp["K3"])
-    x0[OBS_T:OBS_T + 3] = -gp["observer_gain"] @ et2
-    if kind != PD:
-        rate = x0[DQ:DQ + 3]
-        if kind == NN_OUTPUT_FEEDBACK:
-            # The high-gain observer starts at the measured angles with zero rate.
-            x0[HGO:HGO + 3] = x0[Q:Q + 3]
-            rate = np.zeros(3)
-        _, er2, _, _ = tracking_errors(x0[Q:Q + 3], rate, ref[:3], dref[:3], ddref[:3], k1)
-        x0[OBS_R:OBS_R + 3] = -k_obs_r @ er2
+    # The position observer starts from D̂_t(0) = 0: ê_t3(0) = −K_d e_t2(0) (67).
+    x0[OBS_T:OBS_T + 3] = observer_start(gp["observer_gain"], gp["K3"], x0[QT:QT + 3],
+                                         x0[DQT:DQT + 3], ref[3:], dref[3:], ddref[3:])
+    x0[ATTITUDE_STATES:end] = block.initial
+    names = (PLANT_STATES + tuple(f"position.observer[{i}]" for i in range(3))
+             + tuple(f"attitude.{name}" for name in block.state_names)
+             + (tuple(f"actuator[{i}]" for i in range(6)) if act.has_lag else ()))
+    atol = np.concatenate([np.full(ATTITUDE_STATES, ATOL_PER_RTOL), block.state_atol,
+                           np.full(n - end, ATOL_PER_RTOL)])
     if act.has_lag:
         # The actuators start in steady state at the first command (dead zone, saturation).
-        u0, _ = control(kind, 0.0, x0, x0, p, np.zeros(n))
-        x0[n - 6:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
-                             -act.limit, act.limit)
+        with compiled_code():
+            u0, _ = compose(scenario.attitude_controller).control_values(0.0, x0, x0, p,
+                                                                          np.zeros(n))
+        x0[end:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
+                           -act.limit, act.limit)
     n_out = int(round(scenario.duration / scenario.output_step))
     t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
-    return Run(scenario, vehicle, kind, p, x0, t)
+    return Run(scenario, vehicle, p, x0, t, names, atol, end)
+
+
+def state_count(scenario, vehicle):
+    """Length of the closed-loop state of ``scenario`` on ``vehicle``."""
+    block = _attitude_block(scenario, vehicle, 0)
+    return ATTITUDE_STATES + block.state_size + (6 if scenario.actuators.has_lag else 0)
 
 
 def _as_scenario(s):
@@ -133,15 +176,14 @@ MIN_RTOL = 1e-13         # a few hundred units in the last place of a double
 MAX_RUN_BYTES = 2 * 1024 ** 3   # what the arrays of one run may take (see run_bytes)
 
 
-def run_bytes(scenario):
-    """Bytes that the arrays of one run of ``scenario`` take, estimated before it starts.
+def run_bytes(scenario, n):
+    """Bytes that the arrays of one run of ``scenario`` (``n`` states) take, estimated
+    before it starts.
 
     Per output sample: the state, the recorded signals (and their intermediates), and
     for a sampled-data run the per-sample sensor noise and the recorded inputs.
     """
     samples = scenario.duration / scenario.output_step + 1.0
-    n = state_size(scenario.kind, scenario.network.nodes if scenario.network else 0,
-                   scenario.actuators.has_lag)
     values = 1 + 2 * n + 2 * len(SIGNAL_NAMES) + 30
     if scenario.sample_rate is not None:
         values += PLANT_SIZE * scenario.output_step * scenario.sample_rate + 24
@@ -185,7 +227,7 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
         raise ConfigError(f"rtol must be in [{MIN_RTOL:g}, 1), got {rtol:g}")
     if callback is not None and not callable(callback):
         raise ConfigError(f"callback must be callable, got {type(callback).__name__}")
-    need = run_bytes(scenario)
+    need = run_bytes(scenario, state_count(scenario, vehicle))
     if need > MAX_RUN_BYTES:
         raise ConfigError(
             f"{scenario.name} over {scenario.duration:g} s, sampled every "
@@ -247,36 +289,35 @@ def simulate_sampled(run, rtol, callback=None):
     per_output = int(round(sc.output_step * sc.sample_rate))
     n_samples = (run.t.size - 1) * per_output
     delay = int(round(sc.sensors.delay * sc.sample_rate))
-    atol = absolute_tolerance(run.kind, run.x0.size, rtol)
-    end = controller_state_end(run.kind, sc.network.nodes if sc.network else 0)
+    atol = absolute_tolerance(run, rtol)
     p = run.p.copy()
     p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
-        smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24], p[gust_offset(p):]),
+        smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24],
+                         p[gust_offset(p):attitude_start(p[P_GUSTS])]),
         1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
     rhs, noise = dynamics.held_rhs(), measurement_noise(sc, n_samples + 1)
     with compiled_code():
         from .closed_loop.sampled import run_sampled   # not loaded for continuous runs
         states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
-            run.kind, rhs, dynamics.guard, run.x0, p, 1.0 / sc.sample_rate, n_samples,
-            per_output, noise, delay, end, rtol, atol, MAX_STEPS)
+            run.loop.control(), rhs, dynamics.guard, run.x0, p, 1.0 / sc.sample_rate,
+            n_samples, per_output, noise, delay, run.controller_end, rtol, atol, MAX_STEPS)
     if callback is not None:
         callback(t_stop)
     return record(run, states, status, t_stop, stats, (u_cmd, u, d, d_hat))
 
 
-def absolute_tolerance(kind, n, rtol):
-    """Per-state absolute tolerance: ``ATOL_PER_RTOL * rtol``, looser on the RBF weights.
+def absolute_tolerance(run, rtol):
+    """Per-state absolute tolerance: each state's declared ``atol`` (per unit of rtol) times
+    ``rtol``: ``ATOL_PER_RTOL`` unless a component declares otherwise.
 
-    The weights are small (about 1e-7) and enter only through the torque ``ŴᵀS``;
-    an absolute error of ``rtol`` in a weight changes the torque by about ``rtol``
-    N·m and the attitude error by ``rtol / (K_1 K_2)``, below anything resolved.
-    Holding them to ``1e-3 rtol`` made the weights, driven by the stiff error
-    ``e_r2``, set the step size (docs/paper-notes.md, "Engine").
+    The NN controllers declare their RBF weights looser (1): the weights are small
+    (about 1e-7) and enter only through the torque ``ŴᵀS``; an absolute error of
+    ``rtol`` in a weight changes the torque by about ``rtol`` N·m and the attitude
+    error by ``rtol / (K_1 K_2)``, below anything resolved. Holding them to
+    ``1e-3 rtol`` made the weights, driven by the stiff error ``e_r2``, set the step
+    size (docs/paper-notes.md, "Engine").
     """
-    atol = np.full(n, ATOL_PER_RTOL * rtol)
-    if kind in (NN_FULL_STATE, NN_OUTPUT_FEEDBACK):
-        atol[weights_offset(kind):] = WEIGHT_ATOL_PER_RTOL * rtol
-    return atol
+    return run.atol * rtol
 
 
 CHUNK = 100              # output samples per call of the compiled integrator
@@ -285,12 +326,12 @@ MAX_STEPS = 10_000_000   # per chunk
 
 def integrate_run(run, rtol, callback=None):
     """Integrate a :class:`Run` chunk by chunk; returns ``(states, status, t_stop, stats)``."""
-    atol = absolute_tolerance(run.kind, run.x0.size, rtol)
+    atol = absolute_tolerance(run, rtol)
     states = np.full((run.t.size, run.x0.size), np.nan)
     states[0] = run.x0
     stats = np.zeros(4, dtype=np.int64)
     status, t_stop = engine.SUCCESS, run.t[0]
-    rhs = dynamics.rhs(run.kind)
+    rhs = run.loop.rhs()
     for start in range(0, run.t.size - 1, CHUNK):
         t_chunk = run.t[start:start + CHUNK + 1]
         with compiled_code():
@@ -324,7 +365,7 @@ def record(run, states, status, t_stop, stats, inputs=None):
     """
     if inputs is None:
         with compiled_code():
-            inputs = dynamics.signals(run.kind, run.t, states, run.p)
+            inputs = dynamics.signals(run.loop.evaluate(), run.t, states, run.p)
     u_cmd, u, d, d_hat = inputs
     ref = sinusoid_samples(run.t, np.ascontiguousarray(run.scenario.reference, dtype=float))[0]
     ref[~np.isfinite(states[:, 0])] = np.nan
@@ -343,7 +384,7 @@ def record(run, states, status, t_stop, stats, inputs=None):
             sig[prefix.format(a)] = arr[:, j]
     return SimulationResult(
         scenario=run.scenario.name, vehicle=run.vehicle.name,
-        attitude_controller=KIND_NAMES[run.kind], t=run.t, signals=sig, status=int(status),
+        attitude_controller=run.scenario.controller_name, t=run.t, signals=sig, status=int(status),
         message=failure_message(status, t_stop), t_stop=float(t_stop),
         stats=dict(zip(("steps", "rejected", "rhs_evaluations", "jacobians"),
                        (int(s) for s in stats))), label=run.scenario.label)

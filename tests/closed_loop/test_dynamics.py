@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fwmav.closed_loop import dynamics
-from fwmav.closed_loop.layout import DQ, DQT, HGO, OBS_R, OBS_T, Q, QT
+from fwmav.closed_loop.layout import ATTITUDE_STATES, DQ, DQT, OBS_T, Q, QT
 from fwmav.controllers.backstepping import tracking_errors
 from fwmav.controllers.nn_output_feedback import nn_output_feedback_attitude
 from fwmav.references import sinusoid
@@ -28,7 +28,7 @@ def random_state(run):
 
 def evaluated(run, x, t=0.7):
     dx = np.zeros_like(x)
-    u, u_applied, d, d_hat = dynamics.evaluate(run.kind, t, x, run.p, dx)
+    u, u_applied, d, d_hat = run.evaluate(t, x, dx)
     np.testing.assert_array_equal(u_applied, u)     # ideal actuators in the paper's scenarios
     return dx, u, d, d_hat
 
@@ -54,7 +54,7 @@ def test_output_feedback_controller_outputs_do_not_depend_on_true_rates(runs):
     dx_b, u_b, _, dh_b = evaluated(run, x_b)
     np.testing.assert_array_equal(u_a[:3], u_b[:3])
     np.testing.assert_array_equal(dh_a[:3], dh_b[:3])
-    np.testing.assert_array_equal(dx_a[OBS_R:], dx_b[OBS_R:])   # observers, HGO, weights
+    np.testing.assert_array_equal(dx_a[ATTITUDE_STATES:], dx_b[ATTITUDE_STATES:])  # observers, ATTITUDE_STATES + 3, weights
     assert not np.array_equal(dx_a[Q:Q + 3], dx_b[Q:Q + 3])      # while the plant does move
 
 
@@ -81,7 +81,7 @@ def test_model_based_loop_gives_error_dynamics_of_eq18_and_observer_of_eq15(runs
                                -e1 - g["K2"] @ e2 - (d_hat[:3] - d[:3]), rtol=1e-9, atol=1e-12)
     # dD̂/dt = dê3/dt + K ė2 = K M_r⁻¹ (D − D̂)  (eq. 15 with Ḋ moved to the left)
     k = g["observer_gain"]
-    dd_hat = dx[OBS_R:OBS_R + 3] + k @ (dx[DQ:DQ + 3] - dalpha)
+    dd_hat = dx[ATTITUDE_STATES:ATTITUDE_STATES + 3] + k @ (dx[DQ:DQ + 3] - dalpha)
     np.testing.assert_allclose(dd_hat, k @ np.linalg.solve(m, d[:3] - d_hat[:3]), rtol=1e-8)
 
 
@@ -110,12 +110,12 @@ def test_pd_loop_has_no_attitude_observer_estimate(runs):
     run = runs["paper-pd"]
     _, u, _, d_hat = evaluated(run, random_state(run))
     assert np.all(np.isnan(d_hat[:3])) and np.all(np.isfinite(d_hat[3:]))
-    assert run.x0.size == OBS_R
+    assert run.x0.size == ATTITUDE_STATES
 
 
 def test_state_sizes_hold_every_integrated_state(runs):
     nodes = runs["paper-nn-full-state"].scenario.network.nodes
     assert runs["paper-model-based"].x0.size == 18
     assert runs["paper-nn-full-state"].x0.size == 18 + 3 * nodes
-    assert runs["paper-nn-output-feedback"].x0.size == HGO + 6 + 3 * nodes
+    assert runs["paper-nn-output-feedback"].x0.size == 24 + 3 * nodes
     assert OBS_T == 12

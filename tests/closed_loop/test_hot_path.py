@@ -3,7 +3,6 @@ import numpy as np
 import pytest
 
 from fwmav.closed_loop import dynamics
-from fwmav.closed_loop.control import control
 from fwmav.closed_loop.layout import DQ, DQT, P_GRAVITY, P_HOLD, P_INERTIA, P_MASS, Q
 from fwmav.scenarios.model import PAPER_SCENARIOS, REALISTIC_SCENARIOS, load_scenario
 from fwmav.simulation import build_run
@@ -24,8 +23,8 @@ def test_compiled_rhs_equals_evaluate(name, vehicle):
     for _ in range(3):
         x = run.x0 + rng.normal(scale=0.05, size=run.x0.size)
         dx = np.zeros_like(x)
-        dynamics.evaluate(run.kind, 0.4, x, run.p, dx)
-        np.testing.assert_array_equal(dynamics.rhs(run.kind)(0.4, x, run.p), dx)
+        run.evaluate(0.4, x, dx)
+        np.testing.assert_array_equal(run.loop.rhs()(0.4, x, run.p), dx)
 
 
 @pytest.mark.parametrize("name", REALISTIC_SCENARIOS)
@@ -33,7 +32,7 @@ def test_held_rhs_is_the_plant_under_the_held_command(name, vehicle):
     run = build_run(load_scenario(name), vehicle)
     x = run.x0 + 0.01
     p = run.p.copy()
-    u_cmd, _ = control(run.kind, 0.0, x, x, p, np.zeros(x.size))
+    u_cmd, _ = run.loop.control_values(0.0, x, x, p, np.zeros(x.size))
     p[P_HOLD:P_HOLD + 6] = u_cmd
     dx = np.zeros_like(x)
     u, d = dynamics.plant(0.25, x, u_cmd, p, dx)

@@ -29,5 +29,5 @@ def test_compiled_rhs_matches_numpy_reference_on_random_states(name, vehicle):
 
 def _rhs(run, t, x):
     dx = np.zeros_like(x)
-    dynamics.evaluate(run.kind, t, x, run.p, dx)
+    run.evaluate(t, x, dx)
     return dx

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from fwmav.closed_loop.layout import (P_ACTUATOR, P_INERTIA, P_INERTIA_C, P_LIMIT, P_MASS,
-                                      P_MASS0, controller_state_end)
+from fwmav.closed_loop.layout import (P_ACTUATOR, P_INERTIA, P_LIMIT, P_MASS, P_MASS0)
+from fwmav.components import Context
 from fwmav.config import read_toml
 from fwmav.errors import ConfigError
 from fwmav.scenarios.model import (DATA_DIR, PAPER_SCENARIOS, apply_overrides, load_scenario)
@@ -65,7 +65,8 @@ def test_model_error_reaches_the_controller_and_not_the_vehicle():
                                              "model_error.mass_scale": 0.8})
     run = build_run(sc, vehicle)
     np.testing.assert_array_equal(run.p[P_INERTIA:P_INERTIA + 9], vehicle.inertia.ravel())
-    np.testing.assert_allclose(run.p[P_INERTIA_C:P_INERTIA_C + 9], 1.5 * vehicle.inertia.ravel())
+    values = sc.attitude_component.values(sc.attitude, Context(sc, vehicle, sc.initial, None))
+    np.testing.assert_allclose(values["inertia"], 1.5 * vehicle.inertia)
     assert run.p[P_MASS] == vehicle.mass and run.p[P_MASS0] == pytest.approx(0.8 * vehicle.mass)
 
 
@@ -73,7 +74,7 @@ def test_actuator_lag_adds_six_states_after_the_controller():
     sc = load_scenario("paper-model-based", {"actuators.torque_lag": 0.01,
                                              "actuators.force_limit": 2.0})
     run = build_run(sc, load_vehicle("unit"))
-    end = controller_state_end(sc.kind, 0)
+    end = run.states("actuator").start
     assert run.x0.size == end + 6 and run.p[P_ACTUATOR] == end
     np.testing.assert_array_equal(run.p[P_LIMIT:P_LIMIT + 6], [np.inf] * 3 + [2.0] * 3)
     assert np.all(np.abs(run.x0[end + 3:]) <= 2.0) and np.any(run.x0[end:] != 0)

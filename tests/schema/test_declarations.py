@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from fwmav.closed_loop.layout import KIND_NAMES
+from fwmav.components.registry import BUILT_IN
 from fwmav.scenarios.model import ATTITUDE_GAINS, POSITION_GAINS
 from fwmav.schema import (ATTITUDE_CONTROLLERS, json_schema, reference_markdown,
                           scenario_fields, vehicle_fields)
@@ -15,7 +15,7 @@ DOCS = Path(__file__).resolve().parents[2] / "docs" / "file-formats.md"
 
 
 def test_the_compiled_controller_codes_follow_the_declared_controllers():
-    assert KIND_NAMES == ATTITUDE_CONTROLLERS
+    assert tuple(BUILT_IN) == ATTITUDE_CONTROLLERS
     assert set(ATTITUDE_GAINS) == set(ATTITUDE_CONTROLLERS)
     assert ATTITUDE_GAINS["pd"] == ("Kp", "Kd")
     assert ATTITUDE_GAINS["model-based"] == ("K1", "K2", "observer_gain", "e1_weight")

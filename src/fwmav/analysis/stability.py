@@ -344,11 +344,15 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
                           f"evaluated ({exc}): a gain or an inertia beyond double precision?"
                           ) from None
     return StabilityReport(
-        scenario=sc.name, vehicle=veh.name, attitude_controller=kind,
+        scenario=sc.name, vehicle=veh.name, attitude_controller=sc.controller_name,
         conditions=out["conditions"], rates=out["rates"], bounds=out["bounds"],
         assumptions=out["assumptions"], unchecked=unchecked, parameters=out["parameters"],
         samples=int(env.t.size),
         t_range=(float(env.t[0]), float(env.t[-1])))
+
+
+#: The attitude controllers whose conditions the paper states (Sec. IV).
+PAPER_CONDITIONS = ("model-based", "nn-full-state", "nn-output-feedback")
 
 
 def _conditions(sc, veh, env, bad, out, unchecked, psi, young):
@@ -356,6 +360,9 @@ def _conditions(sc, veh, env, bad, out, unchecked, psi, young):
     kind = sc.attitude_controller
     if kind == "pd":
         unchecked.append("PD (81): the paper states no stability condition (not checked)")
+    elif kind not in PAPER_CONDITIONS:
+        unchecked.append(f"{sc.controller_name}: no conditions (the component states no "
+                         f"stability condition; not checked)")
     else:
         out["assumptions"].append(
             "beta_r = |A| omega of the attitude disturbance = "

@@ -84,7 +84,8 @@ class StabilityReport:
         """Plain-text table: one line per condition with margin and OK/VIOLATED, then rates."""
         att = CONTROLLER_EQUATION.get(self.attitude_controller, "")
         lines = [f"stability conditions: {self.scenario} on {self.vehicle} "
-                 f"(attitude {self.attitude_controller} {att}, position model-based (73))",
+                 f"(attitude {' '.join(filter(None, (self.attitude_controller, att)))}, "
+                 f"position model-based (73))",
                  f"evaluated on the reference envelope: {self.samples} samples over t in "
                  f"[{self.t_range[0]:g}, {self.t_range[1]:g}] s (not the closed-loop trajectory)",
                  "",

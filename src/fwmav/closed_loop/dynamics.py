@@ -1,12 +1,11 @@
-"""Plant + observers + controllers as one right-hand side ``ẋ = f(t, x, p)``.
+"""The plant of every closed loop, its guard, and the recorder of a loop's signals.
 
-:func:`plant` is the vehicle: the disturbances (80), the actuators and the attitude
-and position dynamics (eqs. 5, 63). In the paper's continuous-time loop
-(``evaluate_<kind>_into``) the controllers of :mod:`.control` read the true state and
-command the plant directly; the compiled right-hand sides handed to the integrator
-(:func:`rhs`) and the recorded signals (:func:`signals`) both call it, so what is
-plotted is exactly what was integrated. In sampled-data runs the plant is driven by
-the held command instead (:func:`held_rhs`, :mod:`.sampled`).
+:func:`plant_into` is the vehicle: the disturbances (80), the actuators and the
+attitude and position dynamics (eqs. 5, 63). A loop composed for an attitude
+controller (:mod:`.compose`) calls it after the controllers; the compiled right-hand
+side handed to the integrator and the recorded signals (:func:`signals`) both call that
+loop, so what is plotted is exactly what was integrated. In sampled-data runs the plant
+is driven by the held command instead (:func:`held_rhs`, :mod:`.sampled`).
 """
 import functools
 
@@ -21,13 +20,10 @@ from ..vehicle.actuators import actuator_1
 from ..vehicle.attitude import attitude_acceleration_t
 from ..vehicle.kinematics import euler_trig
 from ..vehicle.position import position_acceleration_t
-from .control import (SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_model_based_into,
-                      control_nn_full_state_into, control_nn_output_feedback_into,
-                      control_pd_into, control_work_size)
-from .layout import (DQ, DQT, MODEL_BASED, NN_FULL_STATE, P_ACTUATOR, P_DEAD_ZONE,
-                     P_DISTURBANCE, P_GRAVITY, P_GUSTS, P_HOLD, P_INERTIA, P_LAG, P_LIMIT,
-                     P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT, P_STEP_SIZE, P_STEP_TIME, P_TAYLOR,
-                     P_TAYLOR_ORDER, P_TAYLOR_T0, PD,
+from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_work_size
+from .layout import (DQ, DQT, P_ACTUATOR, P_DEAD_ZONE, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
+                     P_HOLD, P_INERTIA, P_LAG, P_LIMIT, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
+                     P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
                      PLANT_SIZE, Q, QT, gust_offset)
 
 # reasons the guard stops a run (the integrator reports GUARD_BASE + reason; fwmav.status)
@@ -111,94 +107,11 @@ def plant(t, x, u_cmd, p, dx):
     return sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6]
 
 
-# The continuous-time loops: controller and plant on the true state. Each writes ẋ into
-# dx and the signals into sig (SIGNALS floats: u_cmd, u_applied, D, D̂ at the SIG_*
-# offsets of .control); the angles' sines and cosines are computed once for both, and
-# work has work_size(p) floats.
-
-@njit(cache=True, error_model="numpy")
-def evaluate_pd_into(t, x, p, dx, sig, work):
-    """PD attitude (81) + position (73); ``D̂`` is NaN on the attitude axes (no observer)."""
-    trig = euler_trig(x[Q:Q + 3])
-    control_pd_into(t, x, x, p, trig, dx, sig, work)
-    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
-
-
-@njit(cache=True, error_model="numpy")
-def evaluate_model_based_into(t, x, p, dx, sig, work):
-    """Model-based attitude (18) + observer (12) + position (73)."""
-    trig = euler_trig(x[Q:Q + 3])
-    control_model_based_into(t, x, x, p, trig, dx, sig, work)
-    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
-
-
-@njit(cache=True, error_model="numpy")
-def evaluate_nn_full_state_into(t, x, p, dx, sig, work):
-    """Full-state NN attitude (24), (26), (29) + position (73)."""
-    trig = euler_trig(x[Q:Q + 3])
-    control_nn_full_state_into(t, x, x, p, trig, dx, sig, work)
-    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
-
-
-@njit(cache=True, error_model="numpy")
-def evaluate_nn_output_feedback_into(t, x, p, dx, sig, work):
-    """Output-feedback NN attitude (42)–(50) + position (73).
-
-    The attitude controller is handed the angles and its own states, never the rates
-    (:func:`fwmav.closed_loop.control.control_nn_output_feedback_into`).
-    """
-    trig = euler_trig(x[Q:Q + 3])
-    control_nn_output_feedback_into(t, x, x, p, trig, dx, sig, work)
-    plant_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
-
-
-# The right-hand sides handed to the integrators: two allocations per evaluation, the
-# returned ẋ and one buffer for the signals (discarded) and the scratch. They are
-# compiled (or loaded from numba's cache) on first use by rhs() and held_rhs(), so a
-# process pays only for the loops it runs.
-
-def _rhs_pd(t, x, p):
-    dx = np.zeros_like(x)
-    buf = np.empty(SIGNALS + work_size(p))
-    evaluate_pd_into(t, x, p, dx, buf, buf[SIGNALS:])
-    return dx
-
-
-def _rhs_model_based(t, x, p):
-    dx = np.zeros_like(x)
-    buf = np.empty(SIGNALS + work_size(p))
-    evaluate_model_based_into(t, x, p, dx, buf, buf[SIGNALS:])
-    return dx
-
-
-def _rhs_nn_full_state(t, x, p):
-    dx = np.zeros_like(x)
-    buf = np.empty(SIGNALS + work_size(p))
-    evaluate_nn_full_state_into(t, x, p, dx, buf, buf[SIGNALS:])
-    return dx
-
-
-def _rhs_nn_output_feedback(t, x, p):
-    dx = np.zeros_like(x)
-    buf = np.empty(SIGNALS + work_size(p))
-    evaluate_nn_output_feedback_into(t, x, p, dx, buf, buf[SIGNALS:])
-    return dx
-
-
 def _rhs_held(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + plant_work_size(p))
     plant_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
     return dx
-
-
-_RHS = (_rhs_pd, _rhs_model_based, _rhs_nn_full_state, _rhs_nn_output_feedback)
-
-
-@functools.cache
-def rhs(kind):
-    """The compiled continuous-time loop ``kind`` (:mod:`.layout` code), ``f(t, x, p) -> ẋ``."""
-    return cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")(_RHS[kind])
 
 
 @functools.cache
@@ -219,76 +132,28 @@ def guard(t, x, p):
     return 0
 
 
-@njit(cache=True, error_model="numpy")
-def evaluate_into(kind, t, x, p, dx, sig, work):
-    """Dispatch to ``evaluate_<kind>_into`` by the integer code of :mod:`.layout`."""
-    if kind == PD:
-        evaluate_pd_into(t, x, p, dx, sig, work)
-    elif kind == MODEL_BASED:
-        evaluate_model_based_into(t, x, p, dx, sig, work)
-    elif kind == NN_FULL_STATE:
-        evaluate_nn_full_state_into(t, x, p, dx, sig, work)
-    else:
-        evaluate_nn_output_feedback_into(t, x, p, dx, sig, work)
-
-
-@njit(cache=True, error_model="numpy")
-def evaluate(kind, t, x, p, dx):
-    """The continuous-time loop ``kind`` at ``(t, x)``: write ``ẋ`` into ``dx``.
-
-    Returns ``(u_cmd, u_applied, D, D̂)``; ``D̂`` is NaN on the attitude axes of PD.
-    """
-    sig = np.empty(SIGNALS)
-    evaluate_into(kind, t, x, p, dx, sig, np.empty(work_size(p)))
-    return (sig[SIG_U_CMD:SIG_U_CMD + 6], sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6],
-            sig[SIG_D_HAT:SIG_D_HAT + 6])
-
-
-# The loops as first-class functions for the signal recorder: numba caches a compiled
+# The loops as first-class functions (cfuncs, :mod:`.compose`): numba caches a compiled
 # function that takes a cfunc (typed by its signature) but not one that takes a
-# dispatcher, and one recorder then serves every loop.
-EVALUATE_SIGNATURE = types.void(types.float64, types.float64[::1], types.float64[::1],
-                                types.float64[::1], types.float64[::1], types.float64[::1])
+# dispatcher, so one recorder and one sampled-data driver serve every loop.
+# evaluate(t, x, p, dx, sig, work): the continuous-time loop, ẋ into dx, signals into sig;
+# control(t, y, x, p, dx, sig, work): the controllers on the measurement y.
+_V = types.float64[::1]
+EVALUATE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V)
+CONTROL_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V, _V)
 
 
-def _evaluate_pd(t, x, p, dx, sig, work):
-    evaluate_pd_into(t, x, p, dx, sig, work)
-
-
-def _evaluate_model_based(t, x, p, dx, sig, work):
-    evaluate_model_based_into(t, x, p, dx, sig, work)
-
-
-def _evaluate_nn_full_state(t, x, p, dx, sig, work):
-    evaluate_nn_full_state_into(t, x, p, dx, sig, work)
-
-
-def _evaluate_nn_output_feedback(t, x, p, dx, sig, work):
-    evaluate_nn_output_feedback_into(t, x, p, dx, sig, work)
-
-
-_EVALUATE = (_evaluate_pd, _evaluate_model_based, _evaluate_nn_full_state,
-             _evaluate_nn_output_feedback)
-
-
-@functools.cache
-def evaluate_compiled(kind):
-    """``evaluate_<kind>_into`` as a compiled first-class function (signature
-    :data:`EVALUATE_SIGNATURE`), compiled or loaded from numba's cache on first use."""
-    return cfunc(EVALUATE_SIGNATURE, cache=True, error_model="numpy")(_EVALUATE[kind])
-
-
-def signals(kind, t, states, p):
+def signals(evaluate, t, states, p):
     """Commanded and applied inputs, disturbances and estimates at each sample.
 
-    Four arrays of shape ``(len(t), 6)``, NaN where the state is not finite. Only the
-    loop ``kind`` is compiled.
+    ``evaluate`` is a loop's compiled evaluation (signature :data:`EVALUATE_SIGNATURE`,
+    :func:`fwmav.closed_loop.compose.compose`). Four arrays of shape ``(len(t), 6)``,
+    NaN where the state is not finite.
     """
-    return _signals(evaluate_compiled(kind), t, np.ascontiguousarray(states), p)
+    return _signals(evaluate, t, np.ascontiguousarray(states), p)
 
 
 @njit(cache=True, error_model="numpy")
-def _signals(evaluate_into_kind, t, states, p):
+def _signals(evaluate, t, states, p):
     n = t.shape[0]
     out = np.full((n, SIGNALS), np.nan)
     dx = np.zeros(states.shape[1])
@@ -296,7 +161,7 @@ def _signals(evaluate_into_kind, t, states, p):
     work = np.empty(work_size(p))
     for i in range(n):
         if np.all(np.isfinite(states[i])):
-            evaluate_into_kind(t[i], states[i], p, dx, sig, work)
+            evaluate(t[i], states[i], p, dx, sig, work)
             for j in range(SIGNALS):
                 out[i, j] = sig[j]
     return (out[:, SIG_U_CMD:SIG_U_CMD + 6].copy(), out[:, SIG_U:SIG_U + 6].copy(),

@@ -1,6 +1,6 @@
 """Sampled-data control: the controller acts at a fixed rate, the plant runs in between.
 
-At each sample instant ``t_k = k T`` the controller of :mod:`.control` reads a
+At each sample instant ``t_k = k T`` the loop's controllers (:mod:`.compose`) read a
 measurement of the plant state — the state of ``d`` samples earlier (sensor delay)
 plus seeded white noise — computes the command and the rates of its own states
 (observers, RBF weights, high-gain observer), and
@@ -20,24 +20,25 @@ from ..disturbances import taylor_coefficients_into
 from ..engine.common import GUARD_BASE, SUCCESS
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from ..vehicle.kinematics import euler_trig
-from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_into
+from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size
 from .layout import (OBS_T, P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
                      P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, Q, gust_offset)
 
 
 @njit(cache=True, error_model="numpy")
-def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noise, delay,
+def run_sampled(control, rhs_held, guard, x0, p, period, n_samples, per_output, noise, delay,
                 controller_end, rtol, atol, max_steps):
     """Simulate ``n_samples`` sample periods; record every ``per_output``-th sample.
 
     Parameters
     ----------
-    kind : int
-        Attitude controller (:mod:`.layout`).
+    control : cfunc
+        The controllers of the loop on a measurement (``compose(...).control()``,
+        signature :data:`.dynamics.CONTROL_SIGNATURE`).
     rhs_held, guard : cfunc
         :func:`.dynamics.held_rhs` and :data:`.dynamics.guard` (passed in, so that this
-        function can be cached by numba).
+        function is compiled once for every loop and cached by numba).
     x0 : ndarray (n,)
         Initial closed-loop state.
     p : ndarray
@@ -96,7 +97,7 @@ def run_sampled(kind, rhs_held, guard, x0, p, period, n_samples, per_output, noi
         for i in range(PLANT_SIZE):
             y[i] = measured[i] + noise[k, i]
         dx[:] = 0.0
-        control_into(kind, t, y, x, p, euler_trig(y[Q:Q + 3]), dx, sig, work)
+        control(t, y, x, p, dx, sig, work)
         if k % per_output == 0:
             j = k // per_output
             plant_into(t, x, euler_trig(x[Q:Q + 3]), sig, SIG_U_CMD, p, scratch, sig, work)

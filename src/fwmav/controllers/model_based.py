@@ -70,3 +70,66 @@ def model_based_attitude(x1, x2, x1d, dx1d, ddx1d, z, inertia, k1, k2, k_obs, e1
                                           rows(inertia), rows(k1), rows(k2), rows(k_obs),
                                           rows(e1_weight))
     return np.array(u), np.array(dz), np.array(d_hat)
+
+
+# ---- the component: (18) with (12) as a scenario names it ("model-based") -------------
+
+from ..components import AttitudeController, Param, State, compiled  # noqa: E402
+from ..linalg3 import load3, store3  # noqa: E402
+from ..observers.disturbance import observer_start  # noqa: E402
+from ..schema import scenario as _schema  # noqa: E402
+
+#: The gains of the backstepping controllers, as their tables name them.
+BACKSTEPPING_GAINS = {
+    "K1": Param((3, 3), "K_1 of the backstepping errors", "1/s"),
+    "K2": Param((3, 3), "K_2 of the control law", "N m s/rad"),
+    "observer_gain": Param((3, 3), "gain K of the disturbance observer", "N m s/rad"),
+    "e1_weight": Param((3, 3), "weight P of -P e_1", "N m/rad"),
+}
+
+
+def observer_initial(table, context, values, rate=None):
+    """``ê_r3(0) = −K e_r2(0)``: the attitude observer starts from ``D̂_r(0) = 0``."""
+    y0 = context.y0
+    return observer_start(values["observer_gain"], values["K1"], y0[0:3],
+                          y0[3:6] if rate is None else rate, *context.reference0)
+
+
+@compiled
+def model_based_update(t, y, trig, ref, observer, observer_rate, inertia, K1, K2,
+                       observer_gain, e1_weight):
+    """(18) with the observer (12)-(13) on the measured angles and rates."""
+    qd, dqd, ddqd = ref
+    torque, dz, d_hat = model_based_attitude_t(
+        load3(y, 0), load3(y, 3), qd, dqd, ddqd, load3(observer), trig, rows(inertia),
+        rows(K1), rows(K2), rows(observer_gain), rows(e1_weight))
+    store3(observer_rate, dz)
+    return torque, d_hat
+
+
+class ModelBased(AttitudeController):
+    """Model-based attitude control (18) with the disturbance observer (12)-(13)."""
+    name = "model-based"
+    equation = "(18)"
+    Table = _schema.ModelBased
+    states = {"observer": State(3, "disturbance observer state ê_r3 of (12)")}
+    parameters = {"inertia": Param((3, 3), "the controller's model of I_p", "kg m^2"),
+                  **BACKSTEPPING_GAINS}
+    update = model_based_update
+
+    @classmethod
+    def values(cls, table, context):
+        from ..scenarios.controller_model import controller_inertia
+        values = {n: table_matrix(table, n) for n in BACKSTEPPING_GAINS}
+        values["inertia"] = controller_inertia(context.scenario, context.vehicle)
+        return values
+
+    @classmethod
+    def initial(cls, table, context, values):
+        return {"observer": observer_initial(table, context, values)}
+
+
+def table_matrix(table, name):
+    """A 3×3 gain of a table, in the file formats' shorthands."""
+    from ..schema.base import matrix
+    return matrix(getattr(table, name))

@@ -99,3 +99,74 @@ def nn_full_state_attitude(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_o
     """Full-state-feedback NN controller (24), (26), (29): the law fed with the measured rates."""
     return nn_attitude_law(x1, x2, x1d, dx1d, ddx1d, z, w, inertia0, k1, k2, k_obs,
                            centres, width, gamma, sigma, e1_weight)
+
+
+# ---- the component: (24), (26), (29) as a scenario names it ("nn-full-state") ----------
+
+from ..components import AttitudeController, Param, State, compiled  # noqa: E402
+from ..linalg3 import store3  # noqa: E402
+from ..schema import scenario as _schema  # noqa: E402
+from .model_based import BACKSTEPPING_GAINS, observer_initial, table_matrix  # noqa: E402
+from .rbf_network import rbf_centres  # noqa: E402
+
+#: What both NN controllers declare: the nominal model, the gains and the network.
+NN_PARAMETERS = {
+    "inertia0": Param((3, 3), "inertia I_0 of the nominal model M_0 = T' I_0 T", "kg m^2"),
+    **BACKSTEPPING_GAINS,
+    "centres": Param(("nodes", 12), "RBF centres"),
+    "width": Param((), "width b of the Gaussian basis functions"),
+    "gamma": Param(3, "learning rates gamma_i (Gamma_i = gamma_i I) of (26)"),
+    "sigma": Param(3, "sigma-modification of (26)"),
+}
+#: The weights Ŵ are small (about 1e-7) and enter only through the torque ŴᵀS: held to
+#: an absolute tolerance of rtol (fwmav.simulation.absolute_tolerance, "Engine" in
+#: docs/paper-notes.md).
+WEIGHTS = State(("nodes", 3), "RBF weights Ŵ (nodes, 3) of (26)/(47)", atol=1.0)
+
+
+def nn_dims(table, context):
+    return {"nodes": table.network.nodes}
+
+
+def nn_values(table, context):
+    """The NN controllers' parameters from their table and the controllers' model."""
+    from ..scenarios.controller_model import nominal_inertia
+    from ..schema.base import vector
+    net = table.network
+    values = {n: table_matrix(table, n) for n in BACKSTEPPING_GAINS}
+    values.update(inertia0=nominal_inertia(context.scenario, context.vehicle),
+                  centres=rbf_centres(net.nodes, net.centre_range), width=float(net.width),
+                  gamma=vector(net.gamma), sigma=vector(net.sigma))
+    return values
+
+
+@compiled
+def nn_full_state_update(t, y, trig, ref, observer, observer_rate, weights, weights_rate,
+                         inertia0, K1, K2, observer_gain, e1_weight, centres, width, gamma,
+                         sigma, basis):
+    """(24), (26), (29) on the measured angles and rates."""
+    qd, dqd, ddqd = ref
+    torque, dz, d_hat = nn_attitude_law_t(
+        load3(y, 0), load3(y, 3), qd, dqd, ddqd, load3(observer), weights, trig,
+        rows(inertia0), rows(K1), rows(K2), rows(observer_gain), centres, width,
+        load3(gamma), load3(sigma), rows(e1_weight), weights_rate, basis)
+    store3(observer_rate, dz)
+    return torque, d_hat
+
+
+class NNFullState(AttitudeController):
+    """Full-state RBF neural-network attitude control (24), (26) with the observer (29)."""
+    name = "nn-full-state"
+    equation = "(24)"
+    Table = _schema.NNFullState
+    states = {"observer": State(3, "disturbance observer state ê_r3 of (29)"),
+              "weights": WEIGHTS}
+    parameters = NN_PARAMETERS
+    scratch = {"basis": Param(("nodes",), "the RBF basis S(Z)")}
+    update = nn_full_state_update
+    dims = staticmethod(nn_dims)
+    values = staticmethod(nn_values)
+
+    @classmethod
+    def initial(cls, table, context, values):
+        return {"observer": observer_initial(table, context, values)}

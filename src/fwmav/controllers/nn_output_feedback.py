@@ -61,3 +61,65 @@ def nn_output_feedback_attitude(x1, x1d, dx1d, ddx1d, z, pi1, xhat2, w, inertia0
         rows(k2), rows(k_obs), centres, width, gamma, sigma, epsilon, lam, rows(e1_weight), dw,
         np.empty(centres.shape[0]))
     return np.array(u), np.array(dz), dw, np.array(d_hat), np.array(dpi1), np.array(dxhat2)
+
+
+# ---- the component: (46), (47), (50) with (42)-(43) ("nn-output-feedback") -------------
+
+from ..components import AttitudeController, Param, State, compiled  # noqa: E402
+from ..linalg3 import load3, store3  # noqa: E402
+from ..schema import scenario as _schema  # noqa: E402
+from .model_based import observer_initial  # noqa: E402
+from .nn_full_state import NN_PARAMETERS, WEIGHTS, nn_dims, nn_values  # noqa: E402
+
+
+@compiled
+def nn_output_feedback_update(t, y, trig, ref, observer, observer_rate, pi1, pi1_rate,
+                              rate_estimate, rate_estimate_rate, weights, weights_rate,
+                              inertia0, K1, K2, observer_gain, e1_weight, centres, width,
+                              gamma, sigma, epsilon, lambda1, basis):
+    """(46), (47), (50) with the high-gain observer (42)-(43): it reads the measured
+    angles ``y[0:3]`` (and their sines and cosines), never the rates ``y[3:6]``."""
+    qd, dqd, ddqd = ref
+    torque, dz, d_hat, dpi1, dxhat2 = nn_output_feedback_attitude_t(
+        load3(y, 0), qd, dqd, ddqd, load3(observer), load3(pi1), load3(rate_estimate),
+        weights, trig, rows(inertia0), rows(K1), rows(K2), rows(observer_gain), centres,
+        width, load3(gamma), load3(sigma), epsilon, lambda1, rows(e1_weight), weights_rate,
+        basis)
+    store3(observer_rate, dz)
+    store3(pi1_rate, dpi1)
+    store3(rate_estimate_rate, dxhat2)
+    return torque, d_hat
+
+
+class NNOutputFeedback(AttitudeController):
+    """Output-feedback RBF neural-network attitude control (46), (47), (50) with the
+    high-gain observer (42)-(43)."""
+    name = "nn-output-feedback"
+    equation = "(46)"
+    Table = _schema.NNOutputFeedback
+    states = {"observer": State(3, "disturbance observer state ê_r3 of (50)"),
+              "pi1": State(3, "high-gain observer state π_1 of (42)", "rad"),
+              "rate_estimate": State(3, "high-gain observer's rate estimate x̂_r2 of (43)",
+                                     "rad/s"),
+              "weights": WEIGHTS}
+    parameters = {**NN_PARAMETERS,
+                  "epsilon": Param((), "ε of the high-gain observer (42)-(43)", "s"),
+                  "lambda1": Param((), "λ̄_1 of the high-gain observer")}
+    scratch = {"basis": Param(("nodes",), "the RBF basis S(Z)")}
+    update = nn_output_feedback_update
+    dims = staticmethod(nn_dims)
+
+    @classmethod
+    def values(cls, table, context):
+        from ..scenarios.controller_model import high_gain_epsilon
+        values = nn_values(table, context)
+        values.update(epsilon=high_gain_epsilon(context.scenario, context.vehicle),
+                      lambda1=float(table.high_gain_observer.lambda_))
+        return values
+
+    @classmethod
+    def initial(cls, table, context, values):
+        # The high-gain observer starts at the measured angles with zero rate; the
+        # disturbance observer from D̂(0) = 0 with that rate.
+        return {"observer": observer_initial(table, context, values, rate=np.zeros(3)),
+                "pi1": context.y0[0:3]}

@@ -67,3 +67,13 @@ def network_output(w, s):
 def adaptive_law(s, e2, w, gamma, sigma):
     """``dŴ/dt`` of eq. (26) (or (47) with ``ê_r2``), column by column."""
     return adaptive_law_into(s, e2, w, gamma, sigma, np.empty_like(w))
+
+
+def rbf_centres(nodes, centre_range):
+    """Centres evenly spaced on the diagonal of the box ``centre_range``¹², shape (nodes, 12).
+
+    The paper does not give them (docs/paper-notes.md).
+    """
+    lo, hi = (float(c) for c in centre_range)
+    line = np.linspace(lo, hi, nodes) if nodes > 1 else np.array([0.5 * (lo + hi)])
+    return np.repeat(line[:, None], 12, axis=1)

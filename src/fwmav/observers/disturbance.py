@@ -46,3 +46,15 @@ def disturbance_estimate(z, gain, e2):
 def disturbance_observer_rate(gain, m_inv, tau, d_hat, a):
     """``dê_3/dt = −K M⁻¹ (τ + D̂) + K a``, eqs. (12), (29), (50), (69)."""
     return np.array(disturbance_observer_rate_t(rows(gain), rows(m_inv), tau, d_hat, a))
+
+
+def observer_start(gain, k1, x1, x2, x1d, dx1d, ddx1d):
+    """The observer state ``ê_3(0) = −K e_2(0)`` for which ``D̂(0) = 0`` (13), (67).
+
+    Plain NumPy, for building a run: ``e_2(0)`` from the initial state and reference.
+    """
+    from ..controllers.backstepping import tracking_errors
+    _, e2, _, _ = tracking_errors(np.asarray(x1, float), np.asarray(x2, float),
+                                  np.asarray(x1d, float), np.asarray(dx1d, float),
+                                  np.asarray(ddx1d, float), np.asarray(k1, float))
+    return -np.asarray(gain) @ e2

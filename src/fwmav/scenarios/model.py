@@ -7,14 +7,16 @@ conditions and horizon. The paper's four simulations (Sec. V) are shipped as
 ``paper-nn-output-feedback``; any scenario runs on any vehicle. The file format is
 declared once in :mod:`fwmav.schema.scenario` (docs/file-formats.md).
 """
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
+from typing import Literal
 
 import numpy as np
 
-from ..closed_loop.layout import KIND_NAMES
+from ..components.registry import BUILT_IN, component_name, is_reference, load, resolve_reference
 from ..config import read_toml, resolve_data_file
 from ..errors import ConfigError
 from ..schema import scenario as schema
@@ -51,9 +53,8 @@ class Network:
 
     def centres(self):
         """Centres evenly spaced on the diagonal of the box ``centre_range``¹², shape (nodes, 12)."""
-        lo, hi = self.centre_range
-        line = np.linspace(lo, hi, self.nodes) if self.nodes > 1 else np.array([0.5 * (lo + hi)])
-        return np.repeat(line[:, None], 12, axis=1)
+        from ..controllers.rbf_network import rbf_centres
+        return rbf_centres(self.nodes, self.centre_range)
 
 
 @dataclass(frozen=True)
@@ -68,9 +69,13 @@ class Scenario:
     rtol : float
         Default relative tolerance of the integrator.
     attitude_controller : str
-        ``pd``, ``model-based``, ``nn-full-state`` or ``nn-output-feedback``.
+        ``pd``, ``model-based``, ``nn-full-state``, ``nn-output-feedback`` (the built-ins,
+        :data:`fwmav.components.registry.BUILT_IN`) or a resolved reference to a user's
+        component (``/abs/path/file.py:Class``, ``module:Class``).
+    attitude : fwmav.schema.Table
+        The validated ``[attitude]`` table, as the component declares it.
     attitude_gains, position_gains : mapping of str to (3, 3) arrays
-        Symmetric positive-definite gains (see ``ATTITUDE_GAINS``, ``POSITION_GAINS``).
+        The 3×3 gains of the two tables (see ``ATTITUDE_GAINS``, ``POSITION_GAINS``).
     network : Network or None
         NN controllers only.
     nominal_inertia : str or ndarray
@@ -115,6 +120,7 @@ class Scenario:
     model_error: ModelError = field(default_factory=ModelError)
     disturbance_extras: DisturbanceExtras = field(default_factory=DisturbanceExtras)
     overrides: tuple = ()
+    attitude: object = None
 
     @property
     def label(self):
@@ -128,9 +134,14 @@ class Scenario:
         return f"{self.name} [{', '.join(f'{k}={_short(v)}' for k, v in self.overrides)}]"
 
     @property
-    def kind(self):
-        """Integer code of the attitude controller (see :mod:`fwmav.closed_loop.layout`)."""
-        return KIND_NAMES.index(self.attitude_controller)
+    def attitude_component(self):
+        """The attitude controller's component class (:mod:`fwmav.components`)."""
+        return load(self.attitude_controller)
+
+    @property
+    def controller_name(self):
+        """The attitude controller's name in tables and figures."""
+        return component_name(self.attitude_controller)
 
 
 def _short(value):
@@ -153,17 +164,59 @@ def _sinusoids(table):
                      for key in ("amplitude", "frequency", "phase", "offset")])
 
 
+@functools.cache
+def scenario_model(reference):
+    """The model of a scenario file whose ``[attitude]`` names the component ``reference``.
+
+    The built-ins share :class:`fwmav.schema.scenario.ScenarioFile` (a tagged union on
+    ``controller``); a user's component gets the same file format with its own
+    ``Table`` as ``[attitude]``.
+    """
+    if reference in BUILT_IN:
+        return ScenarioFile
+    from pydantic import Field, create_model
+    component = load(reference)
+    table = create_model(component.__name__, __base__=component.Table,
+                         __doc__=component.Table.__doc__ or component.__doc__,
+                         controller=(Literal[reference], Field(
+                             description="the attitude controller: a reference to the "
+                                         "component")))
+    return create_model("ScenarioFile", __base__=ScenarioFile, __doc__=ScenarioFile.__doc__,
+                        attitude=(table, Field(description="the attitude controller")))
+
+
+def controller_reference(data, source):
+    """The ``[attitude] controller`` of parsed TOML, a user reference resolved from the
+    directory of ``source``; None if there is none (validation reports it)."""
+    attitude = data.get("attitude") if isinstance(data, Mapping) else None
+    controller = attitude.get("controller") if isinstance(attitude, Mapping) else None
+    if not is_reference(controller):
+        return controller
+    base = Path(str(source)).parent if source != "scenario" else Path.cwd()
+    return resolve_reference(controller, base)
+
+
 def scenario_from_dict(data, source="scenario"):
-    """Validate parsed TOML against :class:`fwmav.schema.scenario.ScenarioFile` and build
-    the :class:`Scenario`; :class:`ConfigError` naming ``source``, the table and the key."""
-    file = validate(ScenarioFile, data, source)
+    """Validate parsed TOML against the scenario file format (:func:`scenario_model`) and
+    build the :class:`Scenario`; :class:`ConfigError` naming ``source``, the table and
+    the key. A user's controller is loaded here, from its reference."""
+    reference = controller_reference(data, source)
+    model = ScenarioFile
+    if is_reference(reference):
+        try:
+            model = scenario_model(reference)
+        except ConfigError as exc:
+            raise ConfigError(f"{source}: [attitude] controller: {exc}") from None
+        data = {**data, "attitude": {**data["attitude"], "controller": reference}}
+    file = validate(model, data, source)
     meta, att, pos = file.scenario, file.attitude, file.position
     network = None
-    if isinstance(att, schema.NNFullState):
+    if isinstance(getattr(att, "network", None), schema.Network):
         net = att.network
         network = Network(net.nodes, tuple(float(c) for c in net.centre_range),
                           float(net.width), vector(net.gamma), vector(net.sigma))
     nominal = getattr(att, "nominal_model", None) or schema.NominalModel()
+    component = load(att.controller)
     hgo = getattr(att, "high_gain_observer", None) or schema.HighGainObserver()
     rate = file.control.sample_rate
     return Scenario(
@@ -172,7 +225,8 @@ def scenario_from_dict(data, source="scenario"):
         duration=float(meta.duration), output_step=float(meta.output_step),
         rtol=float(meta.rtol),
         attitude_controller=att.controller,
-        attitude_gains=_gains(att, ATTITUDE_GAINS[att.controller]),
+        attitude_gains=_gains(att, [n for n, p in component.parameters.items()
+                                    if p.shape == (3, 3) and n in type(att).model_fields]),
         position_gains=_gains(pos, POSITION_GAINS),
         network=network,
         nominal_inertia=nominal.inertia if isinstance(nominal.inertia, str)
@@ -190,6 +244,7 @@ def scenario_from_dict(data, source="scenario"):
         actuators=actuators_from(file.actuators),
         model_error=model_error_from(file.model_error),
         disturbance_extras=disturbance_extras_from(file.disturbance),
+        attitude=att,
     )
 
 
@@ -219,8 +274,14 @@ def check_override_names(overrides, data, source):
     attitude = data.get("attitude")
     controller = overrides.get("attitude.controller",
                                attitude.get("controller") if isinstance(attitude, dict) else None)
+    controller = controller_reference({"attitude": {"controller": controller}}, source)
     if controller not in ATTITUDE_CONTROLLERS:
-        return                      # validation reports the controller itself
+        if not is_reference(controller):
+            return                  # validation reports the controller itself
+        try:
+            load(controller)
+        except ConfigError:
+            return                  # ... and a reference that does not load
     known, tables = scenario_fields(controller), scenario_tables(controller)
     for name in map(str, overrides):
         if name in tables:

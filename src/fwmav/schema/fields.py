@@ -20,14 +20,22 @@ def _choose(controller):
     return lambda tagged: tagged.members.get(controller)
 
 
+def _model(controller):
+    if controller in ATTITUDE_CONTROLLERS:
+        return ScenarioFile
+    from ..scenarios.model import scenario_model    # a user's component (a reference)
+    return scenario_model(controller)
+
+
 def scenario_fields(controller):
-    """``{dotted name: field}`` of every value a scenario with this attitude controller has."""
-    return leaves(ScenarioFile, _choose(controller))
+    """``{dotted name: field}`` of every value a scenario with this attitude controller
+    (a built-in name or a resolved reference to a component) has."""
+    return leaves(_model(controller), _choose(controller))
 
 
 def scenario_tables(controller):
     """The dotted names of the tables of such a scenario (``attitude``, ``sensors``, …)."""
-    return tables(ScenarioFile, _choose(controller))
+    return tables(_model(controller), _choose(controller))
 
 
 def vehicle_fields():

@@ -1,0 +1,107 @@
+"""Which component a scenario names: a built-in by name, any other by reference.
+
+``controller = "pd"`` names a built-in (:data:`BUILT_IN`). Any other value is a
+reference to a class:
+
+- ``"paper_pd.py:PaperPD"``: a file, relative to the directory of the scenario file
+  that names it (or absolute); it is imported as a module of its own, so it needs no
+  package and no installation;
+- ``"mypackage.controllers:PaperPD"``: an importable module.
+
+A loaded scenario holds the reference resolved (an absolute path), so that a worker
+process or a Dask worker on the same file system loads the same class.
+"""
+import functools
+import hashlib
+import importlib
+import importlib.util
+import sys
+from pathlib import Path
+
+from ..errors import ConfigError
+from . import AttitudeController
+from .base import check_update
+
+#: The registered attitude controllers, by the name a scenario gives.
+BUILT_IN = {
+    "pd": "fwmav.controllers.pd:PD",
+    "model-based": "fwmav.controllers.model_based:ModelBased",
+    "nn-full-state": "fwmav.controllers.nn_full_state:NNFullState",
+    "nn-output-feedback": "fwmav.controllers.nn_output_feedback:NNOutputFeedback",
+}
+
+
+def is_reference(value):
+    """True for a ``module:Class`` or ``file.py:Class`` reference (not a built-in name)."""
+    return isinstance(value, str) and ":" in value and value not in BUILT_IN
+
+
+def resolve_reference(value, base_dir):
+    """The reference ``value`` with a relative file path made absolute from ``base_dir``."""
+    if not is_reference(value):
+        return value
+    where, _, cls = value.rpartition(":")
+    if where.endswith(".py") or "/" in where or "\\" in where:
+        path = Path(where).expanduser()
+        if not path.is_absolute():
+            path = Path(base_dir) / path
+        return f"{path.resolve()}:{cls}"
+    return value
+
+
+def _module_from_file(path):
+    if not path.is_file():
+        raise ConfigError(f"controller file {path} does not exist")
+    digest = hashlib.sha256(str(path).encode()).hexdigest()[:12]
+    name = f"fwmav_user_{path.stem.replace('-', '_')}_{digest}"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    except Exception as exc:
+        del sys.modules[name]
+        raise ConfigError(f"controller file {path} failed to import: "
+                          f"{type(exc).__name__}: {exc}") from exc
+    return module
+
+
+@functools.cache
+def load(reference):
+    """The component class that ``reference`` (a built-in name or a resolved reference)
+    names, checked against its contract; :class:`ConfigError` if it cannot be."""
+    target = BUILT_IN.get(reference, reference)
+    if ":" not in target:
+        raise ConfigError(f"unknown attitude controller {reference!r}: give one of "
+                          f"{', '.join(BUILT_IN)}, or a reference 'file.py:Class' or "
+                          f"'module:Class'")
+    where, _, cls_name = target.rpartition(":")
+    if where.endswith(".py") or "/" in where:
+        module = _module_from_file(Path(where))
+    else:
+        try:
+            module = importlib.import_module(where)
+        except ImportError as exc:
+            raise ConfigError(f"cannot import {where!r} for controller {reference!r}: "
+                              f"{exc}") from None
+    cls = getattr(module, cls_name, None)
+    if cls is None:
+        raise ConfigError(f"{where} has no class {cls_name!r} (controller {reference!r})")
+    if not (isinstance(cls, type) and issubclass(cls, AttitudeController)):
+        raise ConfigError(f"{reference!r} is not a subclass of "
+                          f"fwmav.components.AttitudeController")
+    if cls.Table is None:
+        raise ConfigError(f"{cls.__name__} declares no Table (the keys of its [attitude] "
+                          f"table; an empty fwmav.schema.Table subclass if it has none)")
+    check_update(cls, "attitude")
+    return cls
+
+
+def component_name(reference):
+    """The name tables and figures give a controller: a built-in's, or its class's."""
+    if reference in BUILT_IN:
+        return reference
+    cls = load(reference)
+    return cls.name or cls.__name__
