@@ -2,7 +2,7 @@
 
 Prints absolute numbers only (no baseline is kept; compare two runs of this script):
 
-1. per evaluation, each of the four paper closed loops ``dynamics.rhs(kind)`` and the held plant
+1. per evaluation, each of the four paper closed loops ``run.loop.rhs()`` and the held plant
    ``dynamics.held_rhs()`` of a realistic scenario (gusts, actuators), called from a compiled loop
    ``for i in range(n): s += f(t_i, x, p)[0]`` on a state near the initial one;
 2. with ``--components``, the same for the main pieces of the right-hand side (references,
@@ -24,11 +24,10 @@ import time
 import numpy as np
 from numba import njit
 
-from fwmav.closed_loop import control as control_module
 from fwmav.closed_loop import dynamics
-from fwmav.closed_loop.layout import (DQ, DQT, KIND_NAMES, OBS_T, P_GRAVITY, P_HOLD, P_INERTIA,
-                                      P_K1, P_K2, P_K3, P_K4, P_KOBS_T, P_MASS, P_MASS0,
-                                      P_REFERENCE, P_WEIGHT_T, Q, QT)
+from fwmav.closed_loop.control import SIGNALS
+from fwmav.closed_loop.layout import (DQ, DQT, OBS_T, P_GRAVITY, P_HOLD, P_INERTIA, P_K3, P_K4,
+                                      P_KOBS_T, P_MASS, P_MASS0, P_REFERENCE, P_WEIGHT_T, Q, QT)
 from fwmav.controllers.pd import pd_attitude
 from fwmav.controllers.position import position_control
 from fwmav.references import sinusoid
@@ -100,11 +99,14 @@ def _loop_position_control(x1, x2, x1d, dx1d, ddx1d, z, q, mass, gravity, k3, k4
 
 
 @njit
-def _loop_control(kind, x, p, n):
+def _loop_control(control, x, p, n):
     s = 0.0
     dx = np.zeros(x.size)
+    sig = np.empty(SIGNALS)
+    work = np.empty(dynamics.work_size(p))
     for i in range(n):
-        s += control_module.control(kind, i * DT, x, x, p, dx)[0][0]
+        control(i * DT, x, x, p, dx, sig, work)
+        s += sig[0]
     return s
 
 
@@ -159,12 +161,12 @@ def main():
     for name in PAPER_SCENARIOS:
         run = build_run(load_scenario(name), vehicle)
         x = state_near_start(run)
-        us = per_call(_loop_rhs, (dynamics.rhs(run.kind), x, run.p), n, rep)
-        print(f"  RHS[{KIND_NAMES[run.kind]:18s}] {name:28s} {us:8.3f}")
+        us = per_call(_loop_rhs, (run.loop.rhs(), x, run.p), n, rep)
+        print(f"  RHS[{run.scenario.controller_name:18s}] {name:28s} {us:8.3f}")
     real = build_run(load_scenario("realistic-model-based"), vehicle)
     x = state_near_start(real)
     p_held = real.p.copy()
-    u0, _ = control_module.control(real.kind, 0.0, x, x, p_held, np.zeros(x.size))
+    u0, _ = real.loop.control_values(0.0, x, x, p_held, np.zeros(x.size))
     p_held[P_HOLD:P_HOLD + 6] = u0
     us = per_call(_loop_rhs, (dynamics.held_rhs(), x, p_held), n, rep)
     print(f"  rhs_held {'':12s} realistic-model-based        {us:8.3f}")
@@ -188,7 +190,8 @@ def main():
             ("position_acceleration", _loop_position_dynamics,
              (pp[P_MASS], pp[P_GRAVITY], q, torque, d6[3:].copy())),
             ("pd_attitude", _loop_pd,
-             (q, dq, ref[:3].copy(), dref[:3].copy(), mat(pp, P_K1), mat(pp, P_K2))),
+             (q, dq, ref[:3].copy(), dref[:3].copy(), paper.scenario.attitude_gains["K1"],
+              paper.scenario.attitude_gains["K2"])),
             ("position_control", _loop_position_control,
              (xp[QT:QT + 3].copy(), xp[DQT:DQT + 3].copy(), ref[3:].copy(), dref[3:].copy(),
               ddref[3:].copy(), xp[OBS_T:OBS_T + 3].copy(), q, pp[P_MASS0], pp[P_GRAVITY],
@@ -197,8 +200,8 @@ def main():
         ]
         for kind_name in PAPER_SCENARIOS:
             r = build_run(load_scenario(kind_name), vehicle)
-            rows.append((f"control[{KIND_NAMES[r.kind]}]", _loop_control,
-                         (r.kind, state_near_start(r), r.p)))
+            rows.append((f"control[{r.scenario.controller_name}]", _loop_control,
+                         (r.loop.control(), state_near_start(r), r.p)))
         for label, loop, a in rows:
             print(f"  {label:36s} {per_call(loop, a, n, rep):8.3f}")
 

@@ -148,11 +148,15 @@ def test_degenerate_runs_still_draw(tmp_path):
     png_size(comparison_figure([], tmp_path / "none"))
 
 
-def test_unknown_controller_is_rejected(tmp_path):
-    signals = {name: np.zeros(3) for name in SIGNAL_NAMES}
-    result = SimulationResult("s", "v", "lqr", np.arange(3.0), signals)
-    with pytest.raises(ValueError, match="known: pd, model-based"):
-        scenario_figures(result, tmp_path)
+def test_a_user_controller_gets_the_six_figures_unnumbered(tmp_path):
+    result = synthetic_result("pd", samples=201)
+    result = SimulationResult("s", "v", "my-lqr", result.t, result.signals)
+    paths = scenario_figures(result, tmp_path)
+    assert [p.name for p in paths] == [f"my_lqr_{kind}.png" for kind in FIGURE_KINDS]
+    assert figure_caption("my-lqr", "attitude_errors") == (
+        "Figure. Tracking errors e_r1 of the attitude by the my-lqr control.")
+    with pytest.raises(ValueError, match="unknown figure kind"):
+        figure_filename("my-lqr", "bode")
 
 
 def test_pyplot_is_not_imported():

@@ -97,10 +97,16 @@ def figure_caption(attitude_controller: str, kind: str) -> str:
     Returns
     -------
     str
-        The caption, symbols in plain text (``q_r``, ``e_r1``, ...).
+        The caption, symbols in plain text (``q_r``, ``e_r1``, ...). A controller that is
+        not one of the paper's (a user's component) gets the same figures, unnumbered.
     """
-    number = _figure_number(attitude_controller, kind)
-    by, u_attitude = _CONTROLLER_PHRASES[attitude_controller]
+    if attitude_controller not in PAPER_FIGURES:
+        _check_kind(kind)
+        by, u_attitude, head = f"the {attitude_controller} control", "u_r", "Figure."
+    else:
+        number = _figure_number(attitude_controller, kind)
+        by, u_attitude = _CONTROLLER_PHRASES[attitude_controller]
+        head = f"Fig. {number}."
     text = {
         "attitude_tracking": "Tracking performances of the attitude q_r",
         "position_tracking": "Tracking performances of the position q_t",
@@ -109,7 +115,7 @@ def figure_caption(attitude_controller: str, kind: str) -> str:
         "attitude_inputs": f"Control inputs {u_attitude} of the attitude control",
         "position_inputs": "Control inputs u_t of the position control",
     }[kind]
-    return f"Fig. {number}. {text} by {by}."
+    return f"{head} {text} by {by}."
 
 
 def figure_filename(attitude_controller: str, kind: str) -> str:
@@ -125,13 +131,18 @@ def figure_filename(attitude_controller: str, kind: str) -> str:
     Returns
     -------
     str
+        ``<controller>_<kind>.png`` for a controller that is not one of the paper's.
     """
-    number = _figure_number(attitude_controller, kind)
-    return f"fig{number:02d}_{attitude_controller.replace('-', '_')}_{kind}.png"
+    name = "".join(c if c.isalnum() else "_" for c in attitude_controller)
+    if attitude_controller not in PAPER_FIGURES:
+        _check_kind(kind)
+        return f"{name}_{kind}.png"
+    return f"fig{_figure_number(attitude_controller, kind):02d}_{name}_{kind}.png"
 
 
 def scenario_figures(result: SimulationResult, outdir: str | os.PathLike) -> list[Path]:
-    """Write the paper's six figures of ``result.attitude_controller``.
+    """Write the paper's six figures of ``result.attitude_controller`` (the same six,
+    unnumbered, for a controller that is not one of the paper's).
 
     Parameters
     ----------
@@ -146,12 +157,7 @@ def scenario_figures(result: SimulationResult, outdir: str | os.PathLike) -> lis
     list of pathlib.Path
         ``outdir/figNN_<controller>_<kind>.png`` in :data:`FIGURE_KINDS` order.
 
-    Raises
-    ------
-    ValueError
-        If the attitude controller is not one of the paper's.
     """
-    _check_controller(result.attitude_controller)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     # Two figures are redrawn for the six kinds: creating axes and ticks costs as much as
@@ -283,10 +289,14 @@ def _check_controller(attitude_controller: str) -> None:
         )
 
 
-def _figure_number(attitude_controller: str, kind: str) -> int:
-    _check_controller(attitude_controller)
+def _check_kind(kind: str) -> None:
     if kind not in FIGURE_KINDS:
         raise ValueError(f"unknown figure kind {kind!r}; known: {', '.join(FIGURE_KINDS)}")
+
+
+def _figure_number(attitude_controller: str, kind: str) -> int:
+    _check_controller(attitude_controller)
+    _check_kind(kind)
     return PAPER_FIGURES[attitude_controller] + FIGURE_KINDS.index(kind)
 
 

@@ -86,13 +86,20 @@ class SweepInputs:
 def sweep_inputs(spec):
     """The :class:`SweepInputs` of a :class:`~fwmav.sweep.spec.SweepSpec`.
 
-    Reads each scenario file and the vehicle file (resolved as the runs resolve them).
+    Reads each scenario file, the file of a user's controller that a scenario names
+    (``controller = "file.py:Class"``) and the vehicle file, resolved as the runs
+    resolve them.
     """
     from ..config import resolve_data_file
     from ..scenarios.model import DATA_DIR as SCENARIOS
+    from ..scenarios.model import load_scenario
     from ..vehicle.model import DATA_DIR as VEHICLES
-    named = [(f"scenario {s}", resolve_data_file(s, SCENARIOS, "scenario"))
-             for s in spec.scenarios]
+    named = []
+    for s in spec.scenarios:
+        named.append((f"scenario {s}", resolve_data_file(s, SCENARIOS, "scenario")))
+        where = load_scenario(s).attitude_controller.rpartition(":")[0]
+        if where.endswith(".py"):
+            named.append((f"controller {where}", where))
     named.append((f"vehicle {spec.vehicle}", resolve_data_file(spec.vehicle, VEHICLES,
                                                                "vehicle")))
     return SweepInputs(spec.fingerprint(),

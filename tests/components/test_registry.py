@@ -1,0 +1,73 @@
+"""Bad references to a controller are refused with one message that says what to fix."""
+import pytest
+
+from fwmav.cli import main
+from fwmav.components.registry import BUILT_IN, load
+from fwmav.errors import ConfigError
+from fwmav.scenarios.model import DATA_DIR, load_scenario
+
+GOOD = '''
+import numpy as np
+from pydantic import Field
+from fwmav.components import AttitudeController, Param, compiled
+from fwmav.schema import SPDMatrix, Table
+
+class Gains(Table):
+    Kp: SPDMatrix = Field(description="N m/rad")
+
+@compiled
+def update(t, y, trig, ref, Kp):
+    return (-Kp[0, 0] * y[0], -Kp[1, 1] * y[1], -Kp[2, 2] * y[2]), (np.nan, np.nan, np.nan)
+
+class P(AttitudeController):
+    Table = Gains
+    parameters = {"Kp": Param((3, 3))}
+    update = update
+'''
+
+
+def scenario_with(tmp_path, controller, source=GOOD, gains="Kp = 30000.0"):
+    (tmp_path / "ctrl.py").write_text(source)
+    text = (DATA_DIR / "paper-pd.toml").read_text()
+    text = text.replace('controller = "pd"\nKp = 30000.0\nKd = 0.5',
+                        f'controller = "{controller}"\n{gains}')
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    return path
+
+
+def test_every_built_in_is_a_component_with_its_declared_name():
+    for name in BUILT_IN:
+        assert load(name).name == name
+
+
+def test_a_minimal_user_controller_loads(tmp_path):
+    sc = load_scenario(scenario_with(tmp_path, "ctrl.py:P"))
+    assert sc.controller_name == "P"
+
+
+@pytest.mark.parametrize("controller, source, gains, message", [
+    ("nothere.py:P", GOOD, "Kp = 1.0", "does not exist"),
+    ("ctrl.py:Q", GOOD, "Kp = 1.0", "has no class 'Q'"),
+    ("ctrl.py:Gains", GOOD, "Kp = 1.0", "not a subclass"),
+    ("ctrl.py:P", GOOD.replace("@compiled\n", ""), "Kp = 1.0", "must be compiled"),
+    ("ctrl.py:P", GOOD.replace("ref, Kp)", "ref, K)"), "Kp = 1.0", "must take"),
+    ("ctrl.py:P", GOOD + "\nraise RuntimeError('boom')\n", "Kp = 1.0", "failed to import"),
+    ("no_such_module_xyz:P", GOOD, "Kp = 1.0", "cannot import"),
+    ("ctrl.py:P", GOOD, "Kp = 1.0\nKpp = 2.0", "unknown key 'Kpp'"),
+    ("ctrl.py:P", GOOD, "Kp = -1.0", "positive"),
+    ("pid", GOOD, "Kp = 1.0", "controller"),
+])
+def test_bad_controller_references_are_refused_with_one_message(tmp_path, controller, source,
+                                                                gains, message):
+    path = scenario_with(tmp_path, controller, source, gains)
+    with pytest.raises(ConfigError, match=message):
+        load_scenario(path)
+
+
+def test_a_bad_controller_file_gives_exit_2_and_one_line(tmp_path, capsys):
+    path = scenario_with(tmp_path, "ctrl.py:P", GOOD.replace("@compiled\n", ""))
+    assert main(["simulate", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "must be compiled" in err[0]
+    assert not (tmp_path / "out").exists()

@@ -1,0 +1,125 @@
+"""A user's controller in one file outside the package runs through everything a built-in does."""
+import csv
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fwmav import simulate
+from fwmav.cli import main
+from fwmav.scenarios.model import load_scenario
+from fwmav.schema import scenario_fields
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "custom_controller"
+USER_PD = EXAMPLE / "paper_pd.py"
+
+
+def _series(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {name: np.array([float(r[i]) if r[i] else np.nan for r in rows[1:]])
+            for i, name in enumerate(rows[0])}
+
+
+def _assert_signals_equal(a, b, rtol=1e-9):
+    names = [k for k in a if k.startswith(("e_", "u_"))]
+    assert len(names) == 18
+    for k in names:
+        x, y = a[k], b[k]
+        np.testing.assert_array_equal(np.isfinite(x), np.isfinite(y))
+        scale = np.nanmax(np.abs(x))
+        assert np.nanmax(np.abs(x - y)) <= rtol * scale, k
+
+
+def test_user_pd_example_simulates_as_the_built_in_pd_from_the_repository_root(
+        tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert main(["simulate", "examples/custom_controller/paper-pd-user.toml",
+                 "--out", str(tmp_path / "user")]) == 0
+    assert main(["simulate", "paper-pd", "--out", str(tmp_path / "built-in")]) == 0
+    user = _series(tmp_path / "user" / "timeseries.csv")
+    _assert_signals_equal(_series(tmp_path / "built-in" / "timeseries.csv"), user)
+    with open(tmp_path / "user" / "metrics.csv") as f:
+        assert next(csv.DictReader(f))["scenario"] == "paper-pd-user"
+
+
+def test_user_controller_runs_the_sampled_data_loop_with_sensors_and_actuators():
+    reference = f"{USER_PD}:PaperPD"
+    user = simulate(load_scenario("realistic-pd", {"attitude.controller": reference}),
+                    duration=2.0)
+    built_in = simulate("realistic-pd", duration=2.0)
+    assert user.status == built_in.status == 0
+    assert user.attitude_controller == "paper-pd-user"
+    _assert_signals_equal(built_in.signals, user.signals, rtol=0.0)
+
+
+def test_user_scenario_fields_come_from_the_component_table(tmp_path):
+    sc = load_scenario(EXAMPLE / "paper-pd-user.toml", {"attitude.Kp": 20000.0})
+    assert sc.attitude_gains["Kp"][0, 0] == 20000.0
+    assert sc.label == "paper-pd-user [attitude.Kp=2e+04]"
+    fields = scenario_fields(sc.attitude_controller)
+    assert {"attitude.Kp", "attitude.Kd", "position.K3"} <= set(fields)
+
+
+def test_check_reports_no_conditions_for_a_user_controller(capsys):
+    assert main(["check", str(EXAMPLE / "paper-pd-user.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "paper-pd-user: no conditions" in out
+    assert "(77)" in out                    # the position loop is still checked
+
+
+def test_user_controller_is_named_relative_to_its_scenario_file(tmp_path, monkeypatch):
+    text = (EXAMPLE / "paper-pd-user.toml").read_text()
+    (tmp_path / "ctrl").mkdir()
+    (tmp_path / "ctrl" / "pd.py").write_text(USER_PD.read_text())
+    (tmp_path / "s.toml").write_text(text.replace('"paper_pd.py:PaperPD"', '"ctrl/pd.py:PaperPD"'))
+    monkeypatch.chdir(ROOT)               # not the scenario's directory
+    sc = load_scenario(tmp_path / "s.toml")
+    assert sc.attitude_controller == f"{(tmp_path / 'ctrl' / 'pd.py').resolve()}:PaperPD"
+
+
+def test_a_second_run_of_a_user_scenario_loads_everything_from_the_cache(tmp_path):
+    import os
+    import subprocess
+    import sys
+    (tmp_path / "paper_pd.py").write_text(USER_PD.read_text())
+    (tmp_path / "s.toml").write_text((EXAMPLE / "paper-pd-user.toml").read_text())
+    env = dict(os.environ, FWMAV_CACHE_DIR=str(tmp_path / "cache"), NUMBA_DEBUG_CACHE="1")
+    code = (f"import fwmav; r = fwmav.simulate({str(tmp_path / 's.toml')!r}, duration=0.1); "
+            f"assert r.status == 0")
+
+    def run():
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True).stdout
+        return [line for line in out.splitlines() if "data saved to" in line]
+
+    first = run()
+    assert any("fwmav_loop_" in line for line in first)     # the user's loop was compiled
+    assert run() == []                                      # ... and only then
+    loops = list((tmp_path / "cache" / "loops").glob("fwmav_loop_*.py"))
+    assert len(loops) == 1
+    # Editing the controller gives a new loop module (numba's cache never serves it stale).
+    (tmp_path / "paper_pd.py").write_text(USER_PD.read_text() + "\n# edited\n")
+    run()
+    assert len(list((tmp_path / "cache" / "loops").glob("fwmav_loop_*.py"))) == 2
+
+
+def test_a_sweep_runs_a_user_controller_on_processes_and_fingerprints_its_file(tmp_path):
+    import shutil
+
+    import pandas as pd
+    for name in ("paper_pd.py", "paper-pd-user.toml"):
+        shutil.copy(EXAMPLE / name, tmp_path / name)
+    spec = tmp_path / "spec.toml"
+    spec.write_text(f'[sweep]\nscenarios = ["{tmp_path / "paper-pd-user.toml"}", "paper-pd"]\n'
+                    f'duration = 0.5\n[parameters."attitude.Kp"]\nvalues = [20000.0, 30000.0]\n')
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--jobs", "2"]) == 0
+    table = pd.read_parquet(out / "results.parquet")
+    assert len(table) == 4 and set(table["status"]) == {0}
+    by = table.groupby("attitude.Kp")["attitude_rms_error"]
+    assert (by.max() - by.min()).max() <= 1e-12 * table["attitude_rms_error"].max()
+    # The controller file is an input of the rows: an edit refuses the resume.
+    (tmp_path / "paper_pd.py").write_text((EXAMPLE / "paper_pd.py").read_text() + "\n#\n")
+    assert main(["sweep", str(spec), "--out", str(out), "--jobs", "2"]) == 2
