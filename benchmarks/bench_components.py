@@ -19,37 +19,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-from numba import njit
+from bench_rhs import _loop_control, _loop_rhs  # the timing loops (this directory)
 
-from fwmav.closed_loop.control import SIGNALS
-from fwmav.closed_loop.dynamics import work_size
 from fwmav.scenarios.model import load_scenario
 from fwmav.simulation import build_run
 from fwmav.vehicle.model import load_vehicle
 
 ROOT = Path(__file__).resolve().parents[1]
 USER = ROOT / "examples" / "custom_controller" / "paper-pd-user.toml"
-DT = 1e-5
-
-
-@njit
-def _loop_rhs(f, x, p, n):
-    s = 0.0
-    for i in range(n):
-        s += f(i * DT, x, p)[3]
-    return s
-
-
-@njit
-def _loop_control(control, x, p, n):
-    s = 0.0
-    dx = np.zeros(x.size)
-    sig = np.empty(SIGNALS)
-    work = np.empty(work_size(p))
-    for i in range(n):
-        control(i * DT, x, x, p, dx, sig, work)
-        s += sig[0]
-    return s
 
 
 def per_call(loop, f, run, x, n, repeat):
