@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .closed_loop import dynamics
-from .closed_loop.compose import compose
+from .closed_loop.compose import checked, compose
 from .closed_loop.layout import (ATTITUDE_STATES, DQ, DQT, OBS_T, P_DISTURBANCE, P_TAYLOR_EVERY,
                                  P_GUSTS, P_TAYLOR_ORDER, PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER,
                                  attitude_start, gust_offset, parameter_vector)
@@ -72,7 +72,8 @@ class Run:
         """The continuous-time loop at ``(t, x)``: ``ẋ`` into ``dx``; returns
         ``(u_cmd, u_applied, D, D̂)``, NaN in ``D̂`` where a controller has no observer."""
         with compiled_code():
-            return self.loop.evaluate_values(float(t), x, self.p, dx)
+            return checked(self.scenario.attitude_controller, lambda f: f,
+                           self.loop.evaluate_values, float(t), x, self.p, dx)
 
 
 def _attitude_block(scenario, vehicle, n_gusts):
@@ -128,8 +129,9 @@ def build_run(scenario, vehicle):
     if act.has_lag:
         # The actuators start in steady state at the first command (dead zone, saturation).
         with compiled_code():
-            u0, _ = compose(scenario.attitude_controller).control_values(0.0, x0, x0, p,
-                                                                          np.zeros(n))
+            u0, _ = checked(scenario.attitude_controller, lambda f: f,
+                            compose(scenario.attitude_controller).control_values,
+                            0.0, x0, x0, p, np.zeros(n))
         x0[end:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
                            -act.limit, act.limit)
     n_out = int(round(scenario.duration / scenario.output_step))

@@ -71,3 +71,20 @@ def test_a_bad_controller_file_gives_exit_2_and_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "must be compiled" in err[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_a_law_that_does_not_type_check_in_the_loop_is_one_message(tmp_path, capsys):
+    path = scenario_with(tmp_path, "ctrl.py:P", GOOD.replace(
+        "return (-Kp[0, 0] * y[0], -Kp[1, 1] * y[1], -Kp[2, 2] * y[2]), (np.nan, np.nan, np.nan)",
+        "return 1.0"))
+    assert main(["simulate", str(path), "--duration", "0.1", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "does not compile in the closed loop" in err[0]
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_file_without_a_class_is_told_how_to_name_one(tmp_path):
+    with pytest.raises(ConfigError, match="'file.py:Class' or 'module:Class'; got 'ctrl.py'"):
+        load_scenario(scenario_with(tmp_path, "ctrl.py"))
+    with pytest.raises(ConfigError, match="must name a file or module and a class"):
+        load_scenario(scenario_with(tmp_path, ":P"))

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from ..components.base import block_plan
 from ..components.registry import load
+from ..errors import ConfigError
 
 PACKAGE = Path(__file__).resolve().parent.parent
 
@@ -80,7 +81,7 @@ import functools
 import numpy as np
 from numba import cfunc, njit
 
-from fwmav.closed_loop.compose import attitude_update
+from fwmav.closed_loop.compose import attitude_update, checked
 from fwmav.closed_loop.control import SIG_D_HAT, SIG_U_CMD, SIGNALS, position_into, reference
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, plant_into,
                                         work_size)
@@ -146,20 +147,39 @@ def evaluate_values(t, x, p, dx):
 @functools.cache
 def rhs():
     """``f(t, x, p) -> ẋ`` for the integrators."""
-    return cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")(_rhs)
+    return checked({reference!r}, cfunc(RHS_SIGNATURE, cache=True, error_model="numpy"), _rhs)
 
 
 @functools.cache
 def evaluate():
     """``evaluate_into`` as a first-class function, for the signal recorder."""
-    return cfunc(EVALUATE_SIGNATURE, cache=True, error_model="numpy")(_evaluate)
+    return checked({reference!r}, cfunc(EVALUATE_SIGNATURE, cache=True, error_model="numpy"),
+                   _evaluate)
 
 
 @functools.cache
 def control():
     """The controllers on a measurement, for the sampled-data driver."""
-    return cfunc(CONTROL_SIGNATURE, cache=True, error_model="numpy")(_control)
+    return checked({reference!r}, cfunc(CONTROL_SIGNATURE, cache=True, error_model="numpy"),
+                   _control)
 '''
+
+
+def checked(reference, compile_with, function, *args):
+    """``compile_with(function)(*args)``, or ``compile_with(function)`` without ``args``;
+    a controller whose law does not compile in the loop is a :class:`ConfigError` naming
+    it, with numba's reason, instead of numba's traceback."""
+    from numba.core.errors import NumbaError
+    try:
+        compiled = compile_with(function)
+        return compiled(*args) if args else compiled
+    except NumbaError as exc:
+        lines = [line for line in str(exc).splitlines() if line.strip()]
+        why = next((line for line in lines if not line.startswith(("Failed in", "During"))),
+                   lines[0] if lines else type(exc).__name__)
+        raise ConfigError(f"the attitude controller {reference!r} does not compile in the "
+                          f"closed loop: {why.strip()} (its update must return (torque, d_hat), "
+                          f"two 3-tuples; docs/extending.md)") from None
 
 
 def attitude_update(reference):

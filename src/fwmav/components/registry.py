@@ -78,6 +78,9 @@ def load(reference):
                           f"{', '.join(BUILT_IN)}, or a reference 'file.py:Class' or "
                           f"'module:Class'")
     where, _, cls_name = target.rpartition(":")
+    if not where or not cls_name:
+        raise ConfigError(f"controller {reference!r} must name a file or module and a class: "
+                          f"'file.py:Class' or 'module:Class'")
     if where.endswith(".py") or "/" in where:
         module = _module_from_file(Path(where))
     else:

@@ -202,6 +202,10 @@ def scenario_from_dict(data, source="scenario"):
     the key. A user's controller is loaded here, from its reference."""
     reference = controller_reference(data, source)
     model = ScenarioFile
+    if isinstance(reference, str) and reference not in BUILT_IN and not is_reference(reference):
+        raise ConfigError(f"{source}: [attitude] controller must be one of "
+                          f"{', '.join(map(repr, BUILT_IN))}, or a component given as "
+                          f"'file.py:Class' or 'module:Class'; got {reference!r}")
     if is_reference(reference):
         try:
             model = scenario_model(reference)
