@@ -3,7 +3,7 @@
 Prints absolute numbers only (no baseline is kept; compare two runs of this script):
 
 1. per evaluation, each of the four paper closed loops ``run.loop.rhs()`` and the held plant
-   ``dynamics.held_rhs()`` of a realistic scenario (gusts, actuators), called from a compiled loop
+   ``run.loop.held_rhs()`` of a realistic scenario (gusts, actuators), called from a compiled loop
    ``for i in range(n): s += f(t_i, x, p)[0]`` on a state near the initial one;
 2. with ``--components``, the same for the main pieces of the right-hand side (references,
    disturbance, attitude and position dynamics, controllers, the plant);
@@ -26,8 +26,8 @@ from numba import njit
 
 from fwmav.closed_loop import dynamics
 from fwmav.closed_loop.control import SIGNALS
-from fwmav.closed_loop.layout import (DQ, DQT, OBS_T, P_GRAVITY, P_HOLD, P_INERTIA, P_K3, P_K4,
-                                      P_KOBS_T, P_MASS, P_MASS0, P_REFERENCE, P_WEIGHT_T, Q, QT)
+from fwmav.closed_loop.layout import (DQ, DQT, P_GRAVITY, P_HOLD, P_INERTIA, P_MASS, P_REFERENCE,
+                                      PLANT_SIZE, Q, QT)
 from fwmav.controllers.pd import pd_attitude
 from fwmav.controllers.position import position_control
 from fwmav.references import sinusoid
@@ -168,7 +168,7 @@ def main():
     p_held = real.p.copy()
     u0, _ = real.loop.control_values(0.0, x, x, p_held, np.zeros(x.size))
     p_held[P_HOLD:P_HOLD + 6] = u0
-    us = per_call(_loop_rhs, (dynamics.held_rhs(), x, p_held), n, rep)
+    us = per_call(_loop_rhs, (real.loop.held_rhs(), x, p_held), n, rep)
     print(f"  rhs_held {'':12s} realistic-model-based        {us:8.3f}")
 
     if args.components:
@@ -194,8 +194,9 @@ def main():
               paper.scenario.attitude_gains["K2"])),
             ("position_control", _loop_position_control,
              (xp[QT:QT + 3].copy(), xp[DQT:DQT + 3].copy(), ref[3:].copy(), dref[3:].copy(),
-              ddref[3:].copy(), xp[OBS_T:OBS_T + 3].copy(), q, pp[P_MASS0], pp[P_GRAVITY],
-              mat(pp, P_K3), mat(pp, P_K4), mat(pp, P_KOBS_T), mat(pp, P_WEIGHT_T))),
+              ddref[3:].copy(), xp[PLANT_SIZE:PLANT_SIZE + 3].copy(), q, pp[P_MASS],
+              pp[P_GRAVITY], *(paper.scenario.position_gains[k]
+                               for k in ("K3", "K4", "observer_gain", "e1_weight")))),
             ("plant (realistic)", _loop_plant, (x, u0, real.p)),
         ]
         for kind_name in PAPER_SCENARIOS:

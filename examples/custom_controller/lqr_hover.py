@@ -27,13 +27,18 @@ reports  D̂ = M̂_r Î⁻¹ τ_I  as its disturbance estimate.
 
 What comes from where: Î is the controllers' model of the vehicle's inertia (the vehicle
 file, changed by the scenario's [model_error]); Q_ξ, Q_e, Q_ė, R from the scenario table.
-The state is the integral torque τ_I (size of D, ~10 N m), not ξ (~1e-12 rad s), so that
-the default absolute tolerance resolves it.
+The state is the integral torque τ_I, of the size of D (~10 N m), not ξ (~1e-12 rad s); its
+absolute tolerance is rtol N m (atol = 1.0 per unit of rtol): an error δ in τ_I moves the
+attitude by about δ/K_p, 1e-16 rad at rtol 1e-9, while fwmav's default, 1e-3 rtol N m,
+collapses the step where τ_I crosses zero (21 times the steps at rtol 1e-9).
+
+With Q_e = Q_ė = 0 and a diagonal Î the design is per axis a third-order Butterworth pattern:
+poles ω_c (−1, −½ ± j√3/2), ω_c = (K_i/Î_ii)^⅓, K_i = (Q_ξ/R)^½, K_p = 2 Î_ii ω_c², K_d = 2 Î_ii ω_c.
 
     [attitude]
     controller = "lqr_hover.py:LQRHover"
     Q_integral = 2.5e23   # 1/(rad s)^2, Q_xi
-    Q_angle = 1e12        # 1/rad^2,     Q_e
+    Q_angle = 0.0         # 1/rad^2,     Q_e
     Q_rate = 0.0          # s^2/rad^2,   Q_edot
     R = 0.01              # 1/(N m)^2
 """
@@ -55,7 +60,8 @@ class Weights(Table):
     Bryson's rule: a weight is 1/(largest acceptable value)², e.g. R = 1/(10 N m)²."""
     Q_integral: PositiveVector = Field(description="1/(rad s)^2, weight Q_xi of the integral "
                                                    "of the angle error")
-    Q_angle: NonNegativeVector = Field(description="1/rad^2, weight Q_e of the angle error")
+    Q_angle: NonNegativeVector = Field(0.0, description="1/rad^2, weight Q_e of the angle "
+                                                        "error")
     Q_rate: NonNegativeVector = Field(0.0, description="s^2/rad^2, weight Q_edot of the "
                                                        "rate error")
     R: PositiveVector = Field(description="1/(N m)^2, weight R of the torque")
@@ -108,7 +114,7 @@ class LQRHover(AttitudeController):
     name = "lqr-hover"
     description = "LQR with integral action designed at hover, applied by computed torque"
     Table = Weights
-    states = {"integral": State(3, "integral torque τ_I = K_i ∫e dt", "N m")}
+    states = {"integral": State(3, "integral torque τ_I = K_i ∫e dt", "N m", atol=1.0)}
     parameters = {"inertia": Param((3, 3), "the controller's model Î of I_p", "kg m^2"),
                   "inertia_inv": Param((3, 3), "Î⁻¹", "1/(kg m^2)"),
                   "Ki": Param((3, 3), "integral gain", "N m/(rad s)"),

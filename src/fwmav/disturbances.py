@@ -274,3 +274,22 @@ def gust_table(std, band_hz, components, seed):
     table[:, 1, :] = 2.0 * np.pi * rng.uniform(lo, hi, size=(components, 6))
     table[:, 2, :] = rng.uniform(0.0, 2.0 * np.pi, size=(components, 6))
     return table
+
+
+# ---- the default disturbance model: none beyond (80) ------------------------------------
+
+from .components import Disturbance, compiled  # noqa: E402
+from .schema.scenario import NoDisturbanceModel  # noqa: E402
+
+
+@compiled
+def no_disturbance(t, x, trig):
+    """Nothing added to the scenario's disturbance (80)."""
+    return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+
+
+class NoDisturbance(Disturbance):
+    """No disturbance beyond the scenario's sinusoids, steps and gusts (80)."""
+    name = "none"
+    Table = NoDisturbanceModel
+    update = no_disturbance

@@ -13,16 +13,16 @@ import numpy as np
 
 from .closed_loop import dynamics
 from .closed_loop.compose import checked, compose
-from .closed_loop.layout import (ATTITUDE_STATES, DQ, DQT, OBS_T, P_DISTURBANCE, P_TAYLOR_EVERY,
-                                 P_GUSTS, P_TAYLOR_ORDER, PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER,
-                                 attitude_start, gust_offset, parameter_vector)
+from .closed_loop.layout import (COMPONENTS, DQ, DQT, P_DISTURBANCE, P_GUSTS, P_TAYLOR_EVERY,
+                                 P_TAYLOR_ORDER, PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER,
+                                 blocks_start, gust_offset, parameter_vector)
 from .components.base import ATOL_PER_RTOL, Context, pack_block
+from .components.registry import load
 from .disturbances import gust_table, smooth_omega_max, taylor_span
 from .engine import radau as engine
 from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
 from .interrupt import compiled_code
-from .observers.disturbance import observer_start
 from .references import sinusoid_samples
 from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
@@ -40,10 +40,10 @@ PLANT_STATES = ("roll", "pitch", "yaw", "roll_rate", "pitch_rate", "yaw_rate",
 class Run:
     """Everything the integrator needs for one scenario on one vehicle.
 
-    ``state_names`` names every entry of the closed-loop state (the plant's, then
-    ``position.observer[i]``, ``attitude.<state>[i]`` of the attitude controller's
-    declaration, ``actuator[i]``); ``atol`` is each one's absolute tolerance per unit of
-    rtol; ``controller_end`` ends the controller states ``x[OBS_T:controller_end]``.
+    ``state_names`` names every entry of the closed-loop state (the plant's, then each
+    component's declared states, ``position.observer[0]``, ``attitude.weights[17]``, …,
+    then ``actuator[i]``); ``atol`` is each one's absolute tolerance per unit of rtol;
+    ``controller_end`` ends the controllers' states ``x[PLANT_SIZE:controller_end]``.
     """
     scenario: Scenario
     vehicle: Vehicle
@@ -56,9 +56,8 @@ class Run:
 
     @property
     def loop(self):
-        """The compiled closed loop of the scenario's attitude controller
-        (:mod:`.closed_loop.compose`)."""
-        return compose(self.scenario.attitude_controller)
+        """The compiled closed loop of the scenario's components (:mod:`.closed_loop.compose`)."""
+        return compose(*self.scenario.components)
 
     def states(self, prefix):
         """The indices in ``x`` of the states whose names start with ``prefix``
@@ -72,20 +71,32 @@ class Run:
         """The continuous-time loop at ``(t, x)``: ``ẋ`` into ``dx``; returns
         ``(u_cmd, u_applied, D, D̂)``, NaN in ``D̂`` where a controller has no observer."""
         with compiled_code():
-            return checked(self.scenario.attitude_controller, lambda f: f,
+            return checked(self.scenario.components, lambda f: f,
                            self.loop.evaluate_values, float(t), x, self.p, dx)
 
 
-def _attitude_block(scenario, vehicle, n_gusts):
-    """The attitude controller's states and parameters laid out from its declarations."""
-    component, table = scenario.attitude_component, scenario.attitude
+def _blocks(scenario, vehicle, n_gusts):
+    """Each component's states and parameters, laid out from its declarations, in the
+    order of :data:`~fwmav.closed_loop.layout.COMPONENTS` from the end of the plant state
+    (states) and of the gust table (parameters)."""
     ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
-    context = Context(scenario, vehicle, np.array(scenario.initial, dtype=float),
-                      (ref[:3].copy(), dref[:3].copy(), ddref[:3].copy()))
-    values = component.values(table, context)
-    return pack_block(component, values, component.dims(table, context),
-                      component.initial(table, context, values), ATTITUDE_STATES,
-                      attitude_start(n_gusts))
+    y0 = np.array(scenario.initial, dtype=float)
+    loops = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3)}
+    tables = {"position": scenario.position, "attitude": scenario.attitude,
+              "disturbance": scenario.disturbance_table}
+    refs = dict(zip(("attitude", "position", "disturbance"), scenario.components))
+    blocks, x_at, p_at = {}, PLANT_SIZE, blocks_start(n_gusts)
+    for kind in COMPONENTS:
+        component, table, at = load(refs[kind], kind), tables[kind], loops[kind]
+        context = Context(scenario, vehicle, y0.copy(),
+                          (ref[at].copy(), dref[at].copy(), ddref[at].copy()))
+        values = component.values(table, context)
+        block = pack_block(component, values, component.dims(table, context),
+                           component.initial(table, context, values), x_at, p_at)
+        blocks[kind] = block
+        x_at += block.state_size
+        p_at += block.header.size + block.data.size
+    return blocks
 
 
 def _gusts(scenario):
@@ -96,53 +107,48 @@ def _gusts(scenario):
 
 def build_run(scenario, vehicle):
     """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
-    gp = scenario.position_gains
     act = scenario.actuators
     extra = scenario.disturbance_extras
     gusts = _gusts(scenario)
-    block = _attitude_block(scenario, vehicle, 0 if gusts is None else gusts.shape[0])
-    end = ATTITUDE_STATES + block.state_size
+    blocks = _blocks(scenario, vehicle, 0 if gusts is None else gusts.shape[0])
+    sizes = [blocks[k].state_size for k in COMPONENTS]
+    controller_end = PLANT_SIZE + blocks["position"].state_size + blocks["attitude"].state_size
+    end = PLANT_SIZE + sum(sizes)
     n = end + (6 if act.has_lag else 0)
     p = parameter_vector(
-        inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity,
-        mass0=scenario.model_error.mass_scale * vehicle.mass, limit=act.limit,
+        inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity, limit=act.limit,
         dead_zone=act.dead_zone, lag=act.lag, actuator_offset=end if act.has_lag else -1,
         step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
-        weight_t=gp["e1_weight"], k3=gp["K3"], k4=gp["K4"], k_obs_t=gp["observer_gain"],
         pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
-        reference=scenario.reference, disturbance=scenario.disturbance,
-        attitude_header=block.header, attitude_data=block.data,
-        attitude_work=block.scratch_size)
+        reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks)
 
     x0 = np.zeros(n)
     x0[:PLANT_SIZE] = scenario.initial
-    ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
-    # The position observer starts from D̂_t(0) = 0: ê_t3(0) = −K_d e_t2(0) (67).
-    x0[OBS_T:OBS_T + 3] = observer_start(gp["observer_gain"], gp["K3"], x0[QT:QT + 3],
-                                         x0[DQT:DQT + 3], ref[3:], dref[3:], ddref[3:])
-    x0[ATTITUDE_STATES:end] = block.initial
-    names = (PLANT_STATES + tuple(f"position.observer[{i}]" for i in range(3))
-             + tuple(f"attitude.{name}" for name in block.state_names)
+    x0[PLANT_SIZE:end] = np.concatenate([blocks[k].initial for k in COMPONENTS])
+    names = (PLANT_STATES
+             + tuple(f"{k}.{name}" for k in COMPONENTS for name in blocks[k].state_names)
              + (tuple(f"actuator[{i}]" for i in range(6)) if act.has_lag else ()))
-    atol = np.concatenate([np.full(ATTITUDE_STATES, ATOL_PER_RTOL), block.state_atol,
-                           np.full(n - end, ATOL_PER_RTOL)])
+    atol = np.concatenate([np.full(PLANT_SIZE, ATOL_PER_RTOL)]
+                          + [np.asarray(blocks[k].state_atol, dtype=float) for k in COMPONENTS]
+                          + [np.full(n - end, ATOL_PER_RTOL)])
     if act.has_lag:
         # The actuators start in steady state at the first command (dead zone, saturation).
         with compiled_code():
-            u0, _ = checked(scenario.attitude_controller, lambda f: f,
-                            compose(scenario.attitude_controller).control_values,
+            u0, _ = checked(scenario.components, lambda f: f,
+                            compose(*scenario.components).control_values,
                             0.0, x0, x0, p, np.zeros(n))
         x0[end:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
                            -act.limit, act.limit)
     n_out = int(round(scenario.duration / scenario.output_step))
     t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
-    return Run(scenario, vehicle, p, x0, t, names, atol, end)
+    return Run(scenario, vehicle, p, x0, t, names, atol, controller_end)
 
 
 def state_count(scenario, vehicle):
     """Length of the closed-loop state of ``scenario`` on ``vehicle``."""
-    block = _attitude_block(scenario, vehicle, 0)
-    return ATTITUDE_STATES + block.state_size + (6 if scenario.actuators.has_lag else 0)
+    blocks = _blocks(scenario, vehicle, 0)
+    return (PLANT_SIZE + sum(b.state_size for b in blocks.values())
+            + (6 if scenario.actuators.has_lag else 0))
 
 
 def _as_scenario(s):
@@ -295,13 +301,14 @@ def simulate_sampled(run, rtol, callback=None):
     p = run.p.copy()
     p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
         smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24],
-                         p[gust_offset(p):attitude_start(p[P_GUSTS])]),
+                         p[gust_offset(p):blocks_start(p[P_GUSTS])]),
         1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
-    rhs, noise = dynamics.held_rhs(), measurement_noise(sc, n_samples + 1)
+    loop, noise = run.loop, measurement_noise(sc, n_samples + 1)
     with compiled_code():
         from .closed_loop.sampled import run_sampled   # not loaded for continuous runs
         states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
-            run.loop.control(), rhs, dynamics.guard, run.x0, p, 1.0 / sc.sample_rate,
+            loop.control(), loop.plant(), loop.held_rhs(), dynamics.guard, run.x0, p,
+            1.0 / sc.sample_rate,
             n_samples, per_output, noise, delay, run.controller_end, rtol, atol, MAX_STEPS)
     if callback is not None:
         callback(t_stop)

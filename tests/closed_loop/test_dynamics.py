@@ -5,7 +5,10 @@ import numpy as np
 import pytest
 
 from fwmav.closed_loop import dynamics
-from fwmav.closed_loop.layout import ATTITUDE_STATES, DQ, DQT, OBS_T, Q, QT
+from fwmav.closed_loop.layout import DQ, DQT, PLANT_SIZE, Q, QT
+
+OBS_T = PLANT_SIZE           # the paper's position controller: its observer first
+ATTITUDE_STATES = OBS_T + 3  # then the attitude controller's states
 from fwmav.controllers.backstepping import tracking_errors
 from fwmav.controllers.nn_output_feedback import nn_output_feedback_attitude
 from fwmav.references import sinusoid
@@ -54,7 +57,7 @@ def test_output_feedback_controller_outputs_do_not_depend_on_true_rates(runs):
     dx_b, u_b, _, dh_b = evaluated(run, x_b)
     np.testing.assert_array_equal(u_a[:3], u_b[:3])
     np.testing.assert_array_equal(dh_a[:3], dh_b[:3])
-    np.testing.assert_array_equal(dx_a[ATTITUDE_STATES:], dx_b[ATTITUDE_STATES:])  # observers, ATTITUDE_STATES + 3, weights
+    np.testing.assert_array_equal(dx_a[ATTITUDE_STATES:], dx_b[ATTITUDE_STATES:])  # observers, HGO, weights
     assert not np.array_equal(dx_a[Q:Q + 3], dx_b[Q:Q + 3])      # while the plant does move
 
 

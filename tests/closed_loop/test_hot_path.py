@@ -36,7 +36,7 @@ def test_held_rhs_is_the_plant_under_the_held_command(name, vehicle):
     p[P_HOLD:P_HOLD + 6] = u_cmd
     dx = np.zeros_like(x)
     u, d = dynamics.plant(0.25, x, u_cmd, p, dx)
-    np.testing.assert_array_equal(dynamics.held_rhs()(0.25, x, p), dx)
+    np.testing.assert_array_equal(run.loop.held_rhs()(0.25, x, p), dx)
     # the plant's accelerations are eqs. (5) and (63) with the applied inputs
     inertia = p[P_INERTIA:P_INERTIA + 9].reshape(3, 3)
     q = x[Q:Q + 3]

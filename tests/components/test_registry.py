@@ -37,8 +37,9 @@ def scenario_with(tmp_path, controller, source=GOOD, gains="Kp = 30000.0"):
 
 
 def test_every_built_in_is_a_component_with_its_declared_name():
-    for name in BUILT_IN:
-        assert load(name).name == name
+    for kind, names in BUILT_IN.items():
+        for name in names:
+            assert load(name, kind).name == name
 
 
 def test_a_minimal_user_controller_loads(tmp_path):
@@ -79,7 +80,7 @@ def test_a_law_that_does_not_type_check_in_the_loop_is_one_message(tmp_path, cap
         "return 1.0"))
     assert main(["simulate", str(path), "--duration", "0.1", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "does not compile in the closed loop" in err[0]
+    assert len(err) == 1 and "does not compile" in err[0]
     assert not (tmp_path / "o").exists()
 
 

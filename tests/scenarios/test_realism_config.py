@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fwmav.closed_loop.layout import (P_ACTUATOR, P_INERTIA, P_LIMIT, P_MASS, P_MASS0)
+from fwmav.closed_loop.layout import P_ACTUATOR, P_INERTIA, P_LIMIT, P_MASS
 from fwmav.components import Context
 from fwmav.config import read_toml
 from fwmav.errors import ConfigError
@@ -67,7 +67,10 @@ def test_model_error_reaches_the_controller_and_not_the_vehicle():
     np.testing.assert_array_equal(run.p[P_INERTIA:P_INERTIA + 9], vehicle.inertia.ravel())
     values = sc.attitude_component.values(sc.attitude, Context(sc, vehicle, sc.initial, None))
     np.testing.assert_allclose(values["inertia"], 1.5 * vehicle.inertia)
-    assert run.p[P_MASS] == vehicle.mass and run.p[P_MASS0] == pytest.approx(0.8 * vehicle.mass)
+    position = sc.position_controller, sc.position
+    from fwmav.components.registry import load
+    mass0 = load(position[0], "position").values(position[1], Context(sc, vehicle, sc.initial, None))["mass"]
+    assert run.p[P_MASS] == vehicle.mass and mass0 == pytest.approx(0.8 * vehicle.mass)
 
 
 def test_actuator_lag_adds_six_states_after_the_controller():

@@ -1,17 +1,13 @@
-"""The loop's share of the controllers: the references and the position controller.
+"""What every loop's controllers share: the references and the signals of an evaluation.
 
-The attitude controller is a component (:mod:`fwmav.components`); the loop that calls
-it is composed for it (:mod:`.compose`). What every loop shares is here: the
-references (78)–(79) and the model-based position controller (73) with its observer
-(69), and the flat signal array ``sig`` of one evaluation (offsets ``SIG_*``).
+The controllers are components (:mod:`fwmav.components`); the loop that calls them is
+composed for them (:mod:`.compose`). Here: the references (78)–(79) they receive, and
+the flat signal array ``sig`` of one evaluation (offsets ``SIG_*``).
 """
 from numba import njit
 
-from ..controllers.position import position_control_t
-from ..linalg3 import load3, load33, store3
 from ..references import sinusoid_axes
-from .layout import (DQT, OBS_T, P_ATTITUDE_WORK, P_GRAVITY, P_K3, P_K4, P_KOBS_T, P_MASS0,
-                     P_REFERENCE, P_WEIGHT_T, QT)
+from .layout import P_REFERENCE, P_WORK
 
 
 # The signals of one evaluation, side by side in one flat array ``sig`` (written with
@@ -25,8 +21,8 @@ SIGNALS = 24
 
 @njit(cache=True, error_model="numpy")
 def control_work_size(p):
-    """Floats of scratch that the controllers need (what the attitude controller declares)."""
-    return max(1, int(p[P_ATTITUDE_WORK]))
+    """Floats of scratch that the components need (the most any one declares)."""
+    return max(1, int(p[P_WORK]))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -36,15 +32,3 @@ def reference(t, p, axis):
     Value, rate and acceleration, three 3-tuples.
     """
     return sinusoid_axes(t, p, P_REFERENCE, axis)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def position_into(t, y, x, p, trig, dx, sig):
-    """Position controller (73) + observer (69): the forces, their ``D̂_t`` and ``dx[OBS_T]``."""
-    xd, dxd, ddxd = reference(t, p, 3)
-    force, dz, dh = position_control_t(
-        load3(y, QT), load3(y, DQT), xd, dxd, ddxd, load3(x, OBS_T), trig, p[P_MASS0],
-        p[P_GRAVITY], load33(p, P_K3), load33(p, P_K4), load33(p, P_KOBS_T), load33(p, P_WEIGHT_T))
-    store3(sig, force, SIG_U_CMD + 3)
-    store3(dx, dz, OBS_T)
-    store3(sig, dh, SIG_D_HAT + 3)

@@ -5,15 +5,13 @@ attitude and position dynamics (eqs. 5, 63). A loop composed for an attitude
 controller (:mod:`.compose`) calls it after the controllers; the compiled right-hand
 side handed to the integrator and the recorded signals (:func:`signals`) both call that
 loop, so what is plotted is exactly what was integrated. In sampled-data runs the plant
-is driven by the held command instead (:func:`held_rhs`, :mod:`.sampled`).
+is driven by the held command instead (the loop's ``held_rhs``, :mod:`.sampled`).
 """
-import functools
-
 import numpy as np
 from numba import cfunc, njit, types
 
 from ..disturbances import disturbance_into, taylor_disturbance_into
-from ..engine.common import GUARD_SIGNATURE, RHS_SIGNATURE
+from ..engine.common import GUARD_SIGNATURE
 from ..linalg3 import load3, load33, store3
 from ..status import GUARD_BASE, Outcome
 from ..vehicle.actuators import actuator_1
@@ -22,7 +20,7 @@ from ..vehicle.kinematics import euler_trig
 from ..vehicle.position import position_acceleration_t
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_work_size
 from .layout import (DQ, DQT, P_ACTUATOR, P_DEAD_ZONE, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
-                     P_HOLD, P_INERTIA, P_LAG, P_LIMIT, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
+                     P_INERTIA, P_LAG, P_LIMIT, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
                      P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
                      PLANT_SIZE, Q, QT, gust_offset)
 
@@ -71,14 +69,15 @@ def disturbance_at(t, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
+def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work, added):
     """The vehicle driven by the commanded inputs ``cmd[cmd_at:cmd_at+6]``: write the plant
     rates into ``dx``.
 
     Actuators (dead zone, saturation, lag; :mod:`fwmav.vehicle.actuators`), then the
-    attitude (4)–(5) and position (62)–(63) dynamics under the disturbance. Writes the
-    applied inputs and the disturbance into ``sig`` at ``SIG_U`` and ``SIG_D``. ``trig``
-    holds the sines and cosines of the angles ``x[Q:Q+3]``; ``work`` has
+    attitude (4)–(5) and position (62)–(63) dynamics under the disturbance: the
+    scenario's (80) plus ``added = (torques, forces)`` of the disturbance model. Writes
+    the applied inputs and the disturbance into ``sig`` at ``SIG_U`` and ``SIG_D``.
+    ``trig`` holds the sines and cosines of the angles ``x[Q:Q+3]``; ``work`` has
     :func:`plant_work_size` floats.
     """
     a0 = int(p[P_ACTUATOR])
@@ -89,6 +88,9 @@ def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
         if has_lag:
             dx[a0 + i] = rate
     disturbance_at_into(t, p, sig[SIG_D:SIG_D + 6], work)
+    for i in range(3):
+        sig[SIG_D + i] += added[0][i]
+        sig[SIG_D + 3 + i] += added[1][i]
     dq = load3(x, DQ)
     torque, force = load3(sig, SIG_U), load3(sig, SIG_U + 3)
     d_r, d_t = load3(sig, SIG_D), load3(sig, SIG_D + 3)
@@ -100,25 +102,12 @@ def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
 
 @njit(cache=True, error_model="numpy")
 def plant(t, x, u_cmd, p, dx):
-    """:func:`plant_into` with fresh arrays; returns the applied inputs and the disturbance."""
+    """:func:`plant_into` with fresh arrays and no disturbance model; returns the applied
+    inputs and the disturbance."""
     sig = np.empty(SIGNALS)
     plant_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig,
-               np.empty(plant_work_size(p)))
+               np.empty(plant_work_size(p)), ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
     return sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6]
-
-
-def _rhs_held(t, x, p):
-    dx = np.zeros_like(x)
-    buf = np.empty(SIGNALS + plant_work_size(p))
-    plant_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
-    return dx
-
-
-@functools.cache
-def held_rhs():
-    """The compiled plant under the command held in ``p[P_HOLD:P_HOLD+6]``, controller
-    states frozen: ``f(t, x, p) -> ẋ`` for the sampled-data runs (:mod:`.sampled`)."""
-    return cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")(_rhs_held)
 
 
 @cfunc(GUARD_SIGNATURE, cache=True)
@@ -136,6 +125,7 @@ def guard(t, x, p):
 # function that takes a cfunc (typed by its signature) but not one that takes a
 # dispatcher, so one recorder and one sampled-data driver serve every loop.
 # evaluate(t, x, p, dx, sig, work): the continuous-time loop, ẋ into dx, signals into sig;
+# plant(t, x, p, dx, sig, work): the plant under the command in sig (EVALUATE_SIGNATURE);
 # control(t, y, x, p, dx, sig, work): the controllers on the measurement y.
 _V = types.float64[::1]
 EVALUATE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V)

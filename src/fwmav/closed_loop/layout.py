@@ -16,28 +16,29 @@ slice                 size    meaning
 ``DQ``                3       Euler-angle rates ``x_r2`` (rad/s)
 ``QT``                3       position ``x_t1 = q_t`` (m)
 ``DQT``               3       velocity ``x_t2`` (m/s)
-``OBS_T``             3       position disturbance observer ``ê_t3`` (69)
+position controller   any     the states its component declares (the observer ``ê_t3``
+                              of (69) for the paper's)
 attitude controller   any     the states its component declares (observer ``ê_r3``,
-                              high-gain observer, RBF weights ...), from ``ATTITUDE_STATES``
+                              high-gain observer, RBF weights ...)
+disturbance model     any     the states it declares (none for the default)
 actuator              6       applied torques and forces ``u_a`` of a first-order actuator
                               lag, last in ``x``; only when the scenario has a lag
 ====================  ======  ==========================================================
 
-Everything from ``OBS_T`` up to the actuator states is a state of the controllers;
-in sampled-data runs those are advanced by the controller itself, sample by sample
-(:mod:`fwmav.closed_loop.sampled`).
+The states of the two controllers (``x[PLANT_SIZE:controller_end]``) are advanced by the
+controllers themselves in sampled-data runs, sample by sample
+(:mod:`fwmav.closed_loop.sampled`); the others are integrated with the plant.
 
 Parameter vector: the entries of :data:`LOOP_PARAMETERS` from 0, then the gust table,
-then the attitude controller's block (its header, then its parameters), which starts at
-``p[P_ATTITUDE]``.
+then each component's block (its header, then its parameters), which start at
+``p[P_POSITION]``, ``p[P_ATTITUDE]`` and ``p[P_DISTURBANCE_MODEL]``.
 """
 import numpy as np
 from numba import njit
 
-# plant state offsets (the rigid body of eqs. 4-5, 62-63) and the position observer
-Q, DQ, QT, DQT, OBS_T = 0, 3, 6, 9, 12
+# plant state offsets (the rigid body of eqs. 4-5, 62-63); the components' states follow
+Q, DQ, QT, DQT = 0, 3, 6, 9
 PLANT_SIZE = 12
-ATTITUDE_STATES = 15     # the attitude controller's states start here
 TAYLOR_MAX_ORDER = 11
 
 #: The loop's own constants, in order: name, size, meaning (3×3 matrices row-major).
@@ -45,11 +46,6 @@ LOOP_PARAMETERS = (
     ("INERTIA", 9, "true I_p"),
     ("MASS", 1, "true m"),
     ("GRAVITY", 1, "g"),
-    ("MASS0", 1, "the position controller's model of m"),
-    ("K3", 9, "position K_3"),
-    ("K4", 9, "position K_4"),
-    ("KOBS_T", 9, "position observer gain K_d"),
-    ("WEIGHT_T", 9, "weight P_t of -P_t e_t1 in (73) (the paper: I)"),
     ("PITCH_LIMIT", 1, "|pitch| (rad) beyond which the run is stopped (T singular at pi/2)"),
     ("STATE_LIMIT", 1, "max |x_i| of the plant state before the run is called diverged"),
     ("REFERENCE", 24, "(4, 6): amplitude, frequency, phase, offset of (78)-(79)"),
@@ -67,7 +63,9 @@ LOOP_PARAMETERS = (
     ("TAYLOR", 6 * (TAYLOR_MAX_ORDER + 1), "its coefficients, row m = D^(m)(t0) / m!"),
     ("TAYLOR_EVERY", 1, "samples between two expansions of the polynomial"),
     ("ATTITUDE", 1, "index of the attitude controller's block"),
-    ("ATTITUDE_WORK", 1, "floats of scratch the attitude controller declares"),
+    ("POSITION", 1, "index of the position controller's block"),
+    ("DISTURBANCE_MODEL", 1, "index of the disturbance model's block"),
+    ("WORK", 1, "floats of scratch the components declare (the most of any one)"),
 )
 
 
@@ -81,10 +79,10 @@ def _offsets(entries):
 
 _OFFSET, P_FIXED_SIZE = _offsets(LOOP_PARAMETERS)
 # the offsets as module constants, which numba reads as compile-time constants
-(P_INERTIA, P_MASS, P_GRAVITY, P_MASS0, P_K3, P_K4, P_KOBS_T, P_WEIGHT_T, P_PITCH_LIMIT,
- P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE, P_LIMIT, P_DEAD_ZONE, P_LAG, P_ACTUATOR,
- P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR,
- P_TAYLOR_EVERY, P_ATTITUDE, P_ATTITUDE_WORK) = _OFFSET.values()
+(P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
+ P_LIMIT, P_DEAD_ZONE, P_LAG, P_ACTUATOR, P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD,
+ P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR, P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION,
+ P_DISTURBANCE_MODEL, P_WORK) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
 
@@ -94,41 +92,46 @@ def gust_offset(p):
     return P_GUST_TABLE
 
 
-def parameter_vector(*, inertia, mass, gravity, mass0, k3, k4, k_obs_t, pitch_limit,
-                     state_limit, reference, disturbance, attitude_header, attitude_data,
-                     attitude_work,
-                     limit=np.inf, dead_zone=0.0, lag=0.0, actuator_offset=-1,
-                     step_time=np.inf, step_size=0.0, gusts=None, weight_t=None):
+COMPONENTS = ("position", "attitude", "disturbance")   # the order of their states in x
+_BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "DISTURBANCE_MODEL"}
+
+
+def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,
+                     disturbance, blocks, limit=np.inf, dead_zone=0.0, lag=0.0,
+                     actuator_offset=-1, step_time=np.inf, step_size=0.0, gusts=None):
     """Pack the constants of one run into the flat vector ``p`` (see the layout above).
 
-    ``attitude_header`` and ``attitude_data`` are the attitude controller's block
-    (:func:`fwmav.components.base.pack_block`, laid out to start at
-    :func:`attitude_start`). The realism entries default to "off": no saturation, dead
-    zone, lag, step or gust, and the paper's unit weight of ``−e_t1``.
+    ``blocks`` maps each kind of :data:`COMPONENTS` to its laid-out block
+    (:func:`fwmav.components.base.pack_block`, placed from :func:`blocks_start`, in that
+    order). The realism entries default to "off": no saturation, dead zone, lag, step or
+    gust.
     """
     gusts = np.zeros((0, 3, 6)) if gusts is None else np.asarray(gusts, dtype=float)
-    start = attitude_start(gusts.shape[0])
-    p = np.zeros(start + attitude_header.size + attitude_data.size)
+    at = blocks_start(gusts.shape[0])
     values = dict(
-        INERTIA=inertia, MASS=mass, GRAVITY=gravity, MASS0=mass0, K3=k3, K4=k4,
-        KOBS_T=k_obs_t, WEIGHT_T=np.eye(3) if weight_t is None else weight_t,
+        INERTIA=inertia, MASS=mass, GRAVITY=gravity,
         PITCH_LIMIT=pitch_limit, STATE_LIMIT=state_limit,
         REFERENCE=np.asarray(reference, dtype=float).reshape(4, 6),
         DISTURBANCE=np.asarray(disturbance, dtype=float).reshape(4, 6),
         LIMIT=np.broadcast_to(limit, (6,)), DEAD_ZONE=np.broadcast_to(dead_zone, (6,)),
         LAG=np.broadcast_to(lag, (6,)), ACTUATOR=actuator_offset,
         STEP_TIME=np.broadcast_to(step_time, (6,)), STEP_SIZE=np.broadcast_to(step_size, (6,)),
-        GUSTS=gusts.shape[0], TAYLOR_ORDER=-1, TAYLOR_EVERY=1, ATTITUDE=start,
-        ATTITUDE_WORK=attitude_work)
+        GUSTS=gusts.shape[0], TAYLOR_ORDER=-1, TAYLOR_EVERY=1,
+        WORK=max(b.scratch_size for b in blocks.values()))
+    parts = []
+    for kind in COMPONENTS:
+        values[_BLOCK_SLOT[kind]] = at
+        parts += [blocks[kind].header, blocks[kind].data]
+        at += blocks[kind].header.size + blocks[kind].data.size
+    p = np.zeros(at)
     for name, value in values.items():
         value = np.asarray(value, dtype=float).ravel()
         p[_OFFSET[name]:_OFFSET[name] + value.size] = value
     p[P_GUST_TABLE:P_GUST_TABLE + gusts.size] = gusts.ravel()
-    p[start:start + attitude_header.size] = attitude_header
-    p[start + attitude_header.size:] = attitude_data
+    p[blocks_start(gusts.shape[0]):] = np.concatenate(parts)
     return p
 
 
-def attitude_start(n_gusts):
-    """Index in ``p`` of the attitude controller's block, after ``n_gusts`` gust components."""
+def blocks_start(n_gusts):
+    """Index in ``p`` of the components' blocks, after ``n_gusts`` gust components."""
     return P_GUST_TABLE + 18 * int(n_gusts)

@@ -6,7 +6,7 @@ plus seeded white noise — computes the command and the rates of its own states
 (observers, RBF weights, high-gain observer), and
 
 - the command is held (zero-order hold) until ``t_{k+1}``, while the plant and its
-  actuators are integrated in continuous time (:func:`.dynamics.held_rhs`, adaptive
+  actuators are integrated in continuous time (the loop's ``held_rhs``, adaptive
   Dormand–Prince, :mod:`fwmav.engine.explicit`);
 - the controller states advance by one forward-Euler step, ``x_c ← x_c + T ẋ_c``, the
   discretisation an embedded implementation of the paper's observers would run.
@@ -19,16 +19,15 @@ from numba import njit
 from ..disturbances import taylor_coefficients_into
 from ..engine.common import GUARD_BASE, SUCCESS
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
-from ..vehicle.kinematics import euler_trig
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS
-from .dynamics import CONTROLLER_DIVERGED, plant_into, work_size
-from .layout import (OBS_T, P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
-                     P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, Q, gust_offset)
+from .dynamics import CONTROLLER_DIVERGED, work_size
+from .layout import (P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER,
+                     P_TAYLOR_T0, PLANT_SIZE, gust_offset)
 
 
 @njit(cache=True, error_model="numpy")
-def run_sampled(control, rhs_held, guard, x0, p, period, n_samples, per_output, noise, delay,
-                controller_end, rtol, atol, max_steps):
+def run_sampled(control, plant, rhs_held, guard, x0, p, period, n_samples, per_output, noise,
+                delay, controller_end, rtol, atol, max_steps):
     """Simulate ``n_samples`` sample periods; record every ``per_output``-th sample.
 
     Parameters
@@ -36,9 +35,11 @@ def run_sampled(control, rhs_held, guard, x0, p, period, n_samples, per_output, 
     control : cfunc
         The controllers of the loop on a measurement (``compose(...).control()``,
         signature :data:`.dynamics.CONTROL_SIGNATURE`).
-    rhs_held, guard : cfunc
-        :func:`.dynamics.held_rhs` and :data:`.dynamics.guard` (passed in, so that this
-        function is compiled once for every loop and cached by numba).
+    plant, rhs_held, guard : cfunc
+        The loop's plant under the command in ``sig`` (for the recorded signals), its
+        plant under the command held in ``p[P_HOLD:P_HOLD+6]`` (``f(t, x, p) -> ẋ``) and
+        :data:`.dynamics.guard` (passed in, so that this function is compiled once for
+        every loop and cached by numba).
     x0 : ndarray (n,)
         Initial closed-loop state.
     p : ndarray
@@ -55,7 +56,7 @@ def run_sampled(control, rhs_held, guard, x0, p, period, n_samples, per_output, 
     delay : int
         Sensor delay in samples.
     controller_end : int
-        End of the controller states ``x[OBS_T:controller_end]``.
+        End of the controller states ``x[PLANT_SIZE:controller_end]``.
     rtol, atol, max_steps
         Tolerances of the plant integration and the step budget per period.
 
@@ -100,7 +101,7 @@ def run_sampled(control, rhs_held, guard, x0, p, period, n_samples, per_output, 
         control(t, y, x, p, dx, sig, work)
         if k % per_output == 0:
             j = k // per_output
-            plant_into(t, x, euler_trig(x[Q:Q + 3]), sig, SIG_U_CMD, p, scratch, sig, work)
+            plant(t, x, p, scratch, sig, work)
             X[j] = x
             U_cmd[j] = sig[SIG_U_CMD:SIG_U_CMD + 6]
             U[j] = sig[SIG_U:SIG_U + 6]
@@ -114,7 +115,7 @@ def run_sampled(control, rhs_held, guard, x0, p, period, n_samples, per_output, 
         if status != SUCCESS:
             return X, U_cmd, U, D, D_hat, status, t_reached, stats
         diverged = False
-        for i in range(OBS_T, controller_end):
+        for i in range(PLANT_SIZE, controller_end):
             x[i] += period * dx[i]
             diverged |= not np.isfinite(x[i])
         g = guard(t + period, x, p)

@@ -1,10 +1,12 @@
 """Components of the closed loop, and the registry of the built-in ones.
 
 A component is one class (:mod:`.base`): it declares its file table, states and
-parameters, and provides a compiled law. The paper's attitude controllers are
-registered here by name; any other is named in a scenario by reference,
-``"path/to/file.py:Class"`` (relative to the scenario file) or ``"package.module:Class"``
-(:mod:`.registry`). docs/extending.md is the contract.
+parameters, and provides a compiled law. There are three kinds, each a base class here:
+the attitude controller, the position controller and a disturbance that depends on time
+and the plant state. The paper's controllers are registered by name
+(:mod:`.registry`); any other is named in a scenario by reference,
+``"path/to/file.py:Class"`` (relative to the scenario file) or ``"package.module:Class"``.
+docs/extending.md is the contract.
 """
 from .base import Component, Context, Param, State, compiled
 
@@ -25,4 +27,29 @@ class AttitudeController(Component):
     equation = ""
 
 
-__all__ = ["AttitudeController", "Component", "Context", "Param", "State", "compiled"]
+class PositionController(Component):
+    """A position controller: the measured plant state in, the forces out.
+
+    ``update(t, y, trig, ref, **declared)`` returns ``(force, d_hat)``: the commanded
+    forces in the body frame (N) and its estimate of the disturbance forces (NaN where it
+    has none). ``ref`` is the position reference (79): value, rate and acceleration,
+    three 3-tuples; the rest is as for :class:`AttitudeController`.
+    """
+    kind = "position"
+    equation = ""
+
+
+class Disturbance(Component):
+    """A disturbance that depends on time and the plant state (wind, aerodynamic damping).
+
+    ``update(t, x, trig, **declared)`` returns ``(torque, force)``, two 3-tuples: the
+    disturbance torques (N m) and forces (N, inertial frame), added to the scenario's
+    disturbance (80). ``x`` is the true plant state (12), ``trig`` the sines and cosines
+    of its angles. It may declare states (integrated with the plant) and parameters.
+    """
+    kind = "disturbance"
+    equation = ""
+
+
+__all__ = ["AttitudeController", "Component", "Context", "Disturbance", "Param",
+           "PositionController", "State", "compiled"]

@@ -69,7 +69,8 @@ class Context:
     """What a component's hooks may read when a run is built.
 
     ``y0``: the plant state at t = 0 (angles, rates, position, velocity);
-    ``reference0``: value, rate and acceleration of the attitude reference at t = 0.
+    ``reference0``: value, rate and acceleration at t = 0 of the reference of the
+    component's loop (attitude (78) or position (79)).
     """
     scenario: object
     vehicle: object
@@ -238,7 +239,8 @@ def update_arguments(component):
     return names
 
 
-FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref")}
+FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y", "trig", "ref"),
+                   "disturbance": ("t", "x", "trig")}
 
 
 def check_update(component, kind):

@@ -1,6 +1,6 @@
 """Which component a scenario names: a built-in by name, any other by reference.
 
-``controller = "pd"`` names a built-in (:data:`BUILT_IN`). Any other value is a
+``controller = "pd"`` names a built-in (:data:`BUILT_IN`, by kind). Any other value is a
 reference to a class:
 
 - ``"paper_pd.py:PaperPD"``: a file, relative to the directory of the scenario file
@@ -19,26 +19,35 @@ import sys
 from pathlib import Path
 
 from ..errors import ConfigError
-from . import AttitudeController
+from . import AttitudeController, Disturbance, PositionController
 from .base import check_update
 
-#: The registered attitude controllers, by the name a scenario gives.
+#: The registered components of each kind, by the name a scenario gives.
 BUILT_IN = {
-    "pd": "fwmav.controllers.pd:PD",
-    "model-based": "fwmav.controllers.model_based:ModelBased",
-    "nn-full-state": "fwmav.controllers.nn_full_state:NNFullState",
-    "nn-output-feedback": "fwmav.controllers.nn_output_feedback:NNOutputFeedback",
+    "attitude": {
+        "pd": "fwmav.controllers.pd:PD",
+        "model-based": "fwmav.controllers.model_based:ModelBased",
+        "nn-full-state": "fwmav.controllers.nn_full_state:NNFullState",
+        "nn-output-feedback": "fwmav.controllers.nn_output_feedback:NNOutputFeedback",
+    },
+    "position": {"model-based": "fwmav.controllers.position:ModelBasedPosition"},
+    "disturbance": {"none": "fwmav.disturbances:NoDisturbance"},
 }
+BASES = {"attitude": AttitudeController, "position": PositionController,
+         "disturbance": Disturbance}
+#: What each kind is called in messages, and the key of its scenario table that names it.
+WORDS = {"attitude": "attitude controller", "position": "position controller",
+         "disturbance": "disturbance model"}
 
 
-def is_reference(value):
+def is_reference(value, kind="attitude"):
     """True for a ``module:Class`` or ``file.py:Class`` reference (not a built-in name)."""
-    return isinstance(value, str) and ":" in value and value not in BUILT_IN
+    return isinstance(value, str) and ":" in value and value not in BUILT_IN[kind]
 
 
-def resolve_reference(value, base_dir):
+def resolve_reference(value, base_dir, kind="attitude"):
     """The reference ``value`` with a relative file path made absolute from ``base_dir``."""
-    if not is_reference(value):
+    if not is_reference(value, kind):
         return value
     where, _, cls = value.rpartition(":")
     if where.endswith(".py") or "/" in where or "\\" in where:
@@ -51,7 +60,7 @@ def resolve_reference(value, base_dir):
 
 def _module_from_file(path):
     if not path.is_file():
-        raise ConfigError(f"controller file {path} does not exist")
+        raise ConfigError(f"component file {path} does not exist")
     digest = hashlib.sha256(str(path).encode()).hexdigest()[:12]
     name = f"fwmav_user_{path.stem.replace('-', '_')}_{digest}"
     if name in sys.modules:
@@ -63,23 +72,24 @@ def _module_from_file(path):
         spec.loader.exec_module(module)
     except Exception as exc:
         del sys.modules[name]
-        raise ConfigError(f"controller file {path} failed to import: "
+        raise ConfigError(f"component file {path} failed to import: "
                           f"{type(exc).__name__}: {exc}") from exc
     return module
 
 
 @functools.cache
-def load(reference):
-    """The component class that ``reference`` (a built-in name or a resolved reference)
-    names, checked against its contract; :class:`ConfigError` if it cannot be."""
-    target = BUILT_IN.get(reference, reference)
-    if ":" not in target:
-        raise ConfigError(f"unknown attitude controller {reference!r}: give one of "
-                          f"{', '.join(BUILT_IN)}, or a reference 'file.py:Class' or "
+def load(reference, kind="attitude"):
+    """The component class of ``kind`` that ``reference`` (a built-in name or a resolved
+    reference) names, checked against its contract; :class:`ConfigError` if it cannot be."""
+    built_in, words = BUILT_IN[kind], WORDS[kind]
+    target = built_in.get(reference, reference)
+    if not isinstance(target, str) or ":" not in target:
+        raise ConfigError(f"unknown {words} {reference!r}: give one of "
+                          f"{', '.join(built_in)}, or a reference 'file.py:Class' or "
                           f"'module:Class'")
     where, _, cls_name = target.rpartition(":")
     if not where or not cls_name:
-        raise ConfigError(f"controller {reference!r} must name a file or module and a class: "
+        raise ConfigError(f"{words} {reference!r} must name a file or module and a class: "
                           f"'file.py:Class' or 'module:Class'")
     if where.endswith(".py") or "/" in where:
         module = _module_from_file(Path(where))
@@ -87,24 +97,25 @@ def load(reference):
         try:
             module = importlib.import_module(where)
         except ImportError as exc:
-            raise ConfigError(f"cannot import {where!r} for controller {reference!r}: "
+            raise ConfigError(f"cannot import {where!r} for {words} {reference!r}: "
                               f"{exc}") from None
     cls = getattr(module, cls_name, None)
     if cls is None:
-        raise ConfigError(f"{where} has no class {cls_name!r} (controller {reference!r})")
-    if not (isinstance(cls, type) and issubclass(cls, AttitudeController)):
+        raise ConfigError(f"{where} has no class {cls_name!r} ({words} {reference!r})")
+    base = BASES[kind]
+    if not (isinstance(cls, type) and issubclass(cls, base)):
         raise ConfigError(f"{reference!r} is not a subclass of "
-                          f"fwmav.components.AttitudeController")
+                          f"fwmav.components.{base.__name__}")
     if cls.Table is None:
-        raise ConfigError(f"{cls.__name__} declares no Table (the keys of its [attitude] "
-                          f"table; an empty fwmav.schema.Table subclass if it has none)")
-    check_update(cls, "attitude")
+        raise ConfigError(f"{cls.__name__} declares no Table (the keys of its table in a "
+                          f"scenario; an empty fwmav.schema.Table subclass if it has none)")
+    check_update(cls, kind)
     return cls
 
 
-def component_name(reference):
-    """The name tables and figures give a controller: a built-in's, or its class's."""
-    if reference in BUILT_IN:
+def component_name(reference, kind="attitude"):
+    """The name tables and figures give a component: a built-in's, or its class's."""
+    if reference in BUILT_IN[kind]:
         return reference
-    cls = load(reference)
+    cls = load(reference, kind)
     return cls.name or cls.__name__

@@ -68,3 +68,56 @@ def position_control(x1, x2, x1d, dx1d, ddx1d, z, q_r, mass, gravity, k3, k4, k_
     u, dz, d_hat = position_control_t(x1, x2, x1d, dx1d, ddx1d, z, euler_trig(q_r), mass,
                                       gravity, rows(k3), rows(k4), rows(k_obs), rows(e1_weight))
     return np.array(u), np.array(dz), np.array(d_hat)
+
+
+# ---- the component: (73) with (67)-(69) as a scenario names it ("model-based") --------
+
+from ..components import Param, PositionController, State, compiled  # noqa: E402
+from ..linalg3 import load3, store3  # noqa: E402
+from ..observers.disturbance import observer_start  # noqa: E402
+from ..schema import scenario as _schema  # noqa: E402
+
+
+@compiled
+def model_based_position_update(t, y, trig, ref, observer, observer_rate, mass, gravity, K3,
+                                K4, observer_gain, e1_weight):
+    """(73) with the observer (67)-(69) on the measured position, velocity and angles."""
+    xd, dxd, ddxd = ref
+    force, dz, d_hat = position_control_t(
+        load3(y, 6), load3(y, 9), xd, dxd, ddxd, load3(observer), trig, mass, gravity,
+        rows(K3), rows(K4), rows(observer_gain), rows(e1_weight))
+    store3(observer_rate, dz)
+    return force, d_hat
+
+
+class ModelBasedPosition(PositionController):
+    """Model-based position control (73) with the disturbance observer (67)-(69)."""
+    name = "model-based"
+    equation = "(73)"
+    Table = _schema.Position
+    states = {"observer": State(3, "disturbance observer state ê_t3 of (69)")}
+    parameters = {
+        "mass": Param((), "the controller's model of m", "kg"),
+        "gravity": Param((), "g", "m/s^2"),
+        "K3": Param((3, 3), "K_3 of (65)", "1/s"),
+        "K4": Param((3, 3), "K_4 of (73)", "N s/m"),
+        "observer_gain": Param((3, 3), "gain K_d of the observer (67)-(69)", "N s/m"),
+        "e1_weight": Param((3, 3), "weight P_t of -P_t e_t1 in (73)", "N/m"),
+    }
+    update = model_based_position_update
+
+    @classmethod
+    def values(cls, table, context):
+        from ..schema.base import matrix
+        values = {n: matrix(getattr(table, n)) for n in ("K3", "K4", "observer_gain",
+                                                         "e1_weight")}
+        values.update(mass=context.scenario.model_error.mass_scale * context.vehicle.mass,
+                      gravity=context.vehicle.gravity)
+        return values
+
+    @classmethod
+    def initial(cls, table, context, values):
+        # The observer starts from D̂_t(0) = 0: ê_t3(0) = −K_d e_t2(0) (67).
+        y0, ref = context.y0, context.reference0
+        return {"observer": observer_start(values["observer_gain"], values["K3"], y0[6:9],
+                                           y0[9:12], *ref)}

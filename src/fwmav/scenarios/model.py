@@ -16,7 +16,8 @@ from typing import Literal
 
 import numpy as np
 
-from ..components.registry import BUILT_IN, component_name, is_reference, load, resolve_reference
+from ..components.registry import (BUILT_IN, WORDS, component_name, is_reference, load,
+                                   resolve_reference)
 from ..config import read_toml, resolve_data_file
 from ..errors import ConfigError
 from ..schema import scenario as schema
@@ -121,6 +122,10 @@ class Scenario:
     disturbance_extras: DisturbanceExtras = field(default_factory=DisturbanceExtras)
     overrides: tuple = ()
     attitude: object = None
+    position_controller: str = "model-based"
+    position: object = None
+    disturbance_model: str = "none"
+    disturbance_table: object = None
 
     @property
     def label(self):
@@ -143,6 +148,12 @@ class Scenario:
         """The attitude controller's name in tables and figures."""
         return component_name(self.attitude_controller)
 
+    @property
+    def components(self):
+        """The references of the attitude and position controllers and the disturbance
+        model (:func:`fwmav.closed_loop.compose.compose`)."""
+        return self.attitude_controller, self.position_controller, self.disturbance_model
+
 
 def _short(value):
     """A compact text of a TOML value for labels (``1e+04``, ``[0.9, 1, 1.1]``)."""
@@ -164,54 +175,104 @@ def _sinusoids(table):
                      for key in ("amplitude", "frequency", "phase", "offset")])
 
 
-@functools.cache
-def scenario_model(reference):
-    """The model of a scenario file whose ``[attitude]`` names the component ``reference``.
+#: Where a scenario names each kind of component: (table path, key).
+SLOTS = {"attitude": (("attitude",), "controller"), "position": (("position",), "controller"),
+         "disturbance": (("disturbance", "model"), "component")}
+_DEFAULTS = {"position": "model-based", "disturbance": "none"}
 
-    The built-ins share :class:`fwmav.schema.scenario.ScenarioFile` (a tagged union on
-    ``controller``); a user's component gets the same file format with its own
-    ``Table`` as ``[attitude]``.
-    """
-    if reference in BUILT_IN:
-        return ScenarioFile
+
+def _with_table(model, path, table, description):
+    """``model`` with the table at ``path`` (a tuple of keys) replaced by ``table``."""
     from pydantic import Field, create_model
-    component = load(reference)
-    table = create_model(component.__name__, __base__=component.Table,
-                         __doc__=component.Table.__doc__ or component.__doc__,
-                         controller=(Literal[reference], Field(
-                             description="the attitude controller: a reference to the "
-                                         "component")))
-    return create_model("ScenarioFile", __base__=ScenarioFile, __doc__=ScenarioFile.__doc__,
-                        attitude=(table, Field(description="the attitude controller")))
+    if len(path) > 1:
+        inner = model.model_fields[path[0]].annotation
+        table = _with_table(inner, path[1:], table, description)
+        description = model.model_fields[path[0]].description
+    return create_model(model.__name__, __base__=model, __doc__=model.__doc__,
+                        **{path[0]: (table, Field(default_factory=table,
+                                                  description=description)
+                                     if model.model_fields[path[0]].default_factory
+                                     else Field(description=description))})
+
+
+@functools.cache
+def scenario_model(attitude, position="model-based", disturbance="none"):
+    """The model of a scenario file that names these components (built-in names or
+    resolved references).
+
+    The paper's share :class:`fwmav.schema.scenario.ScenarioFile` (a tagged union on the
+    attitude ``controller``); a user's component gets the same file format with its own
+    ``Table`` in its place (``[attitude]``, ``[position]`` or ``[disturbance.model]``).
+    """
+    from pydantic import Field, create_model
+    model = ScenarioFile
+    for kind, reference in zip(SLOTS, (attitude, position, disturbance)):
+        if not is_reference(reference, kind):
+            continue
+        component = load(reference, kind)
+        path, key = SLOTS[kind]
+        table = create_model(component.__name__, __base__=component.Table,
+                             __doc__=component.Table.__doc__ or component.__doc__,
+                             **{key: (Literal[reference], Field(
+                                 description=f"the {WORDS[kind]}: a reference"))})
+        model = _with_table(model, path, table, f"the {WORDS[kind]}")
+    return model
+
+
+def _named(data, path, key):
+    table = data
+    for k in path:
+        table = table.get(k) if isinstance(table, Mapping) else None
+    return table.get(key) if isinstance(table, Mapping) else None
+
+
+def component_references(data, source):
+    """``{kind: what the scenario names}`` for each kind of component, a user's reference
+    resolved from the directory of ``source``; None where the file names none."""
+    base = Path(str(source)).parent if source != "scenario" else Path.cwd()
+    out = {}
+    for kind, (path, key) in SLOTS.items():
+        value = _named(data, path, key)
+        out[kind] = resolve_reference(value, base, kind) if is_reference(value, kind) \
+            else value
+    return out
 
 
 def controller_reference(data, source):
-    """The ``[attitude] controller`` of parsed TOML, a user reference resolved from the
-    directory of ``source``; None if there is none (validation reports it)."""
-    attitude = data.get("attitude") if isinstance(data, Mapping) else None
-    controller = attitude.get("controller") if isinstance(attitude, Mapping) else None
-    if not is_reference(controller):
-        return controller
-    base = Path(str(source)).parent if source != "scenario" else Path.cwd()
-    return resolve_reference(controller, base)
+    """The ``[attitude] controller`` of parsed TOML (see :func:`component_references`)."""
+    return component_references(data, source)["attitude"]
+
+
+def _set(data, path, key, value):
+    data = dict(data)
+    if len(path) == 1:
+        data[path[0]] = {**data[path[0]], key: value}
+    else:
+        data[path[0]] = _set(data[path[0]], path[1:], key, value)
+    return data
 
 
 def scenario_from_dict(data, source="scenario"):
     """Validate parsed TOML against the scenario file format (:func:`scenario_model`) and
     build the :class:`Scenario`; :class:`ConfigError` naming ``source``, the table and
-    the key. A user's controller is loaded here, from its reference."""
-    reference = controller_reference(data, source)
-    model = ScenarioFile
-    if isinstance(reference, str) and reference not in BUILT_IN and not is_reference(reference):
-        raise ConfigError(f"{source}: [attitude] controller must be one of "
-                          f"{', '.join(map(repr, BUILT_IN))}, or a component given as "
-                          f"'file.py:Class' or 'module:Class'; got {reference!r}")
-    if is_reference(reference):
-        try:
-            model = scenario_model(reference)
-        except ConfigError as exc:
-            raise ConfigError(f"{source}: [attitude] controller: {exc}") from None
-        data = {**data, "attitude": {**data["attitude"], "controller": reference}}
+    the key. A user's components are loaded here, from their references."""
+    refs = component_references(data, source)
+    for kind, reference in refs.items():
+        path, key = SLOTS[kind]
+        where = f"[{'.'.join(path)}] {key}"
+        if isinstance(reference, str) and reference not in BUILT_IN[kind] \
+                and not is_reference(reference, kind):
+            raise ConfigError(f"{source}: {where} must be one of "
+                              f"{', '.join(map(repr, BUILT_IN[kind]))}, or a component given "
+                              f"as 'file.py:Class' or 'module:Class'; got {reference!r}")
+        if is_reference(reference, kind):
+            try:
+                load(reference, kind)
+            except ConfigError as exc:
+                raise ConfigError(f"{source}: {where}: {exc}") from None
+            data = _set(data, path, key, reference)
+    model = scenario_model(*(r if is_reference(r, k) else _DEFAULTS.get(k, "pd")
+                             for k, r in refs.items()))
     file = validate(model, data, source)
     meta, att, pos = file.scenario, file.attitude, file.position
     network = None
@@ -221,6 +282,7 @@ def scenario_from_dict(data, source="scenario"):
                           float(net.width), vector(net.gamma), vector(net.sigma))
     nominal = getattr(att, "nominal_model", None) or schema.NominalModel()
     component = load(att.controller)
+    model_table = file.disturbance.model
     hgo = getattr(att, "high_gain_observer", None) or schema.HighGainObserver()
     rate = file.control.sample_rate
     return Scenario(
@@ -231,7 +293,9 @@ def scenario_from_dict(data, source="scenario"):
         attitude_controller=att.controller,
         attitude_gains=_gains(att, [n for n, p in component.parameters.items()
                                     if p.shape == (3, 3) and n in type(att).model_fields]),
-        position_gains=_gains(pos, POSITION_GAINS),
+        position_gains=_gains(pos, [n for n, p in load(pos.controller, "position")
+                                    .parameters.items()
+                                    if p.shape == (3, 3) and n in type(pos).model_fields]),
         network=network,
         nominal_inertia=nominal.inertia if isinstance(nominal.inertia, str)
         else matrix(nominal.inertia),
@@ -249,6 +313,10 @@ def scenario_from_dict(data, source="scenario"):
         model_error=model_error_from(file.model_error),
         disturbance_extras=disturbance_extras_from(file.disturbance),
         attitude=att,
+        position_controller=pos.controller,
+        position=pos,
+        disturbance_model=model_table.component,
+        disturbance_table=model_table,
     )
 
 
@@ -275,18 +343,23 @@ def apply_overrides(data, overrides):
 def check_override_names(overrides, data, source):
     """Refuse a name in ``overrides`` that the scenario does not have (it would change
     nothing) or that names a table; the names come from the declaration."""
-    attitude = data.get("attitude")
-    controller = overrides.get("attitude.controller",
-                               attitude.get("controller") if isinstance(attitude, dict) else None)
-    controller = controller_reference({"attitude": {"controller": controller}}, source)
-    if controller not in ATTITUDE_CONTROLLERS:
-        if not is_reference(controller):
-            return                  # validation reports the controller itself
-        try:
-            load(controller)
-        except ConfigError:
-            return                  # ... and a reference that does not load
-    known, tables = scenario_fields(controller), scenario_tables(controller)
+    named = apply_overrides(data, {k: v for k, v in overrides.items()
+                                   if k in ("attitude.controller", "position.controller",
+                                            "disturbance.model.component")})
+    refs = component_references(named, source)
+    for kind, reference in refs.items():
+        reference = reference if reference is not None else _DEFAULTS.get(kind)
+        if reference not in BUILT_IN[kind]:
+            if not is_reference(reference, kind):
+                return              # validation reports the component itself
+            try:
+                load(reference, kind)
+            except ConfigError:
+                return              # ... and a reference that does not load
+        refs[kind] = reference
+    controller = refs["attitude"]
+    others = (refs["position"], refs["disturbance"])
+    known, tables = scenario_fields(controller, *others), scenario_tables(controller, *others)
     for name in map(str, overrides):
         if name in tables:
             example = next(k for k in known if k.startswith(name + ".")

@@ -20,22 +20,24 @@ def _choose(controller):
     return lambda tagged: tagged.members.get(controller)
 
 
-def _model(controller):
-    if controller in ATTITUDE_CONTROLLERS:
+def _model(components):
+    if components[0] in ATTITUDE_CONTROLLERS and components[1:] in ((), ("model-based",),
+                                                                    ("model-based", "none")):
         return ScenarioFile
     from ..scenarios.model import scenario_model    # a user's component (a reference)
-    return scenario_model(controller)
+    return scenario_model(*components)
 
 
-def scenario_fields(controller):
+def scenario_fields(controller, *others):
     """``{dotted name: field}`` of every value a scenario with this attitude controller
-    (a built-in name or a resolved reference to a component) has."""
-    return leaves(_model(controller), _choose(controller))
+    (a built-in name or a resolved reference to a component) has; ``others``: its position
+    controller and disturbance model, if not the built-in ones."""
+    return leaves(_model((controller,) + others), _choose(controller))
 
 
-def scenario_tables(controller):
+def scenario_tables(controller, *others):
     """The dotted names of the tables of such a scenario (``attitude``, ``sensors``, …)."""
-    return tables(_model(controller), _choose(controller))
+    return tables(_model((controller,) + others), _choose(controller))
 
 
 def vehicle_fields():

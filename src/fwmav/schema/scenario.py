@@ -133,11 +133,21 @@ class DisturbanceLoop(Sinusoid):
     gust: Optional[Gust] = Field(None, description="random gusts; none: no gusts")
 
 
+class NoDisturbanceModel(Table):
+    """``[disturbance.model]``: a disturbance that depends on time and the plant state,
+    added to the sinusoids (80), steps and gusts; ``component = "file.py:Class"`` names
+    one (docs/extending.md) and the other keys are its own."""
+    component: Literal["none"] = Field("none", description="the disturbance model: none, or "
+                                                           "a reference 'file.py:Class'")
+
+
 class Disturbance(Table):
     """``[disturbance]``: torques D_r (N m) and forces D_t (N) acting on the vehicle."""
     attitude: DisturbanceLoop = Field(default_factory=DisturbanceLoop,
                                       description="torques, N m")
     position: DisturbanceLoop = Field(default_factory=DisturbanceLoop, description="forces, N")
+    model: NoDisturbanceModel = Field(default_factory=NoDisturbanceModel,
+                                      description="a disturbance of time and the plant state")
 
 
 class Initial(Table):

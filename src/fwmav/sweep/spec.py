@@ -190,8 +190,9 @@ def check_fields(spec):
     from ..scenarios.model import load_scenario
     from ..schema.fields import nearest_field, scenario_fields, value_problem, vehicle_fields
     for scenario in spec.scenarios:
-        controller = load_scenario(scenario).attitude_controller
-        known = {**scenario_fields(controller), **vehicle_fields()}
+        components = load_scenario(scenario).components
+        controller = components[0]
+        known = {**scenario_fields(*components), **vehicle_fields()}
         for name, p in spec.parameters.items():
             where = f'{spec.source}: [parameters."{name}"]'
             if name not in known:
