@@ -9,6 +9,10 @@ Observer", IEEE Trans. Cybernetics 47(10), 2017.
 """
 __all__ = ["simulate", "load_scenario", "load_vehicle", "__version__"]
 
+from . import cache as _cache
+
+_cache.configure_numba()     # before any compiled function of fwmav is defined (fwmav.cache)
+
 
 def _version():
     """The installed distribution's version (pyproject.toml), read from its metadata."""

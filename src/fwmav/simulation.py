@@ -1,4 +1,4 @@
-"""Run a scenario on a vehicle: build the parameters and initial state, integrate, record.
+"""Run a scenario on a vehicle: build the run (:mod:`.closed_loop.build`), integrate, record.
 
 >>> from fwmav import simulate
 >>> result = simulate("paper-model-based", "hummingbird-robot")   # doctest: +SKIP
@@ -7,148 +7,27 @@
 import math
 import numbers
 import os
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from .closed_loop import dynamics
-from .closed_loop.compose import checked, compose
-from .closed_loop.layout import (COMPONENTS, DQ, DQT, P_DISTURBANCE, P_GUSTS, P_TAYLOR_EVERY,
+from .closed_loop.build import (STATE_LIMIT, Run, build_run, python_controllers,  # noqa: F401
+                                state_count)
+from .closed_loop.layout import (DQ, DQT, P_DISTURBANCE, P_GUSTS, P_TAYLOR_EVERY,
                                  P_TAYLOR_ORDER, PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER,
-                                 blocks_start, gust_offset, parameter_vector)
-from .components.base import ATOL_PER_RTOL, Context, pack_block
+                                 blocks_start, gust_offset)
+from .components.base import is_compiled
 from .components.registry import load
-from .disturbances import gust_table, smooth_omega_max, taylor_span
+from .disturbances import smooth_omega_max, taylor_span
 from .engine import radau as engine
 from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
 from .interrupt import compiled_code
 from .references import sinusoid_samples
-from .scenarios.controller_model import controller_inertia, high_gain_epsilon, nominal_inertia
 from .scenarios.model import Scenario, load_scenario
 from .status import Outcome, describe
 from .vehicle.model import Vehicle, load_vehicle
-
-STATE_LIMIT = 1e6        # |plant state| beyond which a run is called diverged
-
-
-PLANT_STATES = ("roll", "pitch", "yaw", "roll_rate", "pitch_rate", "yaw_rate",
-                "x", "y", "z", "vx", "vy", "vz")
-
-
-@dataclass(frozen=True)
-class Run:
-    """Everything the integrator needs for one scenario on one vehicle.
-
-    ``state_names`` names every entry of the closed-loop state (the plant's, then each
-    component's declared states, ``position.observer[0]``, ``attitude.weights[17]``, …,
-    then ``actuator[i]``); ``atol`` is each one's absolute tolerance per unit of rtol;
-    ``controller_end`` ends the controllers' states ``x[PLANT_SIZE:controller_end]``.
-    """
-    scenario: Scenario
-    vehicle: Vehicle
-    p: np.ndarray
-    x0: np.ndarray
-    t: np.ndarray
-    state_names: tuple
-    atol: np.ndarray
-    controller_end: int
-
-    @property
-    def loop(self):
-        """The compiled closed loop of the scenario's components (:mod:`.closed_loop.compose`)."""
-        return compose(*self.scenario.components)
-
-    def states(self, prefix):
-        """The indices in ``x`` of the states whose names start with ``prefix``
-        (``"attitude.observer"``, ``"attitude."``, ``"actuator"``), as a slice."""
-        at = [i for i, n in enumerate(self.state_names) if n.startswith(prefix)]
-        if not at or at != list(range(at[0], at[-1] + 1)):
-            raise KeyError(f"no contiguous states named {prefix}...: {self.state_names}")
-        return slice(at[0], at[-1] + 1)
-
-    def evaluate(self, t, x, dx):
-        """The continuous-time loop at ``(t, x)``: ``ẋ`` into ``dx``; returns
-        ``(u_cmd, u_applied, D, D̂)``, NaN in ``D̂`` where a controller has no observer."""
-        with compiled_code():
-            return checked(self.scenario.components, lambda f: f,
-                           self.loop.evaluate_values, float(t), x, self.p, dx)
-
-
-def _blocks(scenario, vehicle, n_gusts):
-    """Each component's states and parameters, laid out from its declarations, in the
-    order of :data:`~fwmav.closed_loop.layout.COMPONENTS` from the end of the plant state
-    (states) and of the gust table (parameters)."""
-    ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
-    y0 = np.array(scenario.initial, dtype=float)
-    loops = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3)}
-    tables = {"position": scenario.position, "attitude": scenario.attitude,
-              "disturbance": scenario.disturbance_table}
-    refs = dict(zip(("attitude", "position", "disturbance"), scenario.components))
-    blocks, x_at, p_at = {}, PLANT_SIZE, blocks_start(n_gusts)
-    for kind in COMPONENTS:
-        component, table, at = load(refs[kind], kind), tables[kind], loops[kind]
-        context = Context(scenario, vehicle, y0.copy(),
-                          (ref[at].copy(), dref[at].copy(), ddref[at].copy()))
-        values = component.values(table, context)
-        block = pack_block(component, values, component.dims(table, context),
-                           component.initial(table, context, values), x_at, p_at)
-        blocks[kind] = block
-        x_at += block.state_size
-        p_at += block.header.size + block.data.size
-    return blocks
-
-
-def _gusts(scenario):
-    extra = scenario.disturbance_extras
-    return (gust_table(extra.gust_std, extra.gust_band, extra.gust_components, extra.gust_seed)
-            if np.any(extra.gust_std > 0) else None)
-
-
-def build_run(scenario, vehicle):
-    """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
-    act = scenario.actuators
-    extra = scenario.disturbance_extras
-    gusts = _gusts(scenario)
-    blocks = _blocks(scenario, vehicle, 0 if gusts is None else gusts.shape[0])
-    sizes = [blocks[k].state_size for k in COMPONENTS]
-    controller_end = PLANT_SIZE + blocks["position"].state_size + blocks["attitude"].state_size
-    end = PLANT_SIZE + sum(sizes)
-    n = end + (6 if act.has_lag else 0)
-    p = parameter_vector(
-        inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity, limit=act.limit,
-        dead_zone=act.dead_zone, lag=act.lag, actuator_offset=end if act.has_lag else -1,
-        step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
-        pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
-        reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks)
-
-    x0 = np.zeros(n)
-    x0[:PLANT_SIZE] = scenario.initial
-    x0[PLANT_SIZE:end] = np.concatenate([blocks[k].initial for k in COMPONENTS])
-    names = (PLANT_STATES
-             + tuple(f"{k}.{name}" for k in COMPONENTS for name in blocks[k].state_names)
-             + (tuple(f"actuator[{i}]" for i in range(6)) if act.has_lag else ()))
-    atol = np.concatenate([np.full(PLANT_SIZE, ATOL_PER_RTOL)]
-                          + [np.asarray(blocks[k].state_atol, dtype=float) for k in COMPONENTS]
-                          + [np.full(n - end, ATOL_PER_RTOL)])
-    if act.has_lag:
-        # The actuators start in steady state at the first command (dead zone, saturation).
-        with compiled_code():
-            u0, _ = checked(scenario.components, lambda f: f,
-                            compose(*scenario.components).control_values,
-                            0.0, x0, x0, p, np.zeros(n))
-        x0[end:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
-                           -act.limit, act.limit)
-    n_out = int(round(scenario.duration / scenario.output_step))
-    t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
-    return Run(scenario, vehicle, p, x0, t, names, atol, controller_end)
-
-
-def state_count(scenario, vehicle):
-    """Length of the closed-loop state of ``scenario`` on ``vehicle``."""
-    blocks = _blocks(scenario, vehicle, 0)
-    return (PLANT_SIZE + sum(b.state_size for b in blocks.values())
-            + (6 if scenario.actuators.has_lag else 0))
 
 
 def _as_scenario(s):
@@ -230,6 +109,15 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
             f"{round(steps) * scenario.output_step:g} s (give a duration of "
             f"{math.floor(steps) * scenario.output_step:g} or "
             f"{math.ceil(steps) * scenario.output_step:g} s)")
+    if scenario.sample_rate is None:
+        python = [load(r, k).__name__ for r, k in zip(scenario.components[:2],
+                                                       ("attitude", "position"))
+                  if not is_compiled(load(r, k))]
+        if python:
+            raise ConfigError(
+                f"{scenario.name}: {', '.join(python)} is plain Python (its update is not "
+                f"compiled): it runs only in a sampled-data scenario, called once per sample; "
+                f"set [control] sample_rate, or compile it with @fwmav.components.compiled")
     rtol = scenario.rtol if rtol is None else _finite(rtol, "rtol")
     if not MIN_RTOL <= rtol < 1:
         raise ConfigError(f"rtol must be in [{MIN_RTOL:g}, 1), got {rtol:g}")
@@ -304,12 +192,14 @@ def simulate_sampled(run, rtol, callback=None):
                          p[gust_offset(p):blocks_start(p[P_GUSTS])]),
         1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
     loop, noise = run.loop, measurement_noise(sc, n_samples + 1)
+    python = python_controllers(sc, p)
     with compiled_code():
-        from .closed_loop.sampled import run_sampled   # not loaded for continuous runs
-        states, u_cmd, u, d, d_hat, status, t_stop, stats = run_sampled(
-            loop.control(), loop.plant(), loop.held_rhs(), dynamics.guard, run.x0, p,
-            1.0 / sc.sample_rate,
-            n_samples, per_output, noise, delay, run.controller_end, rtol, atol, MAX_STEPS)
+        from .closed_loop import sampled   # not loaded for continuous runs
+        args = (loop.control(), loop.plant(), loop.held_rhs(), dynamics.guard, run.x0, p,
+                1.0 / sc.sample_rate, n_samples, per_output, noise, delay,
+                run.controller_end, rtol, atol, MAX_STEPS)
+        states, u_cmd, u, d, d_hat, status, t_stop, stats = (
+            sampled.run_sampled_python(python, *args) if python else sampled.run_sampled(*args))
     if callback is not None:
         callback(t_stop)
     return record(run, states, status, t_stop, stats, (u_cmd, u, d, d_hat))

@@ -51,7 +51,6 @@ def test_a_minimal_user_controller_loads(tmp_path):
     ("nothere.py:P", GOOD, "Kp = 1.0", "does not exist"),
     ("ctrl.py:Q", GOOD, "Kp = 1.0", "has no class 'Q'"),
     ("ctrl.py:Gains", GOOD, "Kp = 1.0", "not a subclass"),
-    ("ctrl.py:P", GOOD.replace("@compiled\n", ""), "Kp = 1.0", "must be compiled"),
     ("ctrl.py:P", GOOD.replace("ref, Kp)", "ref, K)"), "Kp = 1.0", "must take"),
     ("ctrl.py:P", GOOD + "\nraise RuntimeError('boom')\n", "Kp = 1.0", "failed to import"),
     ("no_such_module_xyz:P", GOOD, "Kp = 1.0", "cannot import"),
@@ -66,12 +65,24 @@ def test_bad_controller_references_are_refused_with_one_message(tmp_path, contro
         load_scenario(path)
 
 
-def test_a_bad_controller_file_gives_exit_2_and_one_line(tmp_path, capsys):
+def test_a_plain_python_controller_in_a_continuous_loop_gives_exit_2_and_one_line(tmp_path,
+                                                                                  capsys):
     path = scenario_with(tmp_path, "ctrl.py:P", GOOD.replace("@compiled\n", ""))
     assert main(["simulate", str(path), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "must be compiled" in err[0]
+    assert len(err) == 1 and "runs only in a sampled-data scenario" in err[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_a_disturbance_model_must_be_compiled(tmp_path):
+    from fwmav.components.base import check_update
+    from fwmav.components import Disturbance
+
+    class Plain(Disturbance):
+        Table = object
+        update = staticmethod(lambda t, x, trig: ((0.0,) * 3, (0.0,) * 3))
+    with pytest.raises(ConfigError, match="must be compiled"):
+        check_update(Plain, "disturbance")
 
 
 def test_a_law_that_does_not_type_check_in_the_loop_is_one_message(tmp_path, capsys):

@@ -97,12 +97,12 @@ def test_a_second_run_of_a_user_scenario_loads_everything_from_the_cache(tmp_pat
     first = run()
     assert any("fwmav_loop_" in line for line in first)     # the user's loop was compiled
     assert run() == []                                      # ... and only then
-    loops = list((tmp_path / "cache" / "loops").glob("fwmav_loop_*.py"))
+    loops = list((tmp_path / "cache").glob("*/loops/fwmav_loop_*.py"))
     assert len(loops) == 1
     # Editing the controller gives a new loop module (numba's cache never serves it stale).
     (tmp_path / "paper_pd.py").write_text(USER_PD.read_text() + "\n# edited\n")
     run()
-    assert len(list((tmp_path / "cache" / "loops").glob("fwmav_loop_*.py"))) == 2
+    assert len(list((tmp_path / "cache").glob("*/loops/fwmav_loop_*.py"))) == 2
 
 
 def test_a_sweep_runs_a_user_controller_on_processes_and_fingerprints_its_file(tmp_path):
@@ -123,3 +123,39 @@ def test_a_sweep_runs_a_user_controller_on_processes_and_fingerprints_its_file(t
     # The controller file is an input of the rows: an edit refuses the resume.
     (tmp_path / "paper_pd.py").write_text((EXAMPLE / "paper_pd.py").read_text() + "\n#\n")
     assert main(["sweep", str(spec), "--out", str(out), "--jobs", "2"]) == 2
+
+
+def test_a_plain_python_controller_flies_the_sampled_data_loop_as_the_built_in():
+    python = simulate(load_scenario(EXAMPLE / "realistic-pd-python.toml"), duration=2.0)
+    built_in = simulate("realistic-pd", duration=2.0)
+    assert python.status == built_in.status == 0
+    assert python.attitude_controller == "paper-pd-python"
+    _assert_signals_equal(built_in.signals, python.signals, rtol=1e-9)
+
+
+def test_a_plain_python_controller_is_refused_in_the_continuous_time_loop(tmp_path):
+    from fwmav.errors import ConfigError
+    sc = load_scenario("paper-pd", {"attitude.controller":
+                                    f"{EXAMPLE / 'paper_pd_python.py'}:PaperPDPython"})
+    with pytest.raises(ConfigError, match="runs only in a sampled-data scenario"):
+        simulate(sc)
+
+
+def test_a_plain_python_controller_with_an_actuator_lag_starts_it_at_its_first_command():
+    from fwmav.simulation import build_run
+    from fwmav.vehicle.model import load_vehicle
+    over = {"actuators.torque_lag": 0.002}
+    python = build_run(load_scenario(EXAMPLE / "realistic-pd-python.toml", over),
+                       load_vehicle("hummingbird-robot"))
+    built_in = build_run(load_scenario("realistic-pd", over), load_vehicle("hummingbird-robot"))
+    np.testing.assert_array_equal(python.x0, built_in.x0)
+    assert np.any(python.x0[python.states("actuator")][:3] != 0)
+
+
+def test_the_lqr_example_a_controller_the_paper_does_not_have_flies_its_scenario():
+    result = simulate(load_scenario(EXAMPLE / "lqr-hover.toml"), duration=2.0)
+    assert result.status == 0 and result.attitude_controller == "lqr-hover"
+    late = result.t >= 1.0
+    for axis in ("roll", "pitch", "yaw"):
+        assert np.max(np.abs(result[f"e_{axis}"][late])) < 1e-10
+    assert np.all(np.isfinite(result["d_hat_roll"]))          # it reports an estimate

@@ -10,10 +10,10 @@ of its declared states and parameters), the plant with the disturbance model
 controllers on the true state, then the plant). A built-in component and a user's go
 through the same text.
 
-The module is written once into fwmav's cache directory (:func:`cache_dir`), under a
-name that hashes its text, the components' source files and fwmav's own sources:
-editing either gives a new module, so numba's on-disk cache, which tracks a function's
-own file only, never serves stale code. A second run of the same scenario loads
+The module is written once into fwmav's cache directory (:func:`cache_dir`,
+:mod:`fwmav.cache`), under a name that hashes its text, the components' source files and
+fwmav's own sources: editing either gives a new module, so numba's on-disk cache, which
+tracks a function's own file only, never serves stale code. A second run of the same scenario loads
 everything from numba's cache. :func:`loop_source` shows the text.
 """
 import functools
@@ -25,27 +25,18 @@ import sys
 import tempfile
 from pathlib import Path
 
-from ..components.base import block_plan
+from .. import cache
+from ..components.base import block_plan, is_compiled
 from ..components.registry import BUILT_IN, load
 from ..errors import ConfigError
 
-PACKAGE = Path(__file__).resolve().parent.parent
+PACKAGE = cache.PACKAGE
 
 
 def cache_dir():
-    """Where generated loops live: ``$FWMAV_CACHE_DIR``, else ``$XDG_CACHE_HOME/fwmav``
-    (``~/.cache/fwmav``); a temporary directory if that cannot be written."""
-    base = os.environ.get("FWMAV_CACHE_DIR")
-    if not base:
-        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "fwmav"
-    path = Path(base) / "loops"
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        if os.access(path, os.W_OK):
-            return path
-    except OSError:
-        pass
-    path = Path(tempfile.gettempdir()) / f"fwmav-{os.getuid()}" / "loops"
+    """Where generated loops live: ``loops`` in this version's cache directory
+    (:mod:`fwmav.cache`)."""
+    path = cache.directory() / "loops"
     path.mkdir(parents=True, exist_ok=True)
     return path
 
@@ -94,9 +85,10 @@ from fwmav.closed_loop.compose import checked, component_update
 from fwmav.closed_loop.control import SIG_D_HAT, SIG_U_CMD, SIGNALS, reference
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, plant_into,
                                         work_size)
-from fwmav.closed_loop.layout import P_ATTITUDE, P_DISTURBANCE_MODEL, P_HOLD, P_POSITION, Q
+from fwmav.closed_loop.layout import (P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL, P_HOLD,
+                                      P_POSITION, Q)
 from fwmav.engine.common import RHS_SIGNATURE
-from fwmav.linalg3 import store3, view2
+from fwmav.linalg3 import load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
 
 REFERENCES = {references!r}
@@ -109,11 +101,11 @@ disturbance_update = component_update(REFERENCES[2], "disturbance")
 def control_into(t, y, x, p, trig, dx, sig, work):
     """The controllers on the measurement ``y``: commands and estimates into ``sig``."""
     b = int(p[P_ATTITUDE])
-    torque, d_hat = attitude_update{attitude}
+    torque, d_hat = {attitude}
     store3(sig, torque, SIG_U_CMD)
     store3(sig, d_hat, SIG_D_HAT)
     b = int(p[P_POSITION])
-    force, d_hat = position_update{position}
+    force, d_hat = {position}
     store3(sig, force, SIG_U_CMD + 3)
     store3(sig, d_hat, SIG_D_HAT + 3)
 
@@ -122,7 +114,7 @@ def control_into(t, y, x, p, trig, dx, sig, work):
 def plant_with_model_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
     """The plant under the command ``cmd[cmd_at:cmd_at+6]``, with the disturbance model."""
     b = int(p[P_DISTURBANCE_MODEL])
-    added = disturbance_update{disturbance}
+    added = {disturbance}
     plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work, added)
 
 
@@ -243,25 +235,21 @@ def loop_source(attitude, position="model-based", disturbance="none"):
     """The text of the loop module of these components (built-in names or references)."""
     refs = (attitude, position, disturbance)
     att, pos, dist = (load(r, k) for r, k in zip(refs, KINDS))
+
+    def controller(kind, component, axis, external):
+        if not is_compiled(component):      # plain Python: its outputs are written into p
+            return f"load3(p, P_EXTERNAL + {external}), load3(p, P_EXTERNAL + {external + 3})"
+        return f"{kind}_update" + _call(("t", "y", "trig", f"reference(t, p, {axis})"),
+                                        component, "b", 8)
     return TEMPLATE.format(
         title=", ".join(f"{k} {r}" for k, r in zip(KINDS, refs)), references=refs,
-        attitude=_call(("t", "y", "trig", "reference(t, p, 0)"), att, "b", 8),
-        position=_call(("t", "y", "trig", "reference(t, p, 3)"), pos, "b", 8),
-        disturbance=_call(("t", "x[0:12]", "trig"), dist, "b", 8))
-
-
-@functools.cache
-def _fwmav_digest():
-    h = hashlib.sha256()
-    for path in sorted(PACKAGE.rglob("*.py")):
-        h.update(path.relative_to(PACKAGE).as_posix().encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()
+        attitude=controller("attitude", att, 0, 0), position=controller("position", pos, 3, 6),
+        disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), dist, "b", 8))
 
 
 def _digest(refs, text):
     h = hashlib.sha256(text.encode())
-    h.update(_fwmav_digest().encode())
+    h.update(cache.source_digest().encode())
     for reference, kind in zip(refs, KINDS):
         source = inspect.getsourcefile(load(reference, kind))
         if source and not Path(source).resolve().is_relative_to(PACKAGE):

@@ -66,6 +66,8 @@ LOOP_PARAMETERS = (
     ("POSITION", 1, "index of the position controller's block"),
     ("DISTURBANCE_MODEL", 1, "index of the disturbance model's block"),
     ("WORK", 1, "floats of scratch the components declare (the most of any one)"),
+    ("EXTERNAL", 12, "torques and their estimates, forces and their estimates, of "
+                     "controllers written in plain Python (sampled-data runs)"),
 )
 
 
@@ -82,7 +84,7 @@ _OFFSET, P_FIXED_SIZE = _offsets(LOOP_PARAMETERS)
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
  P_LIMIT, P_DEAD_ZONE, P_LAG, P_ACTUATOR, P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD,
  P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR, P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION,
- P_DISTURBANCE_MODEL, P_WORK) = _OFFSET.values()
+ P_DISTURBANCE_MODEL, P_WORK, P_EXTERNAL) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
 

@@ -13,6 +13,8 @@ plus seeded white noise — computes the command and the rates of its own states
 
 The output-feedback controller still receives the (measured) angles only.
 """
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
@@ -23,6 +25,13 @@ from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, work_size
 from .layout import (P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER,
                      P_TAYLOR_T0, PLANT_SIZE, gust_offset)
+
+
+#: The arrays a sampled-data run carries from sample to sample: the state, the measurement
+#: history and measurement, the controllers' rates, scratch, the signals, the step size
+#: (one float), the integrator's counters and the recorded outputs.
+Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats "
+                                "X U_cmd U D D_hat")
 
 
 @njit(cache=True, error_model="numpy")
@@ -66,61 +75,141 @@ def run_sampled(control, plant, rhs_held, guard, x0, p, period, n_samples, per_o
         States, held commands, applied inputs, disturbances and estimates at the
         recorded samples (NaN after a stop); then ``status, t_stop, stats``.
     """
+    b = _buffers(x0, p, n_samples, per_output, delay)
+    for k in range(n_samples + 1):
+        t = _measure(k, period, x0, p, noise, delay, b)
+        control(t, b.y, b.x, p, b.dx, b.sig, b.work)
+        status, t_stop = _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard,
+                                  p, controller_end, rtol, atol, max_steps, b)
+        if status != SUCCESS or k == n_samples:
+            return b.X, b.U_cmd, b.U, b.D, b.D_hat, status, t_stop, b.stats
+    return b.X, b.U_cmd, b.U, b.D, b.D_hat, SUCCESS, n_samples * period, b.stats
+
+
+@njit(cache=True, error_model="numpy")
+def _buffers(x0, p, n_samples, per_output, delay):
+    """The state, the measurement history, the scratch and the recorded outputs of a run."""
     n = x0.size
     n_out = n_samples // per_output + 1
-    X = np.full((n_out, n), np.nan)
-    U_cmd = np.full((n_out, 6), np.nan)
-    U = np.full((n_out, 6), np.nan)
-    D = np.full((n_out, 6), np.nan)
-    D_hat = np.full((n_out, 6), np.nan)
-    stats = np.zeros(4, dtype=np.int64)
-    x = x0.copy()
-    history = np.empty((delay + 1, PLANT_SIZE))
-    y = np.empty(PLANT_SIZE)
-    dx = np.zeros(n)
-    scratch = np.zeros(n)
-    sig = np.empty(SIGNALS)
-    work = np.empty(work_size(p))
-    step_work = np.empty((WORK_ROWS, n))
-    h = 0.0
-    order = int(p[P_TAYLOR_ORDER])
-    every = int(p[P_TAYLOR_EVERY])
-    n_gusts = int(p[P_GUSTS])
+    return Buffers(x0.copy(), np.empty((delay + 1, PLANT_SIZE)), np.empty(PLANT_SIZE),
+                   np.zeros(n), np.zeros(n), np.empty(SIGNALS), np.empty(work_size(p)),
+                   np.empty((WORK_ROWS, n)), np.zeros(1), np.zeros(4, dtype=np.int64),
+                   np.full((n_out, n), np.nan), np.full((n_out, 6), np.nan),
+                   np.full((n_out, 6), np.nan), np.full((n_out, 6), np.nan),
+                   np.full((n_out, 6), np.nan))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _measure(k, period, x0, p, noise, delay, b):
+    """Start sample ``k``: the Taylor polynomial of the disturbance if due, and the
+    measurement ``b.y`` (delayed, noisy); clears the controllers' rates. Returns ``t_k``."""
+    t = k * period
+    order, every = int(p[P_TAYLOR_ORDER]), int(p[P_TAYLOR_EVERY])
+    if order >= 0 and k % every == 0:   # the smooth disturbance over the next `every`
+        p[P_TAYLOR_T0] = t              # periods as a polynomial about t
+        taylor_coefficients_into(t, p, P_DISTURBANCE, gust_offset(p), int(p[P_GUSTS]), order,
+                                 p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], b.work)
+    b.history[k % (delay + 1)] = b.x[:PLANT_SIZE]
+    measured = b.history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
+    for i in range(PLANT_SIZE):
+        b.y[i] = measured[i] + noise[k, i]
+    b.dx[:] = 0.0
+    return t
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, controller_end,
+             rtol, atol, max_steps, b):
+    """End sample ``k`` once the controllers have written ``b.sig`` and ``b.dx``: record
+    it if due, hold the command over the period while the plant is integrated, advance
+    the controllers' states by forward Euler, and check the guard.
+
+    Returns ``(status, t_stop)``: ``SUCCESS`` to go on.
+    """
+    if k % per_output == 0:
+        j = k // per_output
+        plant(t, b.x, p, b.scratch, b.sig, b.work)
+        b.X[j] = b.x
+        b.U_cmd[j] = b.sig[SIG_U_CMD:SIG_U_CMD + 6]
+        b.U[j] = b.sig[SIG_U:SIG_U + 6]
+        b.D[j] = b.sig[SIG_D:SIG_D + 6]
+        b.D_hat[j] = b.sig[SIG_D_HAT:SIG_D_HAT + 6]
+    if k == n_samples:
+        return SUCCESS, n_samples * period
+    p[P_HOLD:P_HOLD + 6] = b.sig[SIG_U_CMD:SIG_U_CMD + 6]
+    status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, t, t + period, p, rtol,
+                                                     atol, b.h[0], max_steps, b.stats,
+                                                     b.step_work)
+    if status != SUCCESS:
+        return status, t_reached
+    diverged = False
+    for i in range(PLANT_SIZE, controller_end):
+        b.x[i] += period * b.dx[i]
+        diverged |= not np.isfinite(b.x[i])
+    g = guard(t + period, b.x, p)
+    if g == 0 and diverged:
+        g = CONTROLLER_DIVERGED
+    if g != 0:
+        return GUARD_BASE + g, t + period
+    return SUCCESS, t + period
+
+
+def run_sampled_python(controllers, control, plant, rhs_held, guard, x0, p, period, n_samples,
+                       per_output, noise, delay, controller_end, rtol, atol, max_steps):
+    """:func:`run_sampled` with controllers written in plain Python, called once per sample.
+
+    ``controllers``: ``(update, views, axis, external)`` of each plain-Python controller:
+    its ``update``, its keyword arguments (:func:`fwmav.components.base.views` of this
+    run's state, rates, parameters and scratch), the first axis of its reference (0:
+    attitude, 3: position) and where its outputs go in ``p[P_EXTERNAL:]``. The loop's
+    ``control`` then reads them there; every other step is the compiled one.
+    """
+    b = _buffers(x0, p, n_samples, per_output, delay)
+    bound = [(update, build(b), axis, at) for update, build, axis, at in controllers]
+    measure, control_advance = _measure, _control_advance
     for k in range(n_samples + 1):
-        t = k * period
-        if order >= 0 and k % every == 0:   # the smooth disturbance over the next
-            # `every` periods as a polynomial about t
-            p[P_TAYLOR_T0] = t
-            taylor_coefficients_into(t, p, P_DISTURBANCE, gust_offset(p), n_gusts, order,
-                                     p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], work)
-        history[k % (delay + 1)] = x[:PLANT_SIZE]
-        measured = history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
-        for i in range(PLANT_SIZE):
-            y[i] = measured[i] + noise[k, i]
-        dx[:] = 0.0
-        control(t, y, x, p, dx, sig, work)
-        if k % per_output == 0:
-            j = k // per_output
-            plant(t, x, p, scratch, sig, work)
-            X[j] = x
-            U_cmd[j] = sig[SIG_U_CMD:SIG_U_CMD + 6]
-            U[j] = sig[SIG_U:SIG_U + 6]
-            D[j] = sig[SIG_D:SIG_D + 6]
-            D_hat[j] = sig[SIG_D_HAT:SIG_D_HAT + 6]
-        if k == n_samples:
-            break
-        p[P_HOLD:P_HOLD + 6] = sig[SIG_U_CMD:SIG_U_CMD + 6]
-        status, t_reached, h = dopri5_interval_work(rhs_held, x, t, t + period, p, rtol, atol, h,
-                                                    max_steps, stats, step_work)
-        if status != SUCCESS:
-            return X, U_cmd, U, D, D_hat, status, t_reached, stats
-        diverged = False
-        for i in range(PLANT_SIZE, controller_end):
-            x[i] += period * dx[i]
-            diverged |= not np.isfinite(x[i])
-        g = guard(t + period, x, p)
-        if g == 0 and diverged:
-            g = CONTROLLER_DIVERGED
-        if g != 0:
-            return X, U_cmd, U, D, D_hat, GUARD_BASE + g, t + period, stats
-    return X, U_cmd, U, D, D_hat, SUCCESS, n_samples * period, stats
+        args = (k, period, x0, p, noise, delay, b)
+        t = measure(*args)
+        python_outputs(bound, t, b.y, p)
+        more = (k, t, period, n_samples, per_output, control, plant, rhs_held, guard, p,
+                controller_end, rtol, atol, max_steps, b)
+        status, t_stop = control_advance(*more)
+        if k == 0:
+            # Called from Python each sample, a compiled function types its arguments
+            # first, which for the loop's compiled functions costs more than the call;
+            # after the first sample the compiled versions are called directly.
+            measure, control_advance = _entry(_measure, args), _entry(_control_advance, more)
+        if status != SUCCESS or k == n_samples:
+            return b.X, b.U_cmd, b.U, b.D, b.D_hat, status, t_stop, b.stats
+    return b.X, b.U_cmd, b.U, b.D, b.D_hat, SUCCESS, n_samples * period, b.stats
+
+
+@njit(cache=True, error_model="numpy")
+def _control_advance(k, t, period, n_samples, per_output, control, plant, rhs_held, guard, p,
+                     controller_end, rtol, atol, max_steps, b):
+    """The loop's controllers (reading the plain-Python ones' outputs in ``p``), then
+    :func:`_advance`."""
+    control(t, b.y, b.x, p, b.dx, b.sig, b.work)
+    return _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p,
+                    controller_end, rtol, atol, max_steps, b)
+
+
+def _entry(dispatcher, args):
+    """The compiled version of ``dispatcher`` for ``args``, to be called without typing its
+    arguments again (the dispatcher itself if it cannot be found)."""
+    from numba import typeof
+    compiled = dispatcher.overloads.get(tuple(typeof(a) for a in args))
+    return compiled.entry_point if compiled is not None else dispatcher
+
+
+def python_outputs(bound, t, y, p):
+    """Call each plain-Python controller ``(update, kwargs, axis, at)`` on the measurement
+    ``y`` and write its outputs into ``p[P_EXTERNAL + at:]`` (where the loop reads them)."""
+    from ..references import sinusoid_axes
+    from .layout import P_EXTERNAL, P_REFERENCE
+    q = y[0:3]
+    trig = (np.sin(q[0]), np.cos(q[0]), np.sin(q[1]), np.cos(q[1]), np.sin(q[2]), np.cos(q[2]))
+    for update, kwargs, axis, at in bound:
+        out, d_hat = update(t, y, trig, sinusoid_axes(t, p, P_REFERENCE, axis), **kwargs)
+        p[P_EXTERNAL + at:P_EXTERNAL + at + 3] = out
+        p[P_EXTERNAL + at + 3:P_EXTERNAL + at + 6] = d_hat

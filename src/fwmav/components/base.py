@@ -243,16 +243,54 @@ FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y",
                    "disturbance": ("t", "x", "trig")}
 
 
+def is_compiled(component):
+    """True if the component's ``update`` is compiled (numba), False for plain Python."""
+    return hasattr(component.update, "py_func")
+
+
+#: The kinds whose ``update`` may be plain Python (called once per sample of a
+#: sampled-data run).
+PYTHON_KINDS = ("attitude", "position")
+
+
 def check_update(component, kind):
     """Refuse a component whose ``update`` does not take exactly what it declares."""
     update = component.update
-    py = getattr(update, "py_func", None)
-    if py is None:
+    py = getattr(update, "py_func", update)
+    if not callable(py):
+        raise ConfigError(f"{component.__name__}.update must be a function, got "
+                          f"{type(update).__name__}")
+    if not is_compiled(component) and kind not in PYTHON_KINDS:
         raise ConfigError(f"{component.__name__}.update must be compiled: decorate it with "
-                          f"@fwmav.components.compiled (numba)")
+                          f"@fwmav.components.compiled (numba); only controllers may be "
+                          f"plain Python")
+    if isinstance(py, staticmethod):
+        py = py.__func__
     got = list(inspect.signature(py).parameters)
     fixed = list(FIXED_ARGUMENTS[kind])
     want = fixed + update_arguments(component)
     if got[:len(fixed)] != fixed or sorted(got[len(fixed):]) != sorted(want[len(fixed):]):
         raise ConfigError(f"{component.__name__}.update must take ({', '.join(want)}) "
                           f"(the last ones in any order), got ({', '.join(got)})")
+
+
+def views(component, p, base, x, dx, work):
+    """The keyword arguments of ``update`` as NumPy views of ``x``, ``dx``, ``p`` and
+    ``work`` (the block's header at ``p[base]``): what a plain-Python ``update`` receives."""
+    out = {}
+
+    def cut(array, at, dims):
+        size = int(np.prod(dims)) if dims else 1
+        view = array[at:at + size]
+        return view.reshape(dims) if len(dims) > 1 else view
+
+    for s in block_plan(component)[0]:
+        at = int(p[base + s.slot])
+        dims = tuple(int(d) for d in p[base + s.slot + 1:base + s.slot + 1 + s.ndim])
+        if s.role == "state":
+            out[s.name], out[f"{s.name}_rate"] = cut(x, at, dims), cut(dx, at, dims)
+        elif s.role == "param":
+            out[s.name] = float(p[at]) if s.ndim == 0 else cut(p, at, dims)
+        else:
+            out[s.name] = cut(work, at, dims)
+    return out

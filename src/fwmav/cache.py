@@ -1,0 +1,95 @@
+"""Where fwmav keeps compiled code: one directory per version of its sources.
+
+numba's on-disk cache checks only the file of the function it caches, not the files of
+the functions that function calls (or inlines) nor the constants it reads from other
+modules: after fwmav's own code changes, a cached function could run stale code. So
+fwmav points numba's cache (``NUMBA_CACHE_DIR``) at a directory named after a hash of
+all of its sources, ``~/.cache/fwmav/<hash>/numba`` (``$FWMAV_CACHE_DIR`` instead of
+``~/.cache/fwmav``): a changed source gives a new, empty cache, which numba fills once.
+The loops composed for each set of components (:mod:`fwmav.closed_loop.compose`) live
+beside it, in ``<hash>/loops``. Directories of other versions left unused for
+:data:`KEEP_DAYS` days are removed. A ``NUMBA_CACHE_DIR`` set by the user is respected.
+"""
+import functools
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent
+KEEP_DAYS = 7
+
+
+@functools.cache
+def source_digest():
+    """SHA-256 (hex) of every ``.py`` file of the fwmav package, with its relative path."""
+    h = hashlib.sha256()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        h.update(path.relative_to(PACKAGE).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _writable(path):
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        return os.access(path, os.W_OK)
+    except OSError:
+        return False
+
+
+@functools.cache
+def root():
+    """``$FWMAV_CACHE_DIR``, else ``$XDG_CACHE_HOME/fwmav`` (``~/.cache/fwmav``); a
+    temporary directory if that cannot be written."""
+    base = os.environ.get("FWMAV_CACHE_DIR")
+    if not base:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "fwmav"
+    path = Path(base)
+    if not _writable(path):
+        path = Path(tempfile.gettempdir()) / f"fwmav-{os.getuid()}"
+        path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+@functools.cache
+def directory():
+    """This version's directory, stamped as used (see :func:`prune`)."""
+    path = root() / source_digest()[:16]
+    new = not path.exists()
+    path.mkdir(parents=True, exist_ok=True)
+    try:
+        (path / ".used").touch()
+    except OSError:
+        pass
+    if new:
+        prune()
+    return path
+
+
+def prune(now=None):
+    """Remove the directories of other versions unused for :data:`KEEP_DAYS` days."""
+    now = time.time() if now is None else now
+    current = root() / source_digest()[:16]
+    for other in root().iterdir():
+        if other == current or not other.is_dir() or not (other / ".used").exists():
+            continue
+        try:
+            if now - (other / ".used").stat().st_mtime > KEEP_DAYS * 86400:
+                shutil.rmtree(other, ignore_errors=True)
+        except OSError:
+            pass
+
+
+def configure_numba():
+    """Point numba's cache at this version's directory, unless the user chose one."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    target = str(directory() / "numba")
+    os.environ["NUMBA_CACHE_DIR"] = target          # for numba imported later, and children
+    if "numba" in sys.modules:                      # numba imported first: its config too
+        from numba.core import config
+        config.CACHE_DIR = target
