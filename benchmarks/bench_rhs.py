@@ -8,7 +8,7 @@ Prints absolute numbers only (no baseline is kept; compare two runs of this scri
 2. with ``--components``, the same for the main pieces of the right-hand side (references,
    disturbance, attitude and position dynamics, controllers, the plant);
 3. the wall time of ``simulate("realistic-model-based")`` (sampled-data, 20 s) and of
-   ``simulate("paper-model-based", duration=2.0)`` (continuous loop, Rosenbrock engine).
+   ``simulate("paper-model-based", duration=2.0)`` (continuous loop, Radau IIA engine).
 
 Everything is called once before it is timed (numba loads or compiles it then); each time is the
 best of ``--repeat`` runs. Times are CPU times of this process (``time.process_time``): on a shared

@@ -113,28 +113,30 @@ def test_engine_matches_independent_scipy_radau_solve():
     np.testing.assert_allclose(ours["x"], ref.y[6], rtol=0, atol=1e-9)
 
 
-def test_radau_and_the_independent_rodas_engine_agree_on_the_paper_loop():
-    """Two independently written integrators give the same 1e-12 rad attitude errors."""
-    from fwmav.closed_loop import dynamics
-    from fwmav.engine import integrate as rodas
+def test_engine_and_scipy_radau_agree_on_the_tiny_attitude_errors_of_the_robot():
+    """fwmav and the NumPy reference (SciPy Radau, no shared code) give the same 5e-12 rad
+    attitude errors of paper-model-based on the hummingbird robot, to 1 % (measured: 0.3 %)."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from reference_numpy import Reference
     from fwmav.scenarios.model import load_scenario
-    from fwmav.simulation import absolute_tolerance, build_run
     from fwmav.vehicle.model import load_vehicle
     from dataclasses import replace
-    run = build_run(replace(load_scenario("paper-model-based"), duration=0.5),
-                    load_vehicle("hummingbird-robot"))
-    rtol = 1e-9
-    x, status, _, _ = rodas.integrate(run.loop.rhs(), dynamics.guard, run.x0, run.t,
-                                      run.p, rtol, absolute_tolerance(run, rtol),
-                                      0.0, np.inf, 10_000_000)
-    assert status == rodas.SUCCESS
-    ours = simulate("paper-model-based", duration=0.5, rtol=1e-10)
-    window = run.t >= 0.2
+    sc = replace(load_scenario("paper-model-based"), duration=0.5)
+    vehicle = load_vehicle("hummingbird-robot")
+    reference = Reference(sc, vehicle)
+    sol = reference.solve(rtol=1e-9)
+    assert sol.success
+    ours = simulate(sc, vehicle, rtol=1e-10)
+    assert np.array_equal(sol.t, ours.t)
+    q_ref = np.array([reference.ref(t)[0][:3] for t in sol.t]).T
+    window = ours.t >= 0.2
     for j, name in enumerate(ATT):
         e = ours[name][window]
-        other = x[window, j] - ours[name.replace("e_", "") + "_ref"][window]
+        other = (sol.y[j] - q_ref[j])[window]
         assert np.abs(e).max() > 1e-12
-        assert np.abs(other - e).max() < 0.05 * np.abs(e).max()
+        assert np.abs(other - e).max() < 0.01 * np.abs(e).max()
 
 
 def test_recorded_references_are_the_sinusoids_78_79_at_the_samples():

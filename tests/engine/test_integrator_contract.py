@@ -1,20 +1,16 @@
-"""The contract both stiff integrators keep (fwmav.engine.radau, the default, and
-fwmav.engine.integrate, Rodas5P): guards, failures, step budgets and bad input."""
+"""The contract of the stiff integrator (fwmav.engine.radau): guards, failures, step budgets
+and bad input."""
 
 import numpy as np
 import pytest
 
-from fwmav.engine import integrate as rodas
-from fwmav.engine import radau
+from fwmav.engine import radau as engine
 from fwmav.engine.common import GUARD_BASE, NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
 from problems import (guard_above_two, guard_none, rhs_growth, rhs_nan_after_half, rhs_square,
                       rhs_vdp)
 
-ENGINES = pytest.mark.parametrize("engine", [radau, rodas], ids=["radau", "rodas5p"])
 
-
-@ENGINES
-def test_guard_stops_run_with_guard_code_at_crossing_time(engine):
+def test_guard_stops_run_with_guard_code_at_crossing_time():
     t_out = np.linspace(0.0, 2.0, 5)
     h_max = 1e-3
     X, status, t_stop, stats = engine.integrate(
@@ -27,8 +23,7 @@ def test_guard_stops_run_with_guard_code_at_crossing_time(engine):
     assert np.all(np.isnan(X[t_out > t_stop]))
 
 
-@ENGINES
-def test_blow_up_fails_near_singularity_with_nan_rows_after_it(engine):
+def test_blow_up_fails_near_singularity_with_nan_rows_after_it():
     t_out = np.array([0.0, 0.5, 0.9, 1.5, 2.0])
     X, status, t_stop, stats = engine.integrate(
         rhs_square, guard_none, np.array([1.0]), t_out, np.zeros(1), 1e-8,
@@ -40,8 +35,7 @@ def test_blow_up_fails_near_singularity_with_nan_rows_after_it(engine):
     assert stats[0] + stats[1] < 5000
 
 
-@ENGINES
-def test_non_finite_right_hand_side_stops_run_with_nan_rows_after_it(engine):
+def test_non_finite_right_hand_side_stops_run_with_nan_rows_after_it():
     t_out = np.array([0.0, 0.25, 0.75, 1.0])
     X, status, t_stop, stats = engine.integrate(
         rhs_nan_after_half, guard_none, np.array([0.0]), t_out, np.zeros(1),
@@ -58,8 +52,7 @@ def test_non_finite_right_hand_side_stops_run_with_nan_rows_after_it(engine):
     assert status == NON_FINITE and t_stop == 0.6 and np.isnan(X[1, 0])
 
 
-@ENGINES
-def test_max_steps_is_honoured(engine):
+def test_max_steps_is_honoured():
     max_steps = 50
     t_out = np.linspace(0.0, 0.8, 3)
     X, status, t_stop, stats = engine.integrate(
@@ -70,8 +63,7 @@ def test_max_steps_is_honoured(engine):
     assert t_stop < 0.8 and np.all(np.isnan(X[t_out > t_stop]))
 
 
-@ENGINES
-def test_non_finite_initial_state_is_reported(engine):
+def test_non_finite_initial_state_is_reported():
     X, status, t_stop, _ = engine.integrate(
         rhs_growth, guard_none, np.array([np.nan]), np.array([0.0, 1.0]),
         np.zeros(1), 1e-6, np.array([1e-8]), 0.0, 0.0, 100)
@@ -79,8 +71,7 @@ def test_non_finite_initial_state_is_reported(engine):
     assert engine.status_message(SUCCESS) == "ok"
 
 
-@ENGINES
-def test_bad_arguments_raise_value_error(engine):
+def test_bad_arguments_raise_value_error():
     with pytest.raises(ValueError):
         engine.integrate(rhs_growth, guard_none, np.array([1.0]),
                          np.array([0.0, 1.0, 0.5]), np.zeros(1), 1e-6,
@@ -93,5 +84,4 @@ def test_bad_arguments_raise_value_error(engine):
 
 @pytest.mark.parametrize("code", [1, 2, 3, 4, 105, 42])
 def test_status_message_is_a_nonempty_string(code):
-    for engine in (radau, rodas):
-        assert isinstance(engine.status_message(code), str) and engine.status_message(code)
+    assert isinstance(engine.status_message(code), str) and engine.status_message(code)

@@ -126,7 +126,7 @@ def test_stiff_linear_system_matches_analytic_solution_reusing_jacobians(
         scaled = np.abs(X - ref) / (atol + rtol * np.abs(ref))
         assert scaled.max() < 10.0, (rtol, scaled.max())
         # explicit methods: ~1e10 steps; the order-3 error estimate makes
-        # rtol = 1e-10 cost ~8000 steps (Rodas5P's order-4 one: < 5000)
+        # rtol = 1e-10 cost ~8000 steps
         assert stats[0] + stats[1] < 10000, stats
         assert stats[3] < 0.2 * stats[0], stats    # linear: J rarely redone
 

@@ -1,8 +1,8 @@
 """What the integrators share (compiled with numba).
 
-Both stiff engines, Radau IIA (:mod:`fwmav.engine.radau`, the default) and
-Rodas5P (:mod:`fwmav.engine.integrate`), and the explicit Dormand–Prince
-method (:mod:`fwmav.engine.explicit`) are built on the pieces here:
+The stiff engine, Radau IIA (:mod:`fwmav.engine.radau`), and the explicit
+Dormand–Prince method (:mod:`fwmav.engine.explicit`) are built on the pieces
+here:
 
 * the numba types of vectors and matrices and the signatures of right-hand
   sides (``f(t, x, p) -> dx/dt``) and guards (``g(t, x, p) -> int``);
@@ -14,11 +14,10 @@ method (:mod:`fwmav.engine.explicit`) are built on the pieces here:
   :func:`jacobian_floor`), a small dense LU, real or complex (:func:`lu_factor`,
   :func:`lu_solve`) and Hairer's error norm (:func:`error_norm`).
 
-What is specific to a method lives beside it: :mod:`fwmav.engine.rosenbrock`
-(Rodas5P coefficients and step) and :mod:`fwmav.engine.integrate` (its
-driver); :mod:`fwmav.engine.radau_core` (Radau IIA coefficients, the
-Newton iteration), :mod:`fwmav.engine.radau_dense` (error estimate,
-collocation polynomial) and :mod:`fwmav.engine.radau` (its driver).
+What is specific to a method lives beside it: :mod:`fwmav.engine.radau_core`
+(Radau IIA coefficients, the Newton iteration), :mod:`fwmav.engine.radau_dense`
+(error estimate, collocation polynomial) and :mod:`fwmav.engine.radau` (its
+driver); :mod:`fwmav.engine.explicit` (Dormand–Prince coefficients and driver).
 """
 
 import numpy as np
@@ -51,7 +50,7 @@ __all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
            "fd_jacobian", "lu_factor", "lu_solve", "error_norm"]
 
 #: Order ``p`` of the methods in Hairer's first-step formula
-#: ``h1 = (0.01 / max(d1, d2))**(1 / (p + 1))`` (both stiff engines: 5).
+#: ``h1 = (0.01 / max(d1, d2))**(1 / (p + 1))`` (Radau IIA: 5).
 _INITIAL_STEP_ORDER = 5
 
 #: Relative increment of the forward-difference Jacobian, larger than
@@ -64,7 +63,7 @@ JAC_REL = 1.0e-6
 #: forward-difference choice; see `fd_jacobian`.
 JAC_REL_CENTRAL = 6.0e-6
 #: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
-#: floor_j), used by the fixed test steps (`rosenbrock_step`, `radau_step`);
+#: floor_j), used by the fixed test step (`radau_step`);
 #: the drivers use floor_j from the tolerances (`jacobian_floor`).
 JAC_FLOOR = 1.0e-3
 
@@ -254,9 +253,7 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
     Notes
     -----
     Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
-    is exact.  The Rodas5P driver uses central differences by default:
-    forward ones made the paper's closed loops take up to 35x more steps
-    (docs/paper-notes.md, "Engine").  The Radau driver uses forward ones
+    is exact.  The Radau driver uses forward ones
     (see :data:`fwmav.engine.radau.CENTRAL_JACOBIAN`).
     """
     n = x.size

@@ -5,7 +5,7 @@ sample instants; between two samples the plant is driven by a held command and i
 not stiff (its own time scales are the rigid-body ones, far slower than a 1 ms
 sample). There an explicit method costs six evaluations per step and no Jacobian,
 against a Jacobian (``n`` evaluations) and LU factorisations for the implicit
-engines (:mod:`.radau`, :mod:`.integrate`).
+engine (:mod:`.radau`).
 
 Coefficients: J. R. Dormand and P. J. Prince, "A family of embedded Runge–Kutta
 formulae", J. Comput. Appl. Math. 6, 19 (1980); order 5 with an embedded order-4

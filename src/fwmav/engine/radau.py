@@ -1,15 +1,13 @@
 """Adaptive driver for the Radau IIA method of order 5 (compiled with numba).
 
-The default engine of :func:`fwmav.simulate` for continuous-time runs. It has
-the interface, status codes and conventions of the second engine,
-:mod:`fwmav.engine.integrate` (Rodas5P), kept as an independent cross-check;
-docs/paper-notes.md, "Engine", says why Radau is the default.  Method and step control follow Hairer & Wanner (Solving ODEs II,
-Sec. IV.8, the code RADAU5); the pieces of a step are in
-:mod:`fwmav.engine.radau_core` (coefficients, LUs, Newton iteration) and
-:mod:`fwmav.engine.radau_dense` (error estimate, collocation polynomial),
-those shared with Rodas5P in :mod:`fwmav.engine.common`.  Radau IIA has
-stage order 3, so unlike the Rosenbrock method (stage order 1) it keeps its
-order on the stiff loops.
+The engine of :func:`fwmav.simulate` for continuous-time runs (the stiff
+closed loops); docs/paper-notes.md, "Engine", says why this method.  Method
+and step control follow Hairer & Wanner (Solving ODEs II, Sec. IV.8, the code
+RADAU5); the pieces of a step are in :mod:`fwmav.engine.radau_core`
+(coefficients, LUs, Newton iteration) and :mod:`fwmav.engine.radau_dense`
+(error estimate, collocation polynomial), the pieces shared with the explicit
+driver in :mod:`fwmav.engine.common`.  Radau IIA has stage order 3, so unlike
+a Rosenbrock method (stage order 1) it keeps its order on the stiff loops.
 
 * Simplified Newton iteration with RADAU5's stopping test
   (``fnewt = max(10 eps / rtol, min(0.03, sqrt(rtol)))``), contraction
@@ -285,9 +283,6 @@ def integrate_interval(rhs, guard, x, t0, t1, p, rtol, atol, h, h_max,
                        max_steps, stats):
     """Advance ``x`` in place from `t0` to exactly `t1` with Radau IIA.
 
-    Same interface and semantics as
-    :func:`fwmav.engine.integrate.integrate_interval`.
-
     Parameters
     ----------
     rhs, guard, p, rtol, atol, h_max
@@ -362,8 +357,6 @@ def integrate_dense(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max,
 @njit(cache=True)
 def integrate(rhs, guard, x0, t_out, p, rtol, atol, h0, h_max, max_steps):
     """Integrate ``x' = f(t, x, p)`` with Radau IIA and return the states at `t_out`.
-
-    Drop-in replacement for :func:`fwmav.engine.integrate.integrate`.
 
     Parameters
     ----------
