@@ -46,7 +46,7 @@ __all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
            "GUARD_TYPE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
            "all_finite", "check_interval", "start_run", "initial_step",
-           "JAC_REL", "JAC_REL_CENTRAL", "JAC_FLOOR", "jacobian_floor",
+           "JAC_REL", "JAC_FLOOR", "jacobian_floor",
            "fd_jacobian", "lu_factor", "lu_solve", "error_norm"]
 
 #: Order ``p`` of the methods in Hairer's first-step formula
@@ -58,10 +58,6 @@ _INITIAL_STEP_ORDER = 5
 #: of sqrt(eps) alone exceeded rtol = 1e-8 on the stiff linear test problem;
 #: 1e-6 cuts it ~70x and stays harmless on Van der Pol (eps = 1e-6).
 JAC_REL = 1.0e-6
-#: Relative increment of the central-difference Jacobian (~ eps**(1/3)),
-#: whose error ~eps/JAC_REL_CENTRAL + JAC_REL_CENTRAL**2 is far below any
-#: forward-difference choice; see `fd_jacobian`.
-JAC_REL_CENTRAL = 6.0e-6
 #: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
 #: floor_j), used by the fixed test step (`radau_step`);
 #: the drivers use floor_j from the tolerances (`jacobian_floor`).
@@ -228,8 +224,8 @@ def jacobian_floor(atol, rtol, floor):
 
 
 @njit(cache=True)
-def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
-    """Finite-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
+def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor):
+    """Forward-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)`` (``n`` evaluations).
 
     Parameters
     ----------
@@ -245,39 +241,26 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
         Work array.
     floor : ndarray, shape (n,)
         Increment floors, e.g. from :func:`jacobian_floor`.
-    central : bool
-        False: forward differences (``n`` evaluations of `rhs`), increment
-        ``JAC_REL max(|x_j|, floor_j)``.  True: central differences (``2 n``
-        evaluations), increment ``JAC_REL_CENTRAL max(|x_j|, floor_j)``.
 
     Notes
     -----
-    Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
-    is exact.  The Radau driver uses forward ones
-    (see :data:`fwmav.engine.radau.CENTRAL_JACOBIAN`).
+    Increments ``JAC_REL max(|x_j|, floor_j)`` are signed like ``x_j`` and
+    rounded so that ``x_j + delta`` is exact.
     """
     n = x.size
-    rel = JAC_REL_CENTRAL if central else JAC_REL
     for j in range(n):
         xwork[j] = x[j]
     for j in range(n):
         xj = x[j]
-        delta = rel * max(abs(xj), floor[j])
+        delta = JAC_REL * max(abs(xj), floor[j])
         if xj < 0.0:
             delta = -delta
         xwork[j] = xj + delta
         delta = xwork[j] - xj
         fj = rhs(t, xwork, p)
-        if central:
-            xwork[j] = xj - delta
-            fm = rhs(t, xwork, p)
-            inv = 0.5 / delta
-            for i in range(n):
-                J[i, j] = (fj[i] - fm[i]) * inv
-        else:
-            inv = 1.0 / delta
-            for i in range(n):
-                J[i, j] = (fj[i] - f0[i]) * inv
+        inv = 1.0 / delta
+        for i in range(n):
+            J[i, j] = (fj[i] - f0[i]) * inv
         xwork[j] = xj
 
 

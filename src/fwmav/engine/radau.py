@@ -58,10 +58,8 @@ from fwmav.engine.radau_dense import (
 __all__ = ["RHS_SIGNATURE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
            "integrate", "integrate_dense", "integrate_interval", "radau_step",
-           "CENTRAL_JACOBIAN", "THETA_JACOBIAN", "NIT", "DENSE_DEFAULT"]
+           "THETA_JACOBIAN", "NIT", "DENSE_DEFAULT"]
 
-#: Jacobian by central (True) or forward (False) differences.
-CENTRAL_JACOBIAN = False
 #: Recompute the Jacobian after a step whose Newton contraction exceeded
 #: this (RADAU5's ``THET``: 0.001, or 0.1 "when Jacobians are costly"; one
 #: costs n = 15-72 evaluations here, and 0.1 halved the evaluations).
@@ -146,8 +144,8 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
             # serve the following output intervals too
             h = remaining / np.ceil(remaining / (_STRETCH * h))
         if need_jac:
-            fd_jacobian(rhs, t, x, p, f0, J, xs, floor, CENTRAL_JACOBIAN)
-            stats[2] += 2 * n if CENTRAL_JACOBIAN else n
+            fd_jacobian(rhs, t, x, p, f0, J, xs, floor)
+            stats[2] += n
             stats[3] += 1
             need_jac, jac_current, h_lu = False, True, 0.0
         steps += 1

@@ -181,7 +181,7 @@ def radau_step(rhs, t, x, h, p):
     f0 = rhs(t, x, p)
     J = np.empty((n, n))
     xs = np.empty(n)
-    fd_jacobian(rhs, t, x, p, f0, J, xs, np.full(n, JAC_FLOOR), False)
+    fd_jacobian(rhs, t, x, p, f0, J, xs, np.full(n, JAC_FLOOR))
     E1 = np.empty((n, n))
     E2 = np.empty((n, n), dtype=np.complex128)
     piv1 = np.empty(n, dtype=np.int64)
