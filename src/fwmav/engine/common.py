@@ -7,12 +7,14 @@ here:
 * the numba types of vectors and matrices and the signatures of right-hand
   sides (``f(t, x, p) -> dx/dt``) and guards (``g(t, x, p) -> int``);
 * the status codes and :func:`status_message`;
-* the checks of the arguments and of the initial state common to the
-  drivers (:func:`check_interval`, :func:`start_run`), :func:`all_finite`
-  and the first step (:func:`initial_step`);
+* the checks of the arguments and of the initial state
+  (:func:`check_interval`, :func:`start_run`) and :func:`all_finite`;
 * the finite-difference Jacobian (:func:`fd_jacobian`,
-  :func:`jacobian_floor`), a small dense LU, real or complex (:func:`lu_factor`,
-  :func:`lu_solve`) and Hairer's error norm (:func:`error_norm`).
+  :func:`jacobian_floor`) and a small dense LU, real or complex
+  (:func:`lu_factor`, :func:`lu_solve`).
+
+Step-size control (first step, error norm, landing on output times) is in
+:mod:`fwmav.engine.steps`.
 
 What is specific to a method lives beside it: :mod:`fwmav.engine.radau_core`
 (Radau IIA coefficients, the Newton iteration), :mod:`fwmav.engine.radau_dense`
@@ -45,13 +47,8 @@ GUARD_BASE = _status.GUARD_BASE
 __all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
            "GUARD_TYPE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
-           "all_finite", "check_interval", "start_run", "initial_step",
-           "JAC_REL", "JAC_FLOOR", "jacobian_floor",
-           "fd_jacobian", "lu_factor", "lu_solve", "error_norm"]
-
-#: Order ``p`` of the methods in Hairer's first-step formula
-#: ``h1 = (0.01 / max(d1, d2))**(1 / (p + 1))`` (Radau IIA: 5).
-_INITIAL_STEP_ORDER = 5
+           "all_finite", "check_interval", "start_run", "JAC_REL", "JAC_FLOOR",
+           "jacobian_floor", "fd_jacobian", "lu_factor", "lu_solve"]
 
 #: Relative increment of the forward-difference Jacobian, larger than
 #: sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding noise ~eps/JAC_REL
@@ -149,58 +146,6 @@ def start_run(guard, x0, t_out, p, atol):
     if g != 0:
         return X, x, stats, GUARD_BASE + g
     return X, x, stats, SUCCESS
-
-
-@njit(cache=True)
-def initial_step(rhs, t0, x0, f0, p, rtol, atol, h_max, span):
-    """Initial step by Hairer's heuristic (Solving ODEs I, Sec. II.4).
-
-    Parameters
-    ----------
-    rhs : FunctionType(RHS_SIGNATURE)
-        Right-hand side.
-    t0, x0, f0, p : float, ndarray (n,), ndarray (n,), ndarray
-        Initial time and state, ``f(t0, x0, p)``, parameters.
-    rtol, atol : float, ndarray (n,)
-        Tolerances.
-    h_max, span : float
-        Largest step allowed, length of the interval to integrate (> 0).
-
-    Returns
-    -------
-    float
-        Proposed first step (one extra evaluation of `rhs`).  Too large a
-        proposal on a stiff problem is cut back by the first rejections.
-    """
-    n = x0.size
-    d0 = 0.0
-    d1 = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * abs(x0[i])
-        d0 += (x0[i] / sc) ** 2
-        d1 += (f0[i] / sc) ** 2
-    d0 = np.sqrt(d0 / n)
-    d1 = np.sqrt(d1 / n)
-    if d0 < 1e-5 or d1 < 1e-5 or not d1 < np.inf:
-        h0 = 1e-6
-    else:
-        h0 = 0.01 * d0 / d1
-    h0 = min(h0, h_max, span)
-    x1 = x0 + h0 * f0
-    f1 = rhs(t0 + h0, x1, p)
-    d2 = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * abs(x0[i])
-        d2 += ((f1[i] - f0[i]) / sc) ** 2
-    d2 = np.sqrt(d2 / n) / h0
-    dm = max(d1, d2)
-    if not dm < np.inf:
-        h1 = h0 * 1e-3
-    elif dm <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / dm) ** (1.0 / (_INITIAL_STEP_ORDER + 1))
-    return min(100.0 * h0, h1, h_max, span)
 
 
 @njit(cache=True)
@@ -337,33 +282,3 @@ def lu_solve(LU, piv, b):
         for j in range(i + 1, n):
             s -= LU[i, j] * b[j]
         b[i] = s / LU[i, i]
-
-
-@njit(cache=True)
-def error_norm(err, x, x_new, atol, rtol):
-    """Weighted RMS norm of an error estimate (Hairer's norm).
-
-    Parameters
-    ----------
-    err, x, x_new, atol : ndarray, shape (n,)
-        Error estimate, states at the start and end of the step, absolute
-        tolerances.
-    rtol : float
-        Relative tolerance.
-
-    Returns
-    -------
-    float
-        ``sqrt(mean((err_i / (atol_i + rtol max(|x_i|, |x_new_i|)))**2))``;
-        ``inf`` if it is not finite.
-    """
-    n = err.size
-    s = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * max(abs(x[i]), abs(x_new[i]))
-        q = err[i] / sc
-        s += q * q
-    r = np.sqrt(s / n)
-    if not r < np.inf:
-        return np.inf
-    return r

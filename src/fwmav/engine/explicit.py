@@ -15,7 +15,8 @@ ODEs I, Sec. II.4 (Hairer's RMS norm, safety 0.9, ratio in [0.2, 10]).
 import numpy as np
 from numba import njit, types
 
-from .common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS, error_norm
+from .common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
+from .steps import EPS, MAX_RETRIES, error_norm, step_towards
 
 ORDER = 5
 _C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -31,8 +32,6 @@ _E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 52
 _SAFETY = 0.9
 _FAC_MIN = 0.2
 _FAC_MAX = 10.0
-_STRETCH = 1.05
-_MAX_RETRIES = 10
 
 
 _RESULT = types.Tuple((types.int64, types.float64, types.float64))
@@ -55,7 +54,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     p : ndarray
         Parameters passed to `rhs`.
     rtol, atol : float, ndarray (n,)
-        Tolerances (Hairer's RMS norm, as in :func:`fwmav.engine.common.error_norm`).
+        Tolerances (Hairer's RMS norm, as in :func:`fwmav.engine.steps.error_norm`).
     h : float
         Trial step; ``h <= 0`` starts from the whole interval.
     max_steps : int
@@ -88,16 +87,14 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     reject = False
     while True:
         remaining = t1 - t
-        if remaining <= 4.0 * 2.220446049250313e-16 * max(abs(t), abs(t1)):
+        if remaining <= 4.0 * EPS * max(abs(t), abs(t1)):
             return SUCCESS, t1, h
         if steps >= max_steps:
             return TOO_MANY_STEPS, t, h
         if h < 1e-14 * max(abs(t), 1.0):
             return STEP_TOO_SMALL, t, h
         h_prop = h
-        landing = _STRETCH * h >= remaining
-        if landing:
-            h = remaining
+        h, landing = step_towards(h, remaining, False)
         for s in range(1, 7):
             for i in range(n):
                 acc = x[i]
@@ -116,7 +113,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
         if not errn < np.inf:
             stats[1] += 1
             retries += 1
-            if retries > _MAX_RETRIES:
+            if retries > MAX_RETRIES:
                 return NON_FINITE, t, h
             h *= _FAC_MIN
             reject = True

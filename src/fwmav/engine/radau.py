@@ -5,9 +5,10 @@ closed loops); docs/paper-notes.md, "Engine", says why this method.  Method
 and step control follow Hairer & Wanner (Solving ODEs II, Sec. IV.8, the code
 RADAU5); the pieces of a step are in :mod:`fwmav.engine.radau_core`
 (coefficients, LUs, Newton iteration) and :mod:`fwmav.engine.radau_dense`
-(error estimate, collocation polynomial), the pieces shared with the explicit
-driver in :mod:`fwmav.engine.common`.  Radau IIA has stage order 3, so unlike
-a Rosenbrock method (stage order 1) it keeps its order on the stiff loops.
+(error estimate, collocation polynomial, output rows), the pieces shared with
+the explicit driver in :mod:`fwmav.engine.common` and :mod:`fwmav.engine.steps`.
+Radau IIA has stage order 3, so unlike a Rosenbrock method (stage order 1) it
+keeps its order on the stiff loops.
 
 * Simplified Newton iteration with RADAU5's stopping test
   (``fnewt = max(10 eps / rtol, min(0.03, sqrt(rtol)))``), contraction
@@ -46,14 +47,15 @@ from numba import njit
 
 from fwmav.engine.common import (
     GUARD_BASE, NON_FINITE, RHS_SIGNATURE, SINGULAR, STEP_TOO_SMALL, SUCCESS,
-    TOO_MANY_STEPS, all_finite, check_interval, fd_jacobian, initial_step,
-    jacobian_floor, start_run, status_message)
+    TOO_MANY_STEPS, all_finite, check_interval, fd_jacobian, jacobian_floor,
+    start_run, status_message)
 from fwmav.engine.radau_core import (
     CONVERGED, SLOW, STAGE_NON_FINITE, STAGNATED, factorise, newton,
     rounding_level)
 from fwmav.engine.radau_dense import (
-    dense_coefficients, dense_value, error_estimate, radau_step,
+    dense_coefficients, error_estimate, radau_step, record_outputs,
     starting_values)
+from fwmav.engine.steps import EPS, MAX_RETRIES, initial_step, step_towards
 
 __all__ = ["RHS_SIGNATURE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
@@ -89,9 +91,6 @@ _FAC_MAX = 8.0           # largest step ratio h_new / h
 _FAC_FIRST_REJECT = 0.1
 _HMIN_REL = 1.0e-14
 _HMIN_ABS = 1.0e-18
-_STRETCH = 1.05          # stretch a step by up to 5 % to land on an output
-_MAX_RETRIES = 10        # consecutive singular / non-finite trials allowed
-_EPS = 2.220446049250313e-16
 
 
 @njit(cache=True)
@@ -107,14 +106,11 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
     m = t_out.size
     t = t_out[0]
     t_end = t_out[m - 1]
-    k = 1
-    while k < m and t_out[k] <= t:
-        X[k] = x
-        k += 1
+    k = record_outputs(X, t_out, 1, t, x, cont, 1.0, False)
     if k >= m:
         return SUCCESS, t, h
     hmax = h_max if h_max > 0.0 else np.inf
-    fnewt = max(10.0 * _EPS / rtol, min(0.03, np.sqrt(rtol)))
+    fnewt = max(10.0 * EPS / rtol, min(0.03, np.sqrt(rtol)))
     f0[:] = rhs(t, x, p)
     stats[2] += 1
     if not (all_finite(x) and all_finite(f0)):
@@ -136,13 +132,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
         if steps >= max_steps:
             return TOO_MANY_STEPS, t, h
         h_prop = h
-        landing = _STRETCH * h >= remaining
-        if landing:
-            h = remaining
-        elif not dense:
-            # equal steps up to the next output time: the same h (and LUs)
-            # serve the following output intervals too
-            h = remaining / np.ceil(remaining / (_STRETCH * h))
+        h, landing = step_towards(h, remaining, not dense)
         if need_jac:
             fd_jacobian(rhs, t, x, p, f0, J, xs, floor)
             stats[2] += n
@@ -153,7 +143,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
             if not factorise(J, h, E1, piv1, E2, piv2):
                 stats[1] += 1
                 retries += 1
-                if retries > _MAX_RETRIES:
+                if retries > MAX_RETRIES:
                     return SINGULAR, t, h
                 h_lu = 0.0
                 h *= 0.5
@@ -167,7 +157,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
         else:
             Z[:] = 0.0
             W[:] = 0.0
-        faccon = max(faccon, _EPS) ** 0.8
+        faccon = max(faccon, EPS) ** 0.8
         fstag = NEWTON_STAGNATION * rounding_level(J, x, E1, piv1, scal, tmp)
         for i in range(n):
             atol_eff[i] = max(atol[i], ERROR_NOISE_FLOOR * abs(tmp[i]))
@@ -181,7 +171,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
             stats[1] += 1
             if code == STAGE_NON_FINITE:
                 retries += 1
-                if retries > _MAX_RETRIES:
+                if retries > MAX_RETRIES:
                     return NON_FINITE, t, h
             h *= hfac if code == SLOW else 0.5
             reject = True
@@ -195,7 +185,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
         if not (errn < np.inf and all_finite(x_new)):
             stats[1] += 1
             retries += 1
-            if retries > _MAX_RETRIES:
+            if retries > MAX_RETRIES:
                 return NON_FINITE, t, h
             h *= _FAC_MIN
             reject = True
@@ -214,21 +204,12 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
             t_new = target if landing else t + h
             dense_coefficients(Z, x_new, cont)
             have_cont, h_cont = True, h
-            if dense:
-                while k < m and t_out[k] <= t_new:
-                    if t_out[k] == t_new:
-                        X[k] = x_new
-                    else:
-                        dense_value(cont, (t_out[k] - t_new) / h, X[k])
-                    k += 1
+            if dense or landing:
+                k = record_outputs(X, t_out, k, t_new, x_new, cont, h, dense)
             t = t_new
             x[:] = x_new
             stats[0] += 1
             first = False
-            if not dense and landing:
-                while k < m and t_out[k] <= t:
-                    X[k] = x
-                    k += 1
             if reject:
                 h_new = min(h_new, h)
             elif h < h_prop:

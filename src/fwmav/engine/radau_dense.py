@@ -9,6 +9,8 @@ The coefficients and the Newton iteration on the stage equations are in
   (Hairer & Wanner II, eq. (8.19)-(8.20));
 * the collocation polynomial of an accepted step, in Newton form, for dense
   output and for the starting values of the next step's Newton iteration;
+* :func:`record_outputs`, the rows of the output times an accepted step
+  reaches (landed on, or interpolated);
 * :func:`radau_step`, one fixed step solved to round-off, for the tests of
   the order of accuracy.
 
@@ -21,10 +23,11 @@ Springer 1996, Sec. IV.8 (implementation).
 import numpy as np
 from numba import njit
 
-from fwmav.engine.common import JAC_FLOOR, error_norm, fd_jacobian, lu_solve
+from fwmav.engine.common import JAC_FLOOR, fd_jacobian, lu_solve
 from fwmav.engine.radau_core import (
     _C, _C1, _C1M1, _C2, _C2M1, _E1, _E2, _E3, _TI11, _TI12, _TI13, _TI21,
     _TI22, _TI23, _TI31, _TI32, _TI33, factorise, newton_sweep)
+from fwmav.engine.steps import error_norm
 
 
 @njit(cache=True)
@@ -126,6 +129,23 @@ def dense_value(cont, s, out):
     for i in range(out.size):
         out[i] = cont[0, i] + s * (cont[1, i] + a * (cont[2, i]
                                                      + b * cont[3, i]))
+
+
+@njit(cache=True)
+def record_outputs(X, t_out, k, t, x, cont, h, interpolate):
+    """Write the rows ``X[k:]`` of the output times up to `t`, reached by a step
+    of size `h` ending at ``(t, x)``; return the index of the next output time.
+
+    Rows of times before `t` get ``x`` or, if `interpolate`, the value of the
+    step's collocation polynomial `cont` (:func:`dense_value`).
+    """
+    while k < t_out.size and t_out[k] <= t:
+        if t_out[k] == t or not interpolate:
+            X[k] = x
+        else:
+            dense_value(cont, (t_out[k] - t) / h, X[k])
+        k += 1
+    return k
 
 
 @njit(cache=True)
