@@ -1,24 +1,25 @@
 """What the integrators share (compiled with numba).
 
-Both stiff engines, Radau IIA (:mod:`fwmav.engine.radau`, the default) and
-Rodas5P (:mod:`fwmav.engine.integrate`), and the explicit Dormand–Prince
-method (:mod:`fwmav.engine.explicit`) are built on the pieces here:
+The stiff engine, Radau IIA (:mod:`fwmav.engine.radau`), and the explicit
+Dormand–Prince method (:mod:`fwmav.engine.explicit`) are built on the pieces
+here:
 
 * the numba types of vectors and matrices and the signatures of right-hand
   sides (``f(t, x, p) -> dx/dt``) and guards (``g(t, x, p) -> int``);
 * the status codes and :func:`status_message`;
-* the checks of the arguments and of the initial state common to the
-  drivers (:func:`check_interval`, :func:`start_run`), :func:`all_finite`
-  and the first step (:func:`initial_step`);
+* the checks of the arguments and of the initial state
+  (:func:`check_interval`, :func:`start_run`) and :func:`all_finite`;
 * the finite-difference Jacobian (:func:`fd_jacobian`,
-  :func:`jacobian_floor`), a small dense LU, real or complex (:func:`lu_factor`,
-  :func:`lu_solve`) and Hairer's error norm (:func:`error_norm`).
+  :func:`jacobian_floor`) and a small dense LU, real or complex
+  (:func:`lu_factor`, :func:`lu_solve`).
 
-What is specific to a method lives beside it: :mod:`fwmav.engine.rosenbrock`
-(Rodas5P coefficients and step) and :mod:`fwmav.engine.integrate` (its
-driver); :mod:`fwmav.engine.radau_core` (Radau IIA coefficients, the
-Newton iteration), :mod:`fwmav.engine.radau_dense` (error estimate,
-collocation polynomial) and :mod:`fwmav.engine.radau` (its driver).
+Step-size control (first step, error norm, landing on output times) is in
+:mod:`fwmav.engine.steps`.
+
+What is specific to a method lives beside it: :mod:`fwmav.engine.radau_core`
+(Radau IIA coefficients, the Newton iteration), :mod:`fwmav.engine.radau_dense`
+(error estimate, collocation polynomial) and :mod:`fwmav.engine.radau` (its
+driver); :mod:`fwmav.engine.explicit` (Dormand–Prince coefficients and driver).
 """
 
 import numpy as np
@@ -46,25 +47,16 @@ GUARD_BASE = _status.GUARD_BASE
 __all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
            "GUARD_TYPE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
-           "all_finite", "check_interval", "start_run", "initial_step",
-           "JAC_REL", "JAC_REL_CENTRAL", "JAC_FLOOR", "jacobian_floor",
-           "fd_jacobian", "lu_factor", "lu_solve", "error_norm"]
-
-#: Order ``p`` of the methods in Hairer's first-step formula
-#: ``h1 = (0.01 / max(d1, d2))**(1 / (p + 1))`` (both stiff engines: 5).
-_INITIAL_STEP_ORDER = 5
+           "all_finite", "check_interval", "start_run", "JAC_REL", "JAC_FLOOR",
+           "jacobian_floor", "fd_jacobian", "lu_factor", "lu_solve"]
 
 #: Relative increment of the forward-difference Jacobian, larger than
 #: sqrt(eps) on purpose: with eigenvalues ~1e9 the rounding noise ~eps/JAC_REL
 #: of sqrt(eps) alone exceeded rtol = 1e-8 on the stiff linear test problem;
 #: 1e-6 cuts it ~70x and stays harmless on Van der Pol (eps = 1e-6).
 JAC_REL = 1.0e-6
-#: Relative increment of the central-difference Jacobian (~ eps**(1/3)),
-#: whose error ~eps/JAC_REL_CENTRAL + JAC_REL_CENTRAL**2 is far below any
-#: forward-difference choice; see `fd_jacobian`.
-JAC_REL_CENTRAL = 6.0e-6
 #: Default floor of the Jacobian increment, delta_j = JAC_REL * max(|x_j|,
-#: floor_j), used by the fixed test steps (`rosenbrock_step`, `radau_step`);
+#: floor_j), used by the fixed test step (`radau_step`);
 #: the drivers use floor_j from the tolerances (`jacobian_floor`).
 JAC_FLOOR = 1.0e-3
 
@@ -157,58 +149,6 @@ def start_run(guard, x0, t_out, p, atol):
 
 
 @njit(cache=True)
-def initial_step(rhs, t0, x0, f0, p, rtol, atol, h_max, span):
-    """Initial step by Hairer's heuristic (Solving ODEs I, Sec. II.4).
-
-    Parameters
-    ----------
-    rhs : FunctionType(RHS_SIGNATURE)
-        Right-hand side.
-    t0, x0, f0, p : float, ndarray (n,), ndarray (n,), ndarray
-        Initial time and state, ``f(t0, x0, p)``, parameters.
-    rtol, atol : float, ndarray (n,)
-        Tolerances.
-    h_max, span : float
-        Largest step allowed, length of the interval to integrate (> 0).
-
-    Returns
-    -------
-    float
-        Proposed first step (one extra evaluation of `rhs`).  Too large a
-        proposal on a stiff problem is cut back by the first rejections.
-    """
-    n = x0.size
-    d0 = 0.0
-    d1 = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * abs(x0[i])
-        d0 += (x0[i] / sc) ** 2
-        d1 += (f0[i] / sc) ** 2
-    d0 = np.sqrt(d0 / n)
-    d1 = np.sqrt(d1 / n)
-    if d0 < 1e-5 or d1 < 1e-5 or not d1 < np.inf:
-        h0 = 1e-6
-    else:
-        h0 = 0.01 * d0 / d1
-    h0 = min(h0, h_max, span)
-    x1 = x0 + h0 * f0
-    f1 = rhs(t0 + h0, x1, p)
-    d2 = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * abs(x0[i])
-        d2 += ((f1[i] - f0[i]) / sc) ** 2
-    d2 = np.sqrt(d2 / n) / h0
-    dm = max(d1, d2)
-    if not dm < np.inf:
-        h1 = h0 * 1e-3
-    elif dm <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / dm) ** (1.0 / (_INITIAL_STEP_ORDER + 1))
-    return min(100.0 * h0, h1, h_max, span)
-
-
-@njit(cache=True)
 def jacobian_floor(atol, rtol, floor):
     """Increment floors for :func:`fd_jacobian` from the tolerances.
 
@@ -229,8 +169,8 @@ def jacobian_floor(atol, rtol, floor):
 
 
 @njit(cache=True)
-def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
-    """Finite-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)``.
+def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor):
+    """Forward-difference Jacobian ``J[i, j] = d f_i / d x_j`` at ``(t, x)`` (``n`` evaluations).
 
     Parameters
     ----------
@@ -246,41 +186,26 @@ def fd_jacobian(rhs, t, x, p, f0, J, xwork, floor, central):
         Work array.
     floor : ndarray, shape (n,)
         Increment floors, e.g. from :func:`jacobian_floor`.
-    central : bool
-        False: forward differences (``n`` evaluations of `rhs`), increment
-        ``JAC_REL max(|x_j|, floor_j)``.  True: central differences (``2 n``
-        evaluations), increment ``JAC_REL_CENTRAL max(|x_j|, floor_j)``.
 
     Notes
     -----
-    Increments are signed like ``x_j`` and rounded so that ``x_j + delta``
-    is exact.  The Rodas5P driver uses central differences by default:
-    forward ones made the paper's closed loops take up to 35x more steps
-    (docs/paper-notes.md, "Engine").  The Radau driver uses forward ones
-    (see :data:`fwmav.engine.radau.CENTRAL_JACOBIAN`).
+    Increments ``JAC_REL max(|x_j|, floor_j)`` are signed like ``x_j`` and
+    rounded so that ``x_j + delta`` is exact.
     """
     n = x.size
-    rel = JAC_REL_CENTRAL if central else JAC_REL
     for j in range(n):
         xwork[j] = x[j]
     for j in range(n):
         xj = x[j]
-        delta = rel * max(abs(xj), floor[j])
+        delta = JAC_REL * max(abs(xj), floor[j])
         if xj < 0.0:
             delta = -delta
         xwork[j] = xj + delta
         delta = xwork[j] - xj
         fj = rhs(t, xwork, p)
-        if central:
-            xwork[j] = xj - delta
-            fm = rhs(t, xwork, p)
-            inv = 0.5 / delta
-            for i in range(n):
-                J[i, j] = (fj[i] - fm[i]) * inv
-        else:
-            inv = 1.0 / delta
-            for i in range(n):
-                J[i, j] = (fj[i] - f0[i]) * inv
+        inv = 1.0 / delta
+        for i in range(n):
+            J[i, j] = (fj[i] - f0[i]) * inv
         xwork[j] = xj
 
 
@@ -357,33 +282,3 @@ def lu_solve(LU, piv, b):
         for j in range(i + 1, n):
             s -= LU[i, j] * b[j]
         b[i] = s / LU[i, i]
-
-
-@njit(cache=True)
-def error_norm(err, x, x_new, atol, rtol):
-    """Weighted RMS norm of an error estimate (Hairer's norm).
-
-    Parameters
-    ----------
-    err, x, x_new, atol : ndarray, shape (n,)
-        Error estimate, states at the start and end of the step, absolute
-        tolerances.
-    rtol : float
-        Relative tolerance.
-
-    Returns
-    -------
-    float
-        ``sqrt(mean((err_i / (atol_i + rtol max(|x_i|, |x_new_i|)))**2))``;
-        ``inf`` if it is not finite.
-    """
-    n = err.size
-    s = 0.0
-    for i in range(n):
-        sc = atol[i] + rtol * max(abs(x[i]), abs(x_new[i]))
-        q = err[i] / sc
-        s += q * q
-    r = np.sqrt(s / n)
-    if not r < np.inf:
-        return np.inf
-    return r
