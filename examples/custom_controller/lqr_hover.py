@@ -123,6 +123,14 @@ class LQRHover(AttitudeController):
     update = update
 
     @classmethod
+    def conditions(cls, table, context, values):
+        """For ``fwmav check``: the design model's closed-loop poles are stable, and the
+        margin is the distance of the slowest one from the imaginary axis (1/s)."""
+        poles = closed_loop_poles(values["inertia"], values["Ki"], values["Kp"], values["Kd"])
+        return [("design-model poles in the left half-plane (-max Re, 1/s)",
+                 -float(np.max(poles.real)))]
+
+    @classmethod
     def values(cls, table, context):
         from fwmav.scenarios.controller_model import controller_inertia
         inertia = controller_inertia(context.scenario, context.vehicle)

@@ -159,3 +159,14 @@ def test_the_lqr_example_a_controller_the_paper_does_not_have_flies_its_scenario
     for axis in ("roll", "pitch", "yaw"):
         assert np.max(np.abs(result[f"e_{axis}"][late])) < 1e-10
     assert np.all(np.isfinite(result["d_hat_roll"]))          # it reports an estimate
+
+
+def test_check_reports_the_conditions_a_user_controller_states(capsys):
+    assert main(["check", str(EXAMPLE / "lqr-hover.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "design-model poles in the left half-plane" in out
+    assert "as the controller's component states them" in out
+    from fwmav.analysis.stability import check
+    report = check(load_scenario(EXAMPLE / "lqr-hover.toml"))
+    (mine,) = [c for c in report.conditions if c.form == "component"]
+    assert mine.holds and mine.margin > 0

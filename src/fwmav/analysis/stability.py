@@ -351,6 +351,22 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
         t_range=(float(env.t[0]), float(env.t[-1])))
 
 
+def _component_conditions(sc, veh, out, unchecked):
+    """The conditions a user's attitude controller states (``conditions()``), or a note
+    that it states none."""
+    from ..closed_loop.build import component_context
+    component, table = sc.attitude_component, sc.attitude
+    context = component_context(sc, veh, "attitude")
+    stated = component.conditions(table, context, component.values(table, context))
+    if not stated:
+        unchecked.append(f"{sc.controller_name}: no conditions (the component states no "
+                         f"stability condition; not checked)")
+        return
+    for name, margin in stated:
+        out["conditions"].append(Condition("attitude", component.equation, str(name),
+                                           str(name), float(margin), form="component"))
+
+
 #: The attitude controllers whose conditions the paper states (Sec. IV).
 PAPER_CONDITIONS = ("model-based", "nn-full-state", "nn-output-feedback")
 
@@ -361,8 +377,7 @@ def _conditions(sc, veh, env, bad, out, unchecked, psi, young):
     if kind == "pd":
         unchecked.append("PD (81): the paper states no stability condition (not checked)")
     elif kind not in PAPER_CONDITIONS:
-        unchecked.append(f"{sc.controller_name}: no conditions (the component states no "
-                         f"stability condition; not checked)")
+        _component_conditions(sc, veh, out, unchecked)
     else:
         out["assumptions"].append(
             "beta_r = |A| omega of the attitude disturbance = "

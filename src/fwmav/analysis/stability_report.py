@@ -101,10 +101,11 @@ class StabilityReport:
         if any(c.implicit for c in self.conditions):
             lines.append("* premise the paper does not state (positive-definite Lyapunov function)")
         forms = sorted({(c.loop, c.form) for c in self.conditions})
-        lines += [f"{loop} form: " + ("the paper's (P = I, Young weights a = b = c = 1)"
-                                      if form == "paper" else "for the scenario's weight P of "
-                                      "-P e1 and the Young weights a, b, c shown "
-                                      "(docs/paper-notes.md)") for loop, form in forms]
+        words = {"paper": "the paper's (P = I, Young weights a = b = c = 1)",
+                 "weighted": "for the scenario's weight P of -P e1 and the Young weights a, "
+                             "b, c shown (docs/paper-notes.md)",
+                 "component": "as the controller's component states them (its conditions())"}
+        lines += [f"{loop} form: {words[form]}" for loop, form in forms]
         lines += ["", "convergence rates (worst case over the envelope, for the weights used):"]
         lines += [f"  {k:<8} {RATE_EQUATION.get(k, ''):<6} {v:.4g}" for k, v in self.rates.items()]
         lines += ["bounds (for the weights used):"]

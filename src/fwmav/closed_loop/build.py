@@ -65,21 +65,30 @@ class Run:
                            self.loop.evaluate_values, float(t), x, self.p, dx)
 
 
+_LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3)}
+
+
+def component_context(scenario, vehicle, kind):
+    """The :class:`~fwmav.components.Context` a component of ``kind`` is built with: the
+    initial plant state and the reference of its loop at t = 0 (a disturbance model gets
+    the attitude's)."""
+    ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
+    at = _LOOP_AXES[kind]
+    return Context(scenario, vehicle, np.array(scenario.initial, dtype=float),
+                   (ref[at].copy(), dref[at].copy(), ddref[at].copy()))
+
+
 def _blocks(scenario, vehicle, n_gusts):
     """Each component's states and parameters, laid out from its declarations, in the
     order of :data:`~fwmav.closed_loop.layout.COMPONENTS` from the end of the plant state
     (states) and of the gust table (parameters)."""
-    ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
-    y0 = np.array(scenario.initial, dtype=float)
-    loops = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3)}
     tables = {"position": scenario.position, "attitude": scenario.attitude,
               "disturbance": scenario.disturbance_table}
     refs = dict(zip(("attitude", "position", "disturbance"), scenario.components))
     blocks, x_at, p_at = {}, PLANT_SIZE, blocks_start(n_gusts)
     for kind in COMPONENTS:
-        component, table, at = load(refs[kind], kind), tables[kind], loops[kind]
-        context = Context(scenario, vehicle, y0.copy(),
-                          (ref[at].copy(), dref[at].copy(), ddref[at].copy()))
+        component, table = load(refs[kind], kind), tables[kind]
+        context = component_context(scenario, vehicle, kind)
         values = component.values(table, context)
         block = pack_block(component, values, component.dims(table, context),
                            component.initial(table, context, values), x_at, p_at)

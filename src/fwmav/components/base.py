@@ -107,8 +107,10 @@ class Component:
         return {}
 
     @classmethod
-    def conditions(cls, scenario, vehicle):
-        """Stability conditions for :func:`fwmav.analysis.stability.check`; None: none."""
+    def conditions(cls, table, context, values):
+        """Conditions for ``fwmav check``: ``[(name, margin), ...]``, each holding when its
+        margin is positive (e.g. ``("design poles in the left half-plane", -max Re λ)``);
+        None: it states none, and ``check`` says so."""
         return None
 
 
