@@ -100,3 +100,41 @@ def test_a_file_without_a_class_is_told_how_to_name_one(tmp_path):
         load_scenario(scenario_with(tmp_path, "ctrl.py"))
     with pytest.raises(ConfigError, match="must name a file or module and a class"):
         load_scenario(scenario_with(tmp_path, ":P"))
+
+
+@pytest.mark.parametrize("name", ["t", "ref", "lambda", "b", "not-a-name"])
+def test_a_declared_name_that_cannot_be_an_argument_is_refused(name):
+    from fwmav.components import AttitudeController, Param, compiled
+    from fwmav.components.base import check_update
+
+    @compiled
+    def update(t, y, trig, ref):
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+
+    class Bad(AttitudeController):
+        Table = object
+        parameters = {name: Param(())}
+    Bad.update = update
+    with pytest.raises(ConfigError, match="cannot be an argument of update"):
+        check_update(Bad, "attitude")
+
+
+def test_a_damaged_generated_loop_is_rewritten(tmp_path, monkeypatch):
+    import sys
+    from fwmav.closed_loop import compose
+    monkeypatch.setattr(compose, "cache_dir", lambda: tmp_path)
+    compose.compose.cache_clear()
+    try:
+        module = compose.compose("pd")
+        path = tmp_path / f"{module.__name__}.py"
+        del sys.modules[module.__name__]
+        path.write_text(path.read_text()[:100])             # truncated
+        compose.compose.cache_clear()
+        again = compose.compose("pd")
+        assert path.read_text() == compose.loop_source("pd")
+        assert again.__name__ == module.__name__
+    finally:
+        compose.compose.cache_clear()
+        for name in [n for n in sys.modules if n.startswith("fwmav_loop_")]:
+            if str(tmp_path) in str(getattr(sys.modules[name], "__file__", "")):
+                del sys.modules[name]

@@ -257,6 +257,13 @@ def _digest(refs, text):
     return h.hexdigest()[:20]
 
 
+def _damaged(path, text):
+    try:
+        return path.read_text() != text
+    except (OSError, UnicodeDecodeError):
+        return True
+
+
 @functools.cache
 def compose(attitude, position="model-based", disturbance="none"):
     """The loop module of these components, written if need be and imported: ``rhs()``,
@@ -268,19 +275,24 @@ def compose(attitude, position="model-based", disturbance="none"):
     if name in sys.modules:
         return sys.modules[name]
     path = cache_dir() / f"{name}.py"
-    if not path.exists():
-        # Written aside and linked into place: an existing file is never replaced (its time
-        # stamp keys numba's cache), and a reader never sees half a file.
+    if not path.exists() or _damaged(path, text):
+        # Written aside and linked into place: an existing good file is never replaced
+        # (its time stamp keys numba's cache), and a reader never sees half a file. One
+        # that does not hold the text (a damaged cache) is replaced.
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{name}.", suffix=".tmp")
         try:
             with os.fdopen(fd, "w") as f:
                 f.write(text)
-            try:
-                os.link(tmp, path)
-            except FileExistsError:
-                pass
+            if path.exists():
+                os.replace(tmp, path)
+            else:
+                try:
+                    os.link(tmp, path)
+                except FileExistsError:
+                    pass
         finally:
-            os.unlink(tmp)
+            if os.path.exists(tmp):
+                os.unlink(tmp)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module

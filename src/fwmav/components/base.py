@@ -17,6 +17,7 @@ declarations (:func:`block_plan`, :func:`pack_block`), never numbered by hand.
 docs/extending.md is the contract of each kind of component.
 """
 import inspect
+import keyword
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -268,6 +269,13 @@ def check_update(component, kind):
                           f"plain Python")
     if isinstance(py, staticmethod):
         py = py.__func__
+    fixed = FIXED_ARGUMENTS[kind]
+    for role, name, _ in _entries(component):
+        for n in (name, f"{name}_rate") if role == "state" else (name,):
+            if not n.isidentifier() or keyword.iskeyword(n) or n in fixed or n == "b":
+                raise ConfigError(f"{component.__name__}: {role} name {n!r} cannot be an "
+                                  f"argument of update (a Python identifier, not a keyword "
+                                  f"nor one of {', '.join(fixed + ('b',))})")
     got = list(inspect.signature(py).parameters)
     fixed = list(FIXED_ARGUMENTS[kind])
     want = fixed + update_arguments(component)
