@@ -11,8 +11,9 @@ from fwmav import cache
 def test_numba_caches_into_the_directory_of_this_version_of_the_sources():
     from numba.core import config
     assert os.environ["NUMBA_CACHE_DIR"] == config.CACHE_DIR
-    assert config.CACHE_DIR == str(cache.directory() / "numba")
     assert cache.directory().name == cache.source_digest()[:16]
+    if cache.configured:                    # not when the user set NUMBA_CACHE_DIR
+        assert config.CACHE_DIR == str(cache.directory() / "numba")
 
 
 def test_an_edited_source_gets_another_directory(tmp_path):

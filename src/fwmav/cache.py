@@ -84,11 +84,18 @@ def prune(now=None):
             pass
 
 
+#: True once :func:`configure_numba` has chosen numba's cache directory (False: the
+#: user's ``NUMBA_CACHE_DIR`` is used).
+configured = False
+
+
 def configure_numba():
     """Point numba's cache at this version's directory, unless the user chose one."""
-    if os.environ.get("NUMBA_CACHE_DIR"):
+    global configured
+    if os.environ.get("NUMBA_CACHE_DIR") and not configured:
         return
     target = str(directory() / "numba")
+    configured = True
     os.environ["NUMBA_CACHE_DIR"] = target          # for numba imported later, and children
     if "numba" in sys.modules:                      # numba imported first: its config too
         from numba.core import config

@@ -123,6 +123,9 @@ def test_a_damaged_generated_loop_is_rewritten(tmp_path, monkeypatch):
     import sys
     from fwmav.closed_loop import compose
     monkeypatch.setattr(compose, "cache_dir", lambda: tmp_path)
+    refs = ("pd", "model-based", "none")
+    name = f"fwmav_loop_{compose._digest(refs, compose.loop_source(*refs))}"
+    loaded = sys.modules.pop(name, None)          # as in a new process
     compose.compose.cache_clear()
     try:
         module = compose.compose("pd")
@@ -135,6 +138,6 @@ def test_a_damaged_generated_loop_is_rewritten(tmp_path, monkeypatch):
         assert again.__name__ == module.__name__
     finally:
         compose.compose.cache_clear()
-        for name in [n for n in sys.modules if n.startswith("fwmav_loop_")]:
-            if str(tmp_path) in str(getattr(sys.modules[name], "__file__", "")):
-                del sys.modules[name]
+        sys.modules.pop(name, None)
+        if loaded is not None:
+            sys.modules[name] = loaded
