@@ -42,6 +42,13 @@ def test_user_pd_example_simulates_as_the_built_in_pd_from_the_repository_root(
     _assert_signals_equal(_series(tmp_path / "built-in" / "timeseries.csv"), user)
     with open(tmp_path / "user" / "metrics.csv") as f:
         assert next(csv.DictReader(f))["scenario"] == "paper-pd-user"
+    import json
+    components = json.loads((tmp_path / "user" / "run.json").read_text())["scenarios"][0][
+        "components"]
+    assert components["attitude"]["component"] == f"{USER_PD}:PaperPD"
+    assert components["attitude"]["parameters"]["Kp"][0] == [30000.0, 0.0, 0.0]
+    assert components["position"]["component"] == "model-based"
+    assert components["disturbance"] == {"component": "none", "parameters": {}}
 
 
 def test_user_controller_runs_the_sampled_data_loop_with_sensors_and_actuators():

@@ -79,11 +79,14 @@ def _slug(text):
 
 
 def _manifest(command, scenarios, vehicle, parameters, rtol, window):
-    """What ``run.json`` records of a run (:func:`fwmav.output.run_directory`)."""
+    """What ``run.json`` records of a run (:func:`fwmav.output.run_directory`): also, per
+    scenario, its components and the parameters their compiled laws received."""
+    from ..closed_loop.build import component_values
     return {"command": command, "vehicle": vehicle.name, "parameters": parameters,
             "window": list(window),
             "scenarios": [{"name": s.name, "label": s.label, "duration": s.duration,
-                           "rtol": s.rtol if rtol is None else rtol} for s in scenarios]}
+                           "rtol": s.rtol if rtol is None else rtol,
+                           "components": component_values(s, vehicle)} for s in scenarios]}
 
 
 def _prepare(names, args):

@@ -78,6 +78,23 @@ def component_context(scenario, vehicle, kind):
                    (ref[at].copy(), dref[at].copy(), ddref[at].copy()))
 
 
+def component_values(scenario, vehicle):
+    """``{kind: {"component": reference, "parameters": {name: value}}}`` of each component
+    of ``scenario`` on ``vehicle``: what its compiled law receives (gains designed in its
+    ``values()`` included), as plain lists for ``run.json``."""
+    refs = dict(zip(("attitude", "position", "disturbance"), scenario.components))
+    tables = {"position": scenario.position, "attitude": scenario.attitude,
+              "disturbance": scenario.disturbance_table}
+    out = {}
+    for kind in COMPONENTS:
+        component = load(refs[kind], kind)
+        values = component.values(tables[kind], component_context(scenario, vehicle, kind))
+        out[kind] = {"component": refs[kind],
+                     "parameters": {n: np.asarray(values[n], dtype=float).tolist()
+                                    for n in component.parameters}}
+    return out
+
+
 def _blocks(scenario, vehicle, n_gusts):
     """Each component's states and parameters, laid out from its declarations, in the
     order of :data:`~fwmav.closed_loop.layout.COMPONENTS` from the end of the plant state
