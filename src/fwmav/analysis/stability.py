@@ -89,52 +89,22 @@ Decisions (each is stated where it is used; copy them to docs/paper-notes.md):
     no weights satisfy it.
 """
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from . import lyapunov as ly
+from .envelope import reference_envelope, sample_count
 from .stability_report import Condition, EnvelopeState, StabilityReport
 from .young import choose_weights, condition_tag, weights_note
 from ..errors import ConfigError
-from ..references import sinusoid_samples
 from ..scenarios.controller_model import high_gain_epsilon, nominal_inertia
 from ..scenarios.model import Scenario, load_scenario
 from ..vehicle.model import Vehicle, load_vehicle
 
 EYE = np.eye(3)
-MIN_SAMPLES = 2001
-SAMPLES_PER_PERIOD = 200
 
 __all__ = ["check", "reference_envelope", "sample_count", "Condition", "EnvelopeState",
            "StabilityReport"]
-@dataclass(frozen=True)
-class Envelope:
-    """Reference (78): times (N,), angles, rates, accelerations (N, 3)."""
-    t: np.ndarray
-    angles: np.ndarray
-    rates: np.ndarray
-    accelerations: np.ndarray
-
-    def state(self, i):
-        return EnvelopeState(float(self.t[i]), tuple(map(float, self.angles[i])),
-                             tuple(map(float, self.rates[i])))
-
-
-def sample_count(scenario):
-    """Number of envelope samples: ≥ MIN_SAMPLES and ≥ SAMPLES_PER_PERIOD per fastest period."""
-    periods = scenario.duration * np.abs(scenario.reference[1, :3]).max() / (2 * np.pi)
-    return max(MIN_SAMPLES, int(math.ceil(periods * SAMPLES_PER_PERIOD)) + 1)
-
-
-def reference_envelope(scenario, samples=None, times=None):
-    """Sample the attitude reference of ``scenario`` (``fwmav.references.sinusoid``)."""
-    if times is None:
-        times = np.linspace(0.0, scenario.duration, samples or sample_count(scenario))
-    t = np.atleast_1d(np.asarray(times, dtype=float))
-    q, dq, ddq = sinusoid_samples(t, np.ascontiguousarray(scenario.reference[:, :3],
-                                                            dtype=float))
-    return Envelope(t, q, dq, ddq)
 
 
 def _worst(loop, equation, name, expression, margins, env, implicit=False, **kw):
@@ -335,7 +305,6 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
                "K M0^-1) are those of their symmetric parts; matrix norms are spectral norms",
                "K(e_r2) = the constant attitude observer gain K; K_d = the position observer gain"]}
     unchecked = []
-    kind = sc.attitude_controller
     try:
         with np.errstate(all="ignore"):
             _conditions(sc, veh, env, bad, out, unchecked, psi, young)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..components.base import ATOL_PER_RTOL, Context, is_compiled, pack_block, views
-from ..components.registry import load
+from ..components.registry import KINDS, load
 from ..disturbances import gust_table
 from ..interrupt import compiled_code
 from ..references import sinusoid_samples
@@ -61,8 +61,8 @@ class Run:
         """The continuous-time loop at ``(t, x)``: ``ẋ`` into ``dx``; returns
         ``(u_cmd, u_applied, D, D̂)``, NaN in ``D̂`` where a controller has no observer."""
         with compiled_code():
-            return checked(self.scenario.components, lambda f: f,
-                           self.loop.evaluate_values, float(t), x, self.p, dx)
+            return checked(self.scenario.components, self.loop.evaluate_values, float(t), x,
+                           self.p, dx)
 
 
 _LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3)}
@@ -78,18 +78,23 @@ def component_context(scenario, vehicle, kind):
                    (ref[at].copy(), dref[at].copy(), ddref[at].copy()))
 
 
+def _components(scenario):
+    """``(kind, reference, component class, table)`` of each component of ``scenario``, in
+    the order of :data:`~fwmav.closed_loop.layout.COMPONENTS`."""
+    refs = dict(zip(KINDS, scenario.components))
+    tables = {"position": scenario.position, "attitude": scenario.attitude,
+              "disturbance": scenario.disturbance_table}
+    return [(kind, refs[kind], load(refs[kind], kind), tables[kind]) for kind in COMPONENTS]
+
+
 def component_values(scenario, vehicle):
     """``{kind: {"component": reference, "parameters": {name: value}}}`` of each component
     of ``scenario`` on ``vehicle``: what its compiled law receives (gains designed in its
     ``values()`` included), as plain lists for ``run.json``."""
-    refs = dict(zip(("attitude", "position", "disturbance"), scenario.components))
-    tables = {"position": scenario.position, "attitude": scenario.attitude,
-              "disturbance": scenario.disturbance_table}
     out = {}
-    for kind in COMPONENTS:
-        component = load(refs[kind], kind)
-        values = component.values(tables[kind], component_context(scenario, vehicle, kind))
-        out[kind] = {"component": refs[kind],
+    for kind, reference, component, table in _components(scenario):
+        values = component.values(table, component_context(scenario, vehicle, kind))
+        out[kind] = {"component": reference,
                      "parameters": {n: np.asarray(values[n], dtype=float).tolist()
                                     for n in component.parameters}}
     return out
@@ -99,12 +104,8 @@ def _blocks(scenario, vehicle, n_gusts):
     """Each component's states and parameters, laid out from its declarations, in the
     order of :data:`~fwmav.closed_loop.layout.COMPONENTS` from the end of the plant state
     (states) and of the gust table (parameters)."""
-    tables = {"position": scenario.position, "attitude": scenario.attitude,
-              "disturbance": scenario.disturbance_table}
-    refs = dict(zip(("attitude", "position", "disturbance"), scenario.components))
     blocks, x_at, p_at = {}, PLANT_SIZE, blocks_start(n_gusts)
-    for kind in COMPONENTS:
-        component, table = load(refs[kind], kind), tables[kind]
+    for kind, _, component, table in _components(scenario):
         context = component_context(scenario, vehicle, kind)
         values = component.values(table, context)
         block = pack_block(component, values, component.dims(table, context),
@@ -157,8 +158,7 @@ def build_run(scenario, vehicle):
             python_outputs([(u, build(b), axis, at) for u, build, axis, at in python], 0.0,
                            x0[:PLANT_SIZE].copy(), p)
         with compiled_code():
-            u0, _ = checked(scenario.components, lambda f: f,
-                            compose(*scenario.components).control_values,
+            u0, _ = checked(scenario.components, compose(*scenario.components).control_values,
                             0.0, x0, x0, p, np.zeros(n))
         x0[end:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
                            -act.limit, act.limit)

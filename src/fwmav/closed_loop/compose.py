@@ -18,7 +18,6 @@ everything from numba's cache. :func:`loop_source` shows the text.
 """
 import functools
 import hashlib
-import importlib.util
 import inspect
 import os
 import sys
@@ -27,7 +26,7 @@ from pathlib import Path
 
 from .. import cache
 from ..components.base import block_plan, is_compiled
-from ..components.registry import BUILT_IN, load
+from ..components.registry import BUILT_IN, KINDS, import_file, load
 from ..errors import ConfigError
 
 PACKAGE = cache.PACKAGE
@@ -205,14 +204,13 @@ def control():
 '''
 
 
-def checked(references, compile_with, function, *args):
-    """``compile_with(function)(*args)``, or ``compile_with(function)`` without ``args``;
+def checked(references, function, *args):
+    """``function(*args)`` (a compiled function, or a decorator compiling its argument);
     components whose laws do not compile in the loop are a :class:`ConfigError` naming
     them, with numba's reason, instead of numba's traceback."""
     from numba.core.errors import NumbaError
     try:
-        compiled = compile_with(function)
-        return compiled(*args) if args else compiled
+        return function(*args)
     except NumbaError as exc:
         lines = [line for line in str(exc).splitlines() if line.strip()]
         why = next((line for line in lines if not line.startswith(("Failed in", "During"))),
@@ -221,9 +219,6 @@ def checked(references, compile_with, function, *args):
         raise ConfigError(f"the closed loop of {' and '.join(map(repr, users or references))} "
                           f"does not compile: {why.strip()} (an update must return two "
                           f"3-tuples; docs/extending.md)") from None
-
-
-KINDS = ("attitude", "position", "disturbance")
 
 
 def component_update(reference, kind):
@@ -248,8 +243,8 @@ def loop_source(attitude, position="model-based", disturbance="none"):
 
 
 def _digest(refs, text):
+    # fwmav's own sources are in the name of the directory (fwmav.cache)
     h = hashlib.sha256(text.encode())
-    h.update(cache.source_digest().encode())
     for reference, kind in zip(refs, KINDS):
         source = inspect.getsourcefile(load(reference, kind))
         if source and not Path(source).resolve().is_relative_to(PACKAGE):
@@ -293,12 +288,4 @@ def compose(attitude, position="model-based", disturbance="none"):
         finally:
             if os.path.exists(tmp):
                 os.unlink(tmp)
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    try:
-        spec.loader.exec_module(module)
-    except BaseException:
-        del sys.modules[name]
-        raise
-    return module
+    return import_file(name, path)

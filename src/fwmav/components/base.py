@@ -168,6 +168,7 @@ class Block:
     state_atol: list = field(default_factory=list)
     state_size: int = 0
     scratch_size: int = 0
+    initial: np.ndarray = None
 
 
 def resolve(component, role, name, declared, dims):
@@ -210,10 +211,8 @@ def pack_block(component, values, dims, initial, state_start, p_start):
         else:
             header[slot.slot] = w_at
             w_at += size
-    block = Block(header, np.concatenate(data) if data else np.zeros(0), names, atol,
-                  x_at - state_start, w_at)
-    block.initial = np.concatenate(init) if init else np.zeros(0)
-    return block
+    return Block(header, np.concatenate(data) if data else np.zeros(0), names, atol,
+                 x_at - state_start, w_at, np.concatenate(init) if init else np.zeros(0))
 
 
 def _value(component, name, values, shape):
@@ -277,7 +276,7 @@ def check_update(component, kind):
                                   f"argument of update (a Python identifier, not a keyword "
                                   f"nor one of {', '.join(fixed + ('b',))})")
     got = list(inspect.signature(py).parameters)
-    fixed = list(FIXED_ARGUMENTS[kind])
+    fixed = list(fixed)
     want = fixed + update_arguments(component)
     if got[:len(fixed)] != fixed or sorted(got[len(fixed):]) != sorted(want[len(fixed):]):
         raise ConfigError(f"{component.__name__}.update must take ({', '.join(want)}) "

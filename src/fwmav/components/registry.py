@@ -35,7 +35,9 @@ BUILT_IN = {
 }
 BASES = {"attitude": AttitudeController, "position": PositionController,
          "disturbance": Disturbance}
-#: What each kind is called in messages, and the key of its scenario table that names it.
+#: The kinds, in the order a scenario lists its components (``Scenario.components``).
+KINDS = tuple(BUILT_IN)
+#: What each kind is called in messages.
 WORDS = {"attitude": "attitude controller", "position": "position controller",
          "disturbance": "disturbance model"}
 
@@ -50,7 +52,7 @@ def resolve_reference(value, base_dir, kind="attitude"):
     if not is_reference(value, kind):
         return value
     where, _, cls = value.rpartition(":")
-    if where.endswith(".py") or "/" in where or "\\" in where:
+    if _is_file(where):
         path = Path(where).expanduser()
         if not path.is_absolute():
             path = Path(base_dir) / path
@@ -58,11 +60,14 @@ def resolve_reference(value, base_dir, kind="attitude"):
     return value
 
 
-def _module_from_file(path):
-    if not path.is_file():
-        raise ConfigError(f"component file {path} does not exist")
-    digest = hashlib.sha256(str(path).encode()).hexdigest()[:12]
-    name = f"fwmav_user_{path.stem.replace('-', '_')}_{digest}"
+def _is_file(where):
+    """True if the module part of a reference is a file path, not a module name."""
+    return where.endswith(".py") or "/" in where or "\\" in where
+
+
+def import_file(name, path):
+    """The Python file ``path`` imported as module ``name`` (registered in ``sys.modules``,
+    which numba's cache and pickling need); nothing registered if it fails."""
     if name in sys.modules:
         return sys.modules[name]
     spec = importlib.util.spec_from_file_location(name, path)
@@ -70,11 +75,21 @@ def _module_from_file(path):
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)
-    except Exception as exc:
+    except BaseException:
         del sys.modules[name]
+        raise
+    return module
+
+
+def _module_from_file(path):
+    if not path.is_file():
+        raise ConfigError(f"component file {path} does not exist")
+    digest = hashlib.sha256(str(path).encode()).hexdigest()[:12]
+    try:
+        return import_file(f"fwmav_user_{path.stem.replace('-', '_')}_{digest}", path)
+    except Exception as exc:
         raise ConfigError(f"component file {path} failed to import: "
                           f"{type(exc).__name__}: {exc}") from exc
-    return module
 
 
 @functools.cache
@@ -91,7 +106,7 @@ def load(reference, kind="attitude"):
     if not where or not cls_name:
         raise ConfigError(f"{words} {reference!r} must name a file or module and a class: "
                           f"'file.py:Class' or 'module:Class'")
-    if where.endswith(".py") or "/" in where:
+    if _is_file(where):
         module = _module_from_file(Path(where))
     else:
         try:

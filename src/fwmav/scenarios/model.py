@@ -7,17 +7,14 @@ conditions and horizon. The paper's four simulations (Sec. V) are shipped as
 ``paper-nn-output-feedback``; any scenario runs on any vehicle. The file format is
 declared once in :mod:`fwmav.schema.scenario` (docs/file-formats.md).
 """
-import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Literal
 
 import numpy as np
 
-from ..components.registry import (BUILT_IN, WORDS, component_name, is_reference, load,
-                                   resolve_reference)
+from ..components.registry import BUILT_IN, component_name, is_reference, load
 from ..config import read_toml, resolve_data_file
 from ..errors import ConfigError
 from ..schema import scenario as schema
@@ -25,8 +22,9 @@ from ..schema.base import matrix, vector
 from ..schema.fields import (ATTITUDE_CONTROLLERS, nearest_field, scenario_fields,
                              scenario_tables)
 from ..schema.messages import validate
-from ..schema.scenario import ScenarioFile
 from ..schema.tree import is_table, keys
+from .components import (DEFAULTS, SLOTS, component_references, scenario_model,
+                         set_reference)
 from .realism import (Actuators, DisturbanceExtras, ModelError, Sensors, actuators_from,
                       disturbance_extras_from, model_error_from, sensors_from)
 
@@ -175,83 +173,6 @@ def _sinusoids(table):
                      for key in ("amplitude", "frequency", "phase", "offset")])
 
 
-#: Where a scenario names each kind of component: (table path, key).
-SLOTS = {"attitude": (("attitude",), "controller"), "position": (("position",), "controller"),
-         "disturbance": (("disturbance", "model"), "component")}
-_DEFAULTS = {"position": "model-based", "disturbance": "none"}
-
-
-def _with_table(model, path, table, description):
-    """``model`` with the table at ``path`` (a tuple of keys) replaced by ``table``."""
-    from pydantic import Field, create_model
-    if len(path) > 1:
-        inner = model.model_fields[path[0]].annotation
-        table = _with_table(inner, path[1:], table, description)
-        description = model.model_fields[path[0]].description
-    return create_model(model.__name__, __base__=model, __doc__=model.__doc__,
-                        **{path[0]: (table, Field(default_factory=table,
-                                                  description=description)
-                                     if model.model_fields[path[0]].default_factory
-                                     else Field(description=description))})
-
-
-@functools.cache
-def scenario_model(attitude, position="model-based", disturbance="none"):
-    """The model of a scenario file that names these components (built-in names or
-    resolved references).
-
-    The paper's share :class:`fwmav.schema.scenario.ScenarioFile` (a tagged union on the
-    attitude ``controller``); a user's component gets the same file format with its own
-    ``Table`` in its place (``[attitude]``, ``[position]`` or ``[disturbance.model]``).
-    """
-    from pydantic import Field, create_model
-    model = ScenarioFile
-    for kind, reference in zip(SLOTS, (attitude, position, disturbance)):
-        if not is_reference(reference, kind):
-            continue
-        component = load(reference, kind)
-        path, key = SLOTS[kind]
-        table = create_model(component.__name__, __base__=component.Table,
-                             __doc__=component.Table.__doc__ or component.__doc__,
-                             **{key: (Literal[reference], Field(
-                                 description=f"the {WORDS[kind]}: a reference"))})
-        model = _with_table(model, path, table, f"the {WORDS[kind]}")
-    return model
-
-
-def _named(data, path, key):
-    table = data
-    for k in path:
-        table = table.get(k) if isinstance(table, Mapping) else None
-    return table.get(key) if isinstance(table, Mapping) else None
-
-
-def component_references(data, source):
-    """``{kind: what the scenario names}`` for each kind of component, a user's reference
-    resolved from the directory of ``source``; None where the file names none."""
-    base = Path(str(source)).parent if source != "scenario" else Path.cwd()
-    out = {}
-    for kind, (path, key) in SLOTS.items():
-        value = _named(data, path, key)
-        out[kind] = resolve_reference(value, base, kind) if is_reference(value, kind) \
-            else value
-    return out
-
-
-def controller_reference(data, source):
-    """The ``[attitude] controller`` of parsed TOML (see :func:`component_references`)."""
-    return component_references(data, source)["attitude"]
-
-
-def _set(data, path, key, value):
-    data = dict(data)
-    if len(path) == 1:
-        data[path[0]] = {**data[path[0]], key: value}
-    else:
-        data[path[0]] = _set(data[path[0]], path[1:], key, value)
-    return data
-
-
 def scenario_from_dict(data, source="scenario"):
     """Validate parsed TOML against the scenario file format (:func:`scenario_model`) and
     build the :class:`Scenario`; :class:`ConfigError` naming ``source``, the table and
@@ -270,8 +191,8 @@ def scenario_from_dict(data, source="scenario"):
                 load(reference, kind)
             except ConfigError as exc:
                 raise ConfigError(f"{source}: {where}: {exc}") from None
-            data = _set(data, path, key, reference)
-    model = scenario_model(*(r if is_reference(r, k) else _DEFAULTS.get(k, "pd")
+            data = set_reference(data, path, key, reference)
+    model = scenario_model(*(r if is_reference(r, k) else DEFAULTS.get(k, "pd")
                              for k, r in refs.items()))
     file = validate(model, data, source)
     meta, att, pos = file.scenario, file.attitude, file.position
@@ -348,7 +269,7 @@ def check_override_names(overrides, data, source):
                                             "disturbance.model.component")})
     refs = component_references(named, source)
     for kind, reference in refs.items():
-        reference = reference if reference is not None else _DEFAULTS.get(kind)
+        reference = reference if reference is not None else DEFAULTS.get(kind)
         if reference not in BUILT_IN[kind]:
             if not is_reference(reference, kind):
                 return              # validation reports the component itself

@@ -24,7 +24,7 @@ def _model(components):
     if components[0] in ATTITUDE_CONTROLLERS and components[1:] in ((), ("model-based",),
                                                                     ("model-based", "none")):
         return ScenarioFile
-    from ..scenarios.model import scenario_model    # a user's component (a reference)
+    from ..scenarios.components import scenario_model    # a user's component (a reference)
     return scenario_model(*components)
 
 
