@@ -257,7 +257,9 @@ def failure_message(status, t_stop):
 
 
 def record(run, states, status, t_stop, stats, inputs=None):
-    """Turn integrated states into a :class:`SimulationResult` with the named signals.
+    """Turn integrated states into a :class:`SimulationResult` with the named signals:
+    the plant's, the references, errors, inputs, disturbances and estimates, then every
+    component's states under their names (``attitude.observer[0]``, ``plant.wrench[5]``).
 
     ``inputs`` = ``(u_cmd, u_applied, D, D̂)`` at the samples; by default evaluated from
     the states by the continuous-time loop (:func:`fwmav.closed_loop.dynamics.signals`).
@@ -281,6 +283,9 @@ def record(run, states, status, t_stop, stats, inputs=None):
                         ("u_applied_{}", u), ("d_{}", d), ("d_hat_{}", d_hat)):
         for j, a in enumerate(axes):
             sig[prefix.format(a)] = arr[:, j]
+    # every other integrated state, by the name its component declares it under
+    for j, name in enumerate(run.state_names[PLANT_SIZE:], start=PLANT_SIZE):
+        sig[name] = states[:, j]
     return SimulationResult(
         scenario=run.scenario.name, vehicle=run.vehicle.name,
         attitude_controller=run.scenario.controller_name, t=run.t, signals=sig, status=int(status),

@@ -65,13 +65,14 @@ class Run:
                            self.p, dx)
 
 
-_LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3)}
+_LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3),
+              "plant": slice(0, 3)}
 
 
 def component_context(scenario, vehicle, kind):
     """The :class:`~fwmav.components.Context` a component of ``kind`` is built with: the
-    initial plant state and the reference of its loop at t = 0 (a disturbance model gets
-    the attitude's)."""
+    initial plant state and the reference of its loop at t = 0 (a disturbance model and a
+    plant get the attitude's)."""
     ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
     at = _LOOP_AXES[kind]
     return Context(scenario, vehicle, np.array(scenario.initial, dtype=float),
@@ -83,7 +84,7 @@ def _components(scenario):
     the order of :data:`~fwmav.closed_loop.layout.COMPONENTS`."""
     refs = dict(zip(KINDS, scenario.components))
     tables = {"position": scenario.position, "attitude": scenario.attitude,
-              "disturbance": scenario.disturbance_table}
+              "disturbance": scenario.disturbance_table, "plant": scenario.plant_table}
     return [(kind, refs[kind], load(refs[kind], kind), tables[kind]) for kind in COMPONENTS]
 
 

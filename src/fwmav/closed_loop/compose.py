@@ -5,8 +5,8 @@ and caches the result; a function handed over at run time costs an indirect call
 cannot be inlined. So fwmav writes, for each combination of an attitude controller, a
 position controller and a disturbance model, a small module that names them: the
 controllers on a measurement (``control_into``: each component's ``update`` on the views
-of its declared states and parameters), the plant with the disturbance model
-(``plant_with_model_into``) and the continuous-time loop (``evaluate_into``: the
+of its declared states and parameters), the vehicle: actuators, the plant's wrench and
+the rigid body with the disturbance model (``vehicle_into``) and the continuous-time loop (``evaluate_into``: the
 controllers on the true state, then the plant). A built-in component and a user's go
 through the same text.
 
@@ -81,11 +81,11 @@ import numpy as np
 from numba import cfunc, njit
 
 from fwmav.closed_loop.compose import checked, component_update
-from fwmav.closed_loop.control import SIG_D_HAT, SIG_U_CMD, SIGNALS, reference
-from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, plant_into,
-                                        work_size)
+from fwmav.closed_loop.control import SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
+from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, actuators_into,
+                                        body_into, work_size)
 from fwmav.closed_loop.layout import (P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL, P_HOLD,
-                                      P_POSITION, Q)
+                                      P_PLANT, P_POSITION, Q)
 from fwmav.engine.common import RHS_SIGNATURE
 from fwmav.linalg3 import load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
@@ -94,6 +94,7 @@ REFERENCES = {references!r}
 attitude_update = component_update(REFERENCES[0], "attitude")
 position_update = component_update(REFERENCES[1], "position")
 disturbance_update = component_update(REFERENCES[2], "disturbance")
+plant_update = component_update(REFERENCES[3], "plant")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -110,11 +111,15 @@ def control_into(t, y, x, p, trig, dx, sig, work):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def plant_with_model_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
-    """The plant under the command ``cmd[cmd_at:cmd_at+6]``, with the disturbance model."""
+def vehicle_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
+    """The vehicle under the command ``cmd[cmd_at:cmd_at+6]``: the actuators, the plant's
+    wrench, the rigid body under it and the disturbances with the disturbance model."""
+    actuators_into(x, cmd, cmd_at, p, dx, sig)
     b = int(p[P_DISTURBANCE_MODEL])
     added = {disturbance}
-    plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work, added)
+    b = int(p[P_PLANT])
+    torque, force = {plant}
+    body_into(t, x, trig, p, dx, sig, work, added, torque, force)
 
 
 @njit(cache=True, error_model="numpy")
@@ -122,7 +127,7 @@ def evaluate_into(t, x, p, dx, sig, work):
     """The continuous-time loop: the controllers on the true state, then the plant."""
     trig = euler_trig(x[Q:Q + 3])
     control_into(t, x, x, p, trig, dx, sig, work)
-    plant_with_model_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
+    vehicle_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
 
 
 def _rhs(t, x, p):
@@ -135,7 +140,7 @@ def _rhs(t, x, p):
 def _rhs_held(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
-    plant_with_model_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
     return dx
 
 
@@ -144,7 +149,7 @@ def _evaluate(t, x, p, dx, sig, work):
 
 
 def _plant(t, x, p, dx, sig, work):
-    plant_with_model_into(t, x, euler_trig(x[Q:Q + 3]), sig, SIG_U_CMD, p, dx, sig, work)
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), sig, SIG_U_CMD, p, dx, sig, work)
 
 
 def _control(t, y, x, p, dx, sig, work):
@@ -226,10 +231,10 @@ def component_update(reference, kind):
     return load(reference, kind).update
 
 
-def loop_source(attitude, position="model-based", disturbance="none"):
+def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body"):
     """The text of the loop module of these components (built-in names or references)."""
-    refs = (attitude, position, disturbance)
-    att, pos, dist = (load(r, k) for r, k in zip(refs, KINDS))
+    refs = (attitude, position, disturbance, plant)
+    att, pos, dist, plt = (load(r, k) for r, k in zip(refs, KINDS))
 
     def controller(kind, component, axis, external):
         if not is_compiled(component):      # plain Python: its outputs are written into p
@@ -239,7 +244,9 @@ def loop_source(attitude, position="model-based", disturbance="none"):
     return TEMPLATE.format(
         title=", ".join(f"{k} {r}" for k, r in zip(KINDS, refs)), references=refs,
         attitude=controller("attitude", att, 0, 0), position=controller("position", pos, 3, 6),
-        disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), dist, "b", 8))
+        disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), dist, "b", 8),
+        plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"), plt,
+                                     "b", 8))
 
 
 def _digest(refs, text):
@@ -260,11 +267,11 @@ def _damaged(path, text):
 
 
 @functools.cache
-def compose(attitude, position="model-based", disturbance="none"):
+def compose(attitude, position="model-based", disturbance="none", plant="rigid-body"):
     """The loop module of these components, written if need be and imported: ``rhs()``,
     ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()`` (cfuncs), ``evaluate_values``
     and ``control_values`` (compiled functions returning arrays, for Python)."""
-    refs = (attitude, position, disturbance)
+    refs = (attitude, position, disturbance, plant)
     text = loop_source(*refs)
     name = f"fwmav_loop_{_digest(refs, text)}"
     if name in sys.modules:

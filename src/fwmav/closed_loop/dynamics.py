@@ -1,8 +1,10 @@
 """The plant of every closed loop, its guard, and the recorder of a loop's signals.
 
-:func:`plant_into` is the vehicle: the disturbances (80), the actuators and the
-attitude and position dynamics (eqs. 5, 63). A loop composed for an attitude
-controller (:mod:`.compose`) calls it after the controllers; the compiled right-hand
+The vehicle is the actuators (:func:`actuators_into`), then the plant component that
+turns the applied inputs into a wrench (:mod:`fwmav.components`; the paper's applies
+them as they are), then the rigid body under that wrench and the disturbances (80)
+(:func:`body_into`, eqs. 5, 63). A loop composed for its components (:mod:`.compose`)
+calls them after the controllers; the compiled right-hand
 side handed to the integrator and the recorded signals (:func:`signals`) both call that
 loop, so what is plotted is exactly what was integrated. In sampled-data runs the plant
 is driven by the held command instead (the loop's ``held_rhs``, :mod:`.sampled`).
@@ -34,7 +36,7 @@ CONTROLLER_DIVERGED = Outcome.CONTROLLER_DIVERGED - GUARD_BASE   # a controller 
 
 @njit(cache=True, error_model="numpy")
 def plant_work_size(p):
-    """Floats of scratch of :func:`plant_into` and of the Taylor coefficients of the
+    """Floats of scratch of :func:`body_into` and of the Taylor coefficients of the
     disturbance (:func:`fwmav.disturbances.taylor_coefficients_into`): 30 per gust
     component."""
     return max(1, 30 * int(p[P_GUSTS]))
@@ -69,17 +71,10 @@ def disturbance_at(t, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work, added):
-    """The vehicle driven by the commanded inputs ``cmd[cmd_at:cmd_at+6]``: write the plant
-    rates into ``dx``.
-
-    Actuators (dead zone, saturation, lag; :mod:`fwmav.vehicle.actuators`), then the
-    attitude (4)–(5) and position (62)–(63) dynamics under the disturbance: the
-    scenario's (80) plus ``added = (torques, forces)`` of the disturbance model. Writes
-    the applied inputs and the disturbance into ``sig`` at ``SIG_U`` and ``SIG_D``.
-    ``trig`` holds the sines and cosines of the angles ``x[Q:Q+3]``; ``work`` has
-    :func:`plant_work_size` floats.
-    """
+def actuators_into(x, cmd, cmd_at, p, dx, sig):
+    """The actuators on the commanded inputs ``cmd[cmd_at:cmd_at+6]``: dead zone,
+    saturation and lag (:mod:`fwmav.vehicle.actuators`). Writes the applied inputs into
+    ``sig`` at ``SIG_U`` and the lag's rates into ``dx``."""
     a0 = int(p[P_ACTUATOR])
     has_lag = a0 >= 0
     for i in range(6):
@@ -87,12 +82,23 @@ def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work, added):
                                           p[P_LAG + i], has_lag, x[a0 + i] if has_lag else 0.0)
         if has_lag:
             dx[a0 + i] = rate
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def body_into(t, x, trig, p, dx, sig, work, added, torque, force):
+    """The rigid body under the wrench ``(torque, force)`` of the plant (body frame) and
+    the disturbance: write the rates of the 12 body states into ``dx``.
+
+    The attitude (4)–(5) and position (62)–(63) dynamics; the disturbance is the
+    scenario's (80) plus ``added = (torques, forces)`` of the disturbance model, written
+    into ``sig`` at ``SIG_D``. ``trig`` holds the sines and cosines of the angles
+    ``x[Q:Q+3]``; ``work`` has :func:`plant_work_size` floats.
+    """
     disturbance_at_into(t, p, sig[SIG_D:SIG_D + 6], work)
     for i in range(3):
         sig[SIG_D + i] += added[0][i]
         sig[SIG_D + 3 + i] += added[1][i]
     dq = load3(x, DQ)
-    torque, force = load3(sig, SIG_U), load3(sig, SIG_U + 3)
     d_r, d_t = load3(sig, SIG_D), load3(sig, SIG_D + 3)
     store3(dx, dq, Q)                                                            # (4)
     store3(dx, attitude_acceleration_t(load33(p, P_INERTIA), trig, dq, torque, d_r), DQ)  # (5)
@@ -102,11 +108,13 @@ def plant_into(t, x, trig, cmd, cmd_at, p, dx, sig, work, added):
 
 @njit(cache=True, error_model="numpy")
 def plant(t, x, u_cmd, p, dx):
-    """:func:`plant_into` with fresh arrays and no disturbance model; returns the applied
-    inputs and the disturbance."""
+    """The paper's plant (the rigid body, its inputs the wrench) under ``u_cmd``, with
+    fresh arrays and no disturbance model; returns the applied inputs and the
+    disturbance."""
     sig = np.empty(SIGNALS)
-    plant_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig,
-               np.empty(plant_work_size(p)), ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
+    actuators_into(x, u_cmd, 0, p, dx, sig)
+    body_into(t, x, euler_trig(x[Q:Q + 3]), p, dx, sig, np.empty(plant_work_size(p)),
+              ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), load3(sig, SIG_U), load3(sig, SIG_U + 3))
     return sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6]
 
 

@@ -4,7 +4,7 @@ Compiled code receives every constant of a run in one float64 vector ``p`` (so t
 the integrator and the right-hand sides can be cached by numba) and integrates one
 state vector ``x``. Nothing in either is numbered by hand: the loop's own entries
 are laid out from the declaration :data:`LOOP_PARAMETERS` below, and each component
-(the attitude controller) lays out its own states and parameters from what it
+(controllers, disturbance model, plant) lays out its own states and parameters from what it
 declares (:mod:`fwmav.components.base`).
 
 State vector (every state the paper integrates is here, none hidden):
@@ -21,6 +21,7 @@ position controller   any     the states its component declares (the observer ``
 attitude controller   any     the states its component declares (observer ``ê_r3``,
                               high-gain observer, RBF weights ...)
 disturbance model     any     the states it declares (none for the default)
+plant                 any     the states its effectors declare (none for the rigid body)
 actuator              6       applied torques and forces ``u_a`` of a first-order actuator
                               lag, last in ``x``; only when the scenario has a lag
 ====================  ======  ==========================================================
@@ -31,7 +32,7 @@ controllers themselves in sampled-data runs, sample by sample
 
 Parameter vector: the entries of :data:`LOOP_PARAMETERS` from 0, then the gust table,
 then each component's block (its header, then its parameters), which start at
-``p[P_POSITION]``, ``p[P_ATTITUDE]`` and ``p[P_DISTURBANCE_MODEL]``.
+``p[P_POSITION]``, ``p[P_ATTITUDE]``, ``p[P_DISTURBANCE_MODEL]`` and ``p[P_PLANT]``.
 """
 import numpy as np
 from numba import njit
@@ -65,6 +66,7 @@ LOOP_PARAMETERS = (
     ("ATTITUDE", 1, "index of the attitude controller's block"),
     ("POSITION", 1, "index of the position controller's block"),
     ("DISTURBANCE_MODEL", 1, "index of the disturbance model's block"),
+    ("PLANT", 1, "index of the plant's block"),
     ("WORK", 1, "floats of scratch the components declare (the most of any one)"),
     ("EXTERNAL", 12, "torques and their estimates, forces and their estimates, of "
                      "controllers written in plain Python (sampled-data runs)"),
@@ -84,7 +86,7 @@ _OFFSET, P_FIXED_SIZE = _offsets(LOOP_PARAMETERS)
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
  P_LIMIT, P_DEAD_ZONE, P_LAG, P_ACTUATOR, P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD,
  P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR, P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION,
- P_DISTURBANCE_MODEL, P_WORK, P_EXTERNAL) = _OFFSET.values()
+ P_DISTURBANCE_MODEL, P_PLANT, P_WORK, P_EXTERNAL) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
 
@@ -94,8 +96,9 @@ def gust_offset(p):
     return P_GUST_TABLE
 
 
-COMPONENTS = ("position", "attitude", "disturbance")   # the order of their states in x
-_BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "DISTURBANCE_MODEL"}
+COMPONENTS = ("position", "attitude", "disturbance", "plant")   # the order of their states in x
+_BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "DISTURBANCE_MODEL",
+               "plant": "PLANT"}
 
 
 def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,

@@ -1,9 +1,10 @@
 """Components of the closed loop, and the registry of the built-in ones.
 
 A component is one class (:mod:`.base`): it declares its file table, states and
-parameters, and provides a compiled law. There are three kinds, each a base class here:
-the attitude controller, the position controller and a disturbance that depends on time
-and the plant state. The paper's controllers are registered by name
+parameters, and provides a compiled law. There are four kinds, each a base class here:
+the attitude controller, the position controller, a disturbance that depends on time
+and the plant state, and the plant's effectors (what turns the applied inputs into the
+wrench on the rigid body). The paper's controllers are registered by name
 (:mod:`.registry`); any other is named in a scenario by reference,
 ``"path/to/file.py:Class"`` (relative to the scenario file) or ``"package.module:Class"``.
 docs/extending.md is the contract.
@@ -51,5 +52,21 @@ class Disturbance(Component):
     equation = ""
 
 
-__all__ = ["AttitudeController", "Component", "Context", "Disturbance", "Param",
+class Plant(Component):
+    """The plant's effectors: the applied inputs in, the wrench on the rigid body out.
+
+    ``update(t, x, trig, u, **declared)`` returns ``(torque, force)``, two 3-tuples: the
+    torques (N m) and forces (N) in the body frame, about the centre of mass, that the
+    attitude (5) and position (63) dynamics receive. ``x`` is the true plant state (12:
+    angles, rates, position, velocity), ``trig`` the sines and cosines of its angles,
+    ``u`` the six inputs after the actuators (dead zone, saturation, lag): the commanded
+    torques and forces. The paper's plant (``rigid-body``) applies ``u`` itself; a
+    flapping-wing plant makes the wrench with its wings. Its states are integrated with
+    the body's; its parameters typically come from the vehicle (``Context.vehicle``).
+    """
+    kind = "plant"
+    equation = ""
+
+
+__all__ = ["AttitudeController", "Component", "Context", "Disturbance", "Param", "Plant",
            "PositionController", "State", "compiled"]

@@ -242,7 +242,7 @@ def update_arguments(component):
 
 
 FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y", "trig", "ref"),
-                   "disturbance": ("t", "x", "trig")}
+                   "disturbance": ("t", "x", "trig"), "plant": ("t", "x", "trig", "u")}
 
 
 def is_compiled(component):

@@ -95,6 +95,9 @@ class Scenario:
         The realism options of :mod:`fwmav.scenarios.realism`, "off" by default.
     overrides : tuple of (str, value)
         The fields set on the file by dotted name (``--param``, a sweep), in order.
+    position_controller, disturbance_model, plant_model : str
+        The other components, built-in names or resolved references; ``position``,
+        ``disturbance_table`` and ``plant_table`` their validated tables.
     """
     name: str
     description: str
@@ -124,6 +127,8 @@ class Scenario:
     position: object = None
     disturbance_model: str = "none"
     disturbance_table: object = None
+    plant_model: str = "rigid-body"
+    plant_table: object = None
 
     @property
     def label(self):
@@ -148,9 +153,11 @@ class Scenario:
 
     @property
     def components(self):
-        """The references of the attitude and position controllers and the disturbance
-        model (:func:`fwmav.closed_loop.compose.compose`)."""
-        return self.attitude_controller, self.position_controller, self.disturbance_model
+        """The references of the attitude and position controllers, the disturbance model
+        and the plant, in the order of :data:`fwmav.components.registry.KINDS`
+        (:func:`fwmav.closed_loop.compose.compose`)."""
+        return (self.attitude_controller, self.position_controller, self.disturbance_model,
+                self.plant_model)
 
 
 def _short(value):
@@ -238,6 +245,8 @@ def scenario_from_dict(data, source="scenario"):
         position=pos,
         disturbance_model=model_table.component,
         disturbance_table=model_table,
+        plant_model=file.plant.model,
+        plant_table=file.plant,
     )
 
 
@@ -264,9 +273,8 @@ def apply_overrides(data, overrides):
 def check_override_names(overrides, data, source):
     """Refuse a name in ``overrides`` that the scenario does not have (it would change
     nothing) or that names a table; the names come from the declaration."""
-    named = apply_overrides(data, {k: v for k, v in overrides.items()
-                                   if k in ("attitude.controller", "position.controller",
-                                            "disturbance.model.component")})
+    slots = {".".join(path + (key,)) for path, key in SLOTS.values()}
+    named = apply_overrides(data, {k: v for k, v in overrides.items() if k in slots})
     refs = component_references(named, source)
     for kind, reference in refs.items():
         reference = reference if reference is not None else DEFAULTS.get(kind)
@@ -279,7 +287,7 @@ def check_override_names(overrides, data, source):
                 return              # ... and a reference that does not load
         refs[kind] = reference
     controller = refs["attitude"]
-    others = (refs["position"], refs["disturbance"])
+    others = tuple(refs[kind] for kind in SLOTS if kind != "attitude")
     known, tables = scenario_fields(controller, *others), scenario_tables(controller, *others)
     for name in map(str, overrides):
         if name in tables:

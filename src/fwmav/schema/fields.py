@@ -21,8 +21,8 @@ def _choose(controller):
 
 
 def _model(components):
-    if components[0] in ATTITUDE_CONTROLLERS and components[1:] in ((), ("model-based",),
-                                                                    ("model-based", "none")):
+    built_in = ("model-based", "none", "rigid-body")      # the other kinds' defaults
+    if components[0] in ATTITUDE_CONTROLLERS and components[1:] == built_in[:len(components) - 1]:
         return ScenarioFile
     from ..scenarios.components import scenario_model    # a user's component (a reference)
     return scenario_model(*components)
@@ -31,7 +31,7 @@ def _model(components):
 def scenario_fields(controller, *others):
     """``{dotted name: field}`` of every value a scenario with this attitude controller
     (a built-in name or a resolved reference to a component) has; ``others``: its position
-    controller and disturbance model, if not the built-in ones."""
+    controller, disturbance model and plant, if not the built-in ones."""
     return leaves(_model((controller,) + others), _choose(controller))
 
 

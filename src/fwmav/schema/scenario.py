@@ -150,6 +150,15 @@ class Disturbance(Table):
                                       description="a disturbance of time and the plant state")
 
 
+class RigidBodyPlant(Table):
+    """``[plant]``: what makes the wrench on the rigid body from the applied inputs. The
+    paper's is the rigid body itself, its torques and forces the inputs (5), (63);
+    ``model = "file.py:Class"`` names another (docs/extending.md), the other keys its own."""
+    model: Literal["rigid-body"] = Field("rigid-body", description="the plant: rigid-body, "
+                                                                 "or a reference "
+                                                                 "'file.py:Class'")
+
+
 class Initial(Table):
     """``[initial]``: the state at t = 0."""
     attitude: Vector = Field(0.0, description="rad, Euler angles x_r1(0)")
@@ -172,6 +181,8 @@ class ScenarioFile(Table):
     reference: Reference = Field(default_factory=Reference, description="desired trajectories")
     disturbance: Disturbance = Field(default_factory=Disturbance, description="disturbances")
     initial: Initial = Field(default_factory=Initial, description="initial state")
+    plant: RigidBodyPlant = Field(default_factory=RigidBodyPlant,
+                                  description="the plant's effectors")
     control: Control = Field(default_factory=Control, description="controller sampling")
     sensors: Sensors = Field(default_factory=Sensors, description="sensor noise and delay")
     actuators: Actuators = Field(default_factory=Actuators, description="actuator limits")
