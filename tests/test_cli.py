@@ -17,7 +17,10 @@ def test_simulate_writes_timeseries_and_metrics_at_full_precision(tmp_path, caps
                  "--out", str(tmp_path)])
     assert code == 0
     ts = pd.read_csv(tmp_path / "timeseries.csv")
-    assert list(ts.columns) == ["t", *SIGNAL_NAMES]
+    # the signals, then the states of the controllers' observers (3 each)
+    assert list(ts.columns) == ["t", *SIGNAL_NAMES, *(f"{loop}.observer[{i}]"
+                                                      for loop in ("position", "attitude")
+                                                      for i in range(3))]
     assert len(ts) == 51 and ts["t"].iloc[-1] == pytest.approx(0.5)
     assert (ts["e_roll"] == ts["roll"] - ts["roll_ref"]).mean() > 0.9
     text = (tmp_path / "timeseries.csv").read_text().splitlines()[10]
