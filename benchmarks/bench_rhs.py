@@ -111,11 +111,11 @@ def _loop_control(control, x, p, n):
 
 
 @njit
-def _loop_plant(x, u, p, n):
+def _loop_plant(vehicle, x, u, p, n):
     s = 0.0
     dx = np.zeros(x.size)
     for i in range(n):
-        s += dynamics.plant(i * DT, x, u, p, dx)[0][0]
+        s += vehicle(i * DT, x, u, p, dx)[0][0]
     return s
 
 
@@ -197,7 +197,7 @@ def main():
               ddref[3:].copy(), xp[PLANT_SIZE:PLANT_SIZE + 3].copy(), q, pp[P_MASS],
               pp[P_GRAVITY], *(paper.scenario.position_gains[k]
                                for k in ("K3", "K4", "observer_gain", "e1_weight")))),
-            ("plant (realistic)", _loop_plant, (x, u0, real.p)),
+            ("plant (realistic)", _loop_plant, (real.loop.vehicle_values, x, u0, real.p)),
         ]
         for kind_name in PAPER_SCENARIOS:
             r = build_run(load_scenario(kind_name), vehicle)

@@ -1,7 +1,7 @@
 """A run of a scenario on a vehicle: its closed-loop state and parameters, laid out.
 
 :func:`build_run` asks each component of the scenario (attitude and position
-controllers, disturbance model; :mod:`fwmav.components`) for its values and initial
+controllers, disturbance model, plant, actuators; :mod:`fwmav.components`) for its values and initial
 states, lays them out from their declarations (:mod:`fwmav.components.base`) after the
 plant's and packs the loop's own constants (:mod:`.layout`); the :class:`Run` it returns
 carries the compiled loop composed for those components (:mod:`.compose`).
@@ -10,14 +10,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..components import Actuator
 from ..components.base import ATOL_PER_RTOL, Context, is_compiled, pack_block, views
 from ..components.registry import KINDS, load
 from ..disturbances import gust_table
 from ..interrupt import compiled_code
 from ..references import sinusoid_samples
 from .compose import checked, compose
-from .layout import (COMPONENTS, P_ATTITUDE, P_POSITION, P_WORK, PLANT_SIZE, blocks_start,
-                     parameter_vector)
+from .layout import (COMPONENTS, P_ACTUATOR, P_ATTITUDE, P_POSITION, P_WORK, PLANT_SIZE,
+                     blocks_start, parameter_vector)
 
 STATE_LIMIT = 1e6        # |plant state| beyond which a run is called diverged
 
@@ -66,13 +67,13 @@ class Run:
 
 
 _LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3),
-              "plant": slice(0, 3)}
+              "plant": slice(0, 3), "actuator": slice(0, 3)}
 
 
 def component_context(scenario, vehicle, kind):
     """The :class:`~fwmav.components.Context` a component of ``kind`` is built with: the
-    initial plant state and the reference of its loop at t = 0 (a disturbance model and a
-    plant get the attitude's)."""
+    initial plant state and the reference of its loop at t = 0 (the disturbance model, the
+    plant and the actuators get the attitude's)."""
     ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
     at = _LOOP_AXES[kind]
     return Context(scenario, vehicle, np.array(scenario.initial, dtype=float),
@@ -84,7 +85,8 @@ def _components(scenario):
     the order of :data:`~fwmav.closed_loop.layout.COMPONENTS`."""
     refs = dict(zip(KINDS, scenario.components))
     tables = {"position": scenario.position, "attitude": scenario.attitude,
-              "disturbance": scenario.disturbance_table, "plant": scenario.plant_table}
+              "disturbance": scenario.disturbance_table, "plant": scenario.plant_table,
+              "actuator": scenario.actuator_table}
     return [(kind, refs[kind], load(refs[kind], kind), tables[kind]) for kind in COMPONENTS]
 
 
@@ -104,17 +106,18 @@ def component_values(scenario, vehicle):
 def _blocks(scenario, vehicle, n_gusts):
     """Each component's states and parameters, laid out from its declarations, in the
     order of :data:`~fwmav.closed_loop.layout.COMPONENTS` from the end of the plant state
-    (states) and of the gust table (parameters)."""
-    blocks, x_at, p_at = {}, PLANT_SIZE, blocks_start(n_gusts)
+    (states) and of the gust table (parameters); and ``(component, table, context,
+    values)`` of each, by kind."""
+    blocks, built, x_at, p_at = {}, {}, PLANT_SIZE, blocks_start(n_gusts)
     for kind, _, component, table in _components(scenario):
         context = component_context(scenario, vehicle, kind)
         values = component.values(table, context)
         block = pack_block(component, values, component.dims(table, context),
                            component.initial(table, context, values), x_at, p_at)
-        blocks[kind] = block
+        blocks[kind], built[kind] = block, (component, table, context, values)
         x_at += block.state_size
         p_at += block.header.size + block.data.size
-    return blocks
+    return blocks, built
 
 
 def _gusts(scenario):
@@ -125,54 +128,59 @@ def _gusts(scenario):
 
 def build_run(scenario, vehicle):
     """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
-    act = scenario.actuators
     extra = scenario.disturbance_extras
     gusts = _gusts(scenario)
-    blocks = _blocks(scenario, vehicle, 0 if gusts is None else gusts.shape[0])
-    sizes = [blocks[k].state_size for k in COMPONENTS]
+    blocks, built = _blocks(scenario, vehicle, 0 if gusts is None else gusts.shape[0])
     controller_end = PLANT_SIZE + blocks["position"].state_size + blocks["attitude"].state_size
-    end = PLANT_SIZE + sum(sizes)
-    n = end + (6 if act.has_lag else 0)
+    n = PLANT_SIZE + sum(blocks[k].state_size for k in COMPONENTS)
     p = parameter_vector(
-        inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity, limit=act.limit,
-        dead_zone=act.dead_zone, lag=act.lag, actuator_offset=end if act.has_lag else -1,
+        inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity,
         step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
         pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
         reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks)
 
     x0 = np.zeros(n)
     x0[:PLANT_SIZE] = scenario.initial
-    x0[PLANT_SIZE:end] = np.concatenate([blocks[k].initial for k in COMPONENTS])
+    x0[PLANT_SIZE:] = np.concatenate([blocks[k].initial for k in COMPONENTS])
     names = (PLANT_STATES
-             + tuple(f"{k}.{name}" for k in COMPONENTS for name in blocks[k].state_names)
-             + (tuple(f"actuator[{i}]" for i in range(6)) if act.has_lag else ()))
+             + tuple(f"{k}.{name}" for k in COMPONENTS for name in blocks[k].state_names))
     atol = np.concatenate([np.full(PLANT_SIZE, ATOL_PER_RTOL)]
-                          + [np.asarray(blocks[k].state_atol, dtype=float) for k in COMPONENTS]
-                          + [np.full(n - end, ATOL_PER_RTOL)])
-    if act.has_lag:
-        # The actuators start in steady state at the first command (dead zone, saturation).
-        python = python_controllers(scenario, p)
-        if python:
-            from types import SimpleNamespace
-            from .sampled import python_outputs
-            b = SimpleNamespace(x=x0.copy(), dx=np.zeros(n), work=np.empty(max(1, int(p[P_WORK]))))
-            python_outputs([(u, build(b), axis, at) for u, build, axis, at in python], 0.0,
-                           x0[:PLANT_SIZE].copy(), p)
-        with compiled_code():
-            u0, _ = checked(scenario.components, compose(*scenario.components).control_values,
-                            0.0, x0, x0, p, np.zeros(n))
-        x0[end:] = np.clip(np.sign(u0) * np.maximum(np.abs(u0) - act.dead_zone, 0.0),
-                           -act.limit, act.limit)
+                          + [np.asarray(blocks[k].state_atol, dtype=float) for k in COMPONENTS])
+    _settle_actuators(scenario, built["actuator"], p, x0)
     n_out = int(round(scenario.duration / scenario.output_step))
     t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
     return Run(scenario, vehicle, p, x0, t, names, atol, controller_end)
 
 
+def _settle_actuators(scenario, built, p, x0):
+    """The actuators' states at t = 0 for the first command (``Actuator.settle``), if
+    their class says where they start once it is known."""
+    component, table, context, values = built
+    if component.settle.__func__ is Actuator.settle.__func__:
+        return
+    python = python_controllers(scenario, p)
+    if python:
+        from types import SimpleNamespace
+        from .sampled import python_outputs
+        b = SimpleNamespace(x=x0.copy(), dx=np.zeros(x0.size),
+                            work=np.empty(max(1, int(p[P_WORK]))))
+        python_outputs([(u, build(b), axis, at) for u, build, axis, at in python], 0.0,
+                       x0[:PLANT_SIZE].copy(), p)
+    with compiled_code():
+        u0, _ = checked(scenario.components, compose(*scenario.components).control_values,
+                        0.0, x0, x0, p, np.zeros(x0.size))
+    settled = component.settle(table, context, values, u0)
+    if settled:
+        named = views(component, p, int(p[P_ACTUATOR]), x0, np.zeros(x0.size),
+                      np.empty(max(1, int(p[P_WORK]))))
+        for name, value in settled.items():
+            named[name][...] = value
+
+
 def state_count(scenario, vehicle):
     """Length of the closed-loop state of ``scenario`` on ``vehicle``."""
-    blocks = _blocks(scenario, vehicle, 0)
-    return (PLANT_SIZE + sum(b.state_size for b in blocks.values())
-            + (6 if scenario.actuators.has_lag else 0))
+    blocks, _ = _blocks(scenario, vehicle, 0)
+    return PLANT_SIZE + sum(b.state_size for b in blocks.values())
 
 
 def python_controllers(scenario, p):

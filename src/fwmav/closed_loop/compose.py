@@ -81,11 +81,10 @@ import numpy as np
 from numba import cfunc, njit
 
 from fwmav.closed_loop.compose import checked, component_update
-from fwmav.closed_loop.control import SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
-from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, actuators_into,
-                                        body_into, work_size)
-from fwmav.closed_loop.layout import (P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL, P_HOLD,
-                                      P_PLANT, P_POSITION, Q)
+from fwmav.closed_loop.control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
+from fwmav.closed_loop.dynamics import CONTROL_SIGNATURE, EVALUATE_SIGNATURE, body_into, work_size
+from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL,
+                                      P_HOLD, P_PLANT, P_POSITION, Q)
 from fwmav.engine.common import RHS_SIGNATURE
 from fwmav.linalg3 import load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
@@ -95,6 +94,7 @@ attitude_update = component_update(REFERENCES[0], "attitude")
 position_update = component_update(REFERENCES[1], "position")
 disturbance_update = component_update(REFERENCES[2], "disturbance")
 plant_update = component_update(REFERENCES[3], "plant")
+actuator_update = component_update(REFERENCES[4], "actuator")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -114,7 +114,10 @@ def control_into(t, y, x, p, trig, dx, sig, work):
 def vehicle_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
     """The vehicle under the command ``cmd[cmd_at:cmd_at+6]``: the actuators, the plant's
     wrench, the rigid body under it and the disturbances with the disturbance model."""
-    actuators_into(x, cmd, cmd_at, p, dx, sig)
+    b = int(p[P_ACTUATOR])
+    torque, force = {actuator}
+    store3(sig, torque, SIG_U)
+    store3(sig, force, SIG_U + 3)
     b = int(p[P_DISTURBANCE_MODEL])
     added = {disturbance}
     b = int(p[P_PLANT])
@@ -128,6 +131,16 @@ def evaluate_into(t, x, p, dx, sig, work):
     trig = euler_trig(x[Q:Q + 3])
     control_into(t, x, x, p, trig, dx, sig, work)
     vehicle_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
+
+
+@njit(cache=True, error_model="numpy")
+def vehicle_values(t, x, u_cmd, p, dx):
+    """The vehicle under the commands ``u_cmd`` (6), no controller: ``ẋ`` of the plant,
+    actuator and disturbance-model states into ``dx``; returns the applied inputs and the
+    disturbance (6 each), fresh arrays."""
+    sig = np.empty(SIGNALS)
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig, np.empty(work_size(p)))
+    return sig[SIG_U:SIG_U + 6].copy(), sig[SIG_D:SIG_D + 6].copy()
 
 
 def _rhs(t, x, p):
@@ -231,10 +244,11 @@ def component_update(reference, kind):
     return load(reference, kind).update
 
 
-def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body"):
+def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body",
+                actuator="first-order"):
     """The text of the loop module of these components (built-in names or references)."""
-    refs = (attitude, position, disturbance, plant)
-    att, pos, dist, plt = (load(r, k) for r, k in zip(refs, KINDS))
+    refs = (attitude, position, disturbance, plant, actuator)
+    att, pos, dist, plt, act = (load(r, k) for r, k in zip(refs, KINDS))
 
     def controller(kind, component, axis, external):
         if not is_compiled(component):      # plain Python: its outputs are written into p
@@ -246,7 +260,9 @@ def loop_source(attitude, position="model-based", disturbance="none", plant="rig
         attitude=controller("attitude", att, 0, 0), position=controller("position", pos, 3, 6),
         disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), dist, "b", 8),
         plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"), plt,
-                                     "b", 8))
+                                     "b", 8),
+        actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd[cmd_at:cmd_at + 6]"),
+                                           act, "b", 8))
 
 
 def _digest(refs, text):
@@ -267,11 +283,13 @@ def _damaged(path, text):
 
 
 @functools.cache
-def compose(attitude, position="model-based", disturbance="none", plant="rigid-body"):
+def compose(attitude, position="model-based", disturbance="none", plant="rigid-body",
+            actuator="first-order"):
     """The loop module of these components, written if need be and imported: ``rhs()``,
-    ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()`` (cfuncs), ``evaluate_values``
-    and ``control_values`` (compiled functions returning arrays, for Python)."""
-    refs = (attitude, position, disturbance, plant)
+    ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()`` (cfuncs), ``evaluate_values``,
+    ``control_values`` and ``vehicle_values`` (compiled functions returning arrays, for
+    Python)."""
+    refs = (attitude, position, disturbance, plant, actuator)
     text = loop_source(*refs)
     name = f"fwmav_loop_{_digest(refs, text)}"
     if name in sys.modules:

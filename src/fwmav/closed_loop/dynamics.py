@@ -1,8 +1,8 @@
 """The plant of every closed loop, its guard, and the recorder of a loop's signals.
 
-The vehicle is the actuators (:func:`actuators_into`), then the plant component that
-turns the applied inputs into a wrench (:mod:`fwmav.components`; the paper's applies
-them as they are), then the rigid body under that wrench and the disturbances (80)
+The vehicle is the actuators, then the plant's effectors that turn the applied inputs
+into a wrench (both components, :mod:`fwmav.components`; the paper's apply them as they
+are), then the rigid body under that wrench and the disturbances (80)
 (:func:`body_into`, eqs. 5, 63). A loop composed for its components (:mod:`.compose`)
 calls them after the controllers; the compiled right-hand
 side handed to the integrator and the recorded signals (:func:`signals`) both call that
@@ -16,13 +16,11 @@ from ..disturbances import disturbance_into, taylor_disturbance_into
 from ..engine.common import GUARD_SIGNATURE
 from ..linalg3 import load3, load33, store3
 from ..status import GUARD_BASE, Outcome
-from ..vehicle.actuators import actuator_1
 from ..vehicle.attitude import attitude_acceleration_t
-from ..vehicle.kinematics import euler_trig
 from ..vehicle.position import position_acceleration_t
 from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_work_size
-from .layout import (DQ, DQT, P_ACTUATOR, P_DEAD_ZONE, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
-                     P_INERTIA, P_LAG, P_LIMIT, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
+from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
+                     P_INERTIA, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
                      P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
                      PLANT_SIZE, Q, QT, gust_offset)
 
@@ -71,20 +69,6 @@ def disturbance_at(t, p):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def actuators_into(x, cmd, cmd_at, p, dx, sig):
-    """The actuators on the commanded inputs ``cmd[cmd_at:cmd_at+6]``: dead zone,
-    saturation and lag (:mod:`fwmav.vehicle.actuators`). Writes the applied inputs into
-    ``sig`` at ``SIG_U`` and the lag's rates into ``dx``."""
-    a0 = int(p[P_ACTUATOR])
-    has_lag = a0 >= 0
-    for i in range(6):
-        sig[SIG_U + i], rate = actuator_1(cmd[cmd_at + i], p[P_DEAD_ZONE + i], p[P_LIMIT + i],
-                                          p[P_LAG + i], has_lag, x[a0 + i] if has_lag else 0.0)
-        if has_lag:
-            dx[a0 + i] = rate
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def body_into(t, x, trig, p, dx, sig, work, added, torque, force):
     """The rigid body under the wrench ``(torque, force)`` of the plant (body frame) and
     the disturbance: write the rates of the 12 body states into ``dx``.
@@ -104,18 +88,6 @@ def body_into(t, x, trig, p, dx, sig, work, added, torque, force):
     store3(dx, attitude_acceleration_t(load33(p, P_INERTIA), trig, dq, torque, d_r), DQ)  # (5)
     store3(dx, load3(x, DQT), QT)                                                # (62)
     store3(dx, position_acceleration_t(p[P_MASS], p[P_GRAVITY], trig, force, d_t), DQT)  # (63)
-
-
-@njit(cache=True, error_model="numpy")
-def plant(t, x, u_cmd, p, dx):
-    """The paper's plant (the rigid body, its inputs the wrench) under ``u_cmd``, with
-    fresh arrays and no disturbance model; returns the applied inputs and the
-    disturbance."""
-    sig = np.empty(SIGNALS)
-    actuators_into(x, u_cmd, 0, p, dx, sig)
-    body_into(t, x, euler_trig(x[Q:Q + 3]), p, dx, sig, np.empty(plant_work_size(p)),
-              ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), load3(sig, SIG_U), load3(sig, SIG_U + 3))
-    return sig[SIG_U:SIG_U + 6], sig[SIG_D:SIG_D + 6]
 
 
 @cfunc(GUARD_SIGNATURE, cache=True)

@@ -4,7 +4,7 @@ Compiled code receives every constant of a run in one float64 vector ``p`` (so t
 the integrator and the right-hand sides can be cached by numba) and integrates one
 state vector ``x``. Nothing in either is numbered by hand: the loop's own entries
 are laid out from the declaration :data:`LOOP_PARAMETERS` below, and each component
-(controllers, disturbance model, plant) lays out its own states and parameters from what it
+(controllers, disturbance model, plant, actuators) lays out its own states and parameters from what it
 declares (:mod:`fwmav.components.base`).
 
 State vector (every state the paper integrates is here, none hidden):
@@ -22,8 +22,8 @@ attitude controller   any     the states its component declares (observer ``ê_r
                               high-gain observer, RBF weights ...)
 disturbance model     any     the states it declares (none for the default)
 plant                 any     the states its effectors declare (none for the rigid body)
-actuator              6       applied torques and forces ``u_a`` of a first-order actuator
-                              lag, last in ``x``; only when the scenario has a lag
+actuators             any     the states they declare: the applied torques and forces
+                              ``u_a`` of the first-order lag, only when the scenario has one
 ====================  ======  ==========================================================
 
 The states of the two controllers (``x[PLANT_SIZE:controller_end]``) are advanced by the
@@ -32,7 +32,8 @@ controllers themselves in sampled-data runs, sample by sample
 
 Parameter vector: the entries of :data:`LOOP_PARAMETERS` from 0, then the gust table,
 then each component's block (its header, then its parameters), which start at
-``p[P_POSITION]``, ``p[P_ATTITUDE]``, ``p[P_DISTURBANCE_MODEL]`` and ``p[P_PLANT]``.
+``p[P_POSITION]``, ``p[P_ATTITUDE]``, ``p[P_DISTURBANCE_MODEL]``, ``p[P_PLANT]`` and
+``p[P_ACTUATOR]``.
 """
 import numpy as np
 from numba import njit
@@ -51,10 +52,6 @@ LOOP_PARAMETERS = (
     ("STATE_LIMIT", 1, "max |x_i| of the plant state before the run is called diverged"),
     ("REFERENCE", 24, "(4, 6): amplitude, frequency, phase, offset of (78)-(79)"),
     ("DISTURBANCE", 24, "(4, 6) of (80)"),
-    ("LIMIT", 6, "actuator saturation limits (N m, N); inf = none"),
-    ("DEAD_ZONE", 6, "actuator dead-zone half-widths; 0 = none"),
-    ("LAG", 6, "actuator lag time constants (s); 0 = none"),
-    ("ACTUATOR", 1, "index of the actuator states in x, or -1 without a lag"),
     ("STEP_TIME", 6, "disturbance step times (s); inf = no step"),
     ("STEP_SIZE", 6, "disturbance step sizes (N m, N)"),
     ("GUSTS", 1, "number G of gust components per axis (table after these entries)"),
@@ -67,6 +64,7 @@ LOOP_PARAMETERS = (
     ("POSITION", 1, "index of the position controller's block"),
     ("DISTURBANCE_MODEL", 1, "index of the disturbance model's block"),
     ("PLANT", 1, "index of the plant's block"),
+    ("ACTUATOR", 1, "index of the actuators' block"),
     ("WORK", 1, "floats of scratch the components declare (the most of any one)"),
     ("EXTERNAL", 12, "torques and their estimates, forces and their estimates, of "
                      "controllers written in plain Python (sampled-data runs)"),
@@ -84,9 +82,9 @@ def _offsets(entries):
 _OFFSET, P_FIXED_SIZE = _offsets(LOOP_PARAMETERS)
 # the offsets as module constants, which numba reads as compile-time constants
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
- P_LIMIT, P_DEAD_ZONE, P_LAG, P_ACTUATOR, P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD,
- P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR, P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION,
- P_DISTURBANCE_MODEL, P_PLANT, P_WORK, P_EXTERNAL) = _OFFSET.values()
+ P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR,
+ P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION, P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_WORK,
+ P_EXTERNAL) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
 
@@ -96,20 +94,19 @@ def gust_offset(p):
     return P_GUST_TABLE
 
 
-COMPONENTS = ("position", "attitude", "disturbance", "plant")   # the order of their states in x
+#: The order of the components' states in x (and of their blocks in p).
+COMPONENTS = ("position", "attitude", "disturbance", "plant", "actuator")
 _BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "DISTURBANCE_MODEL",
-               "plant": "PLANT"}
+               "plant": "PLANT", "actuator": "ACTUATOR"}
 
 
 def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,
-                     disturbance, blocks, limit=np.inf, dead_zone=0.0, lag=0.0,
-                     actuator_offset=-1, step_time=np.inf, step_size=0.0, gusts=None):
+                     disturbance, blocks, step_time=np.inf, step_size=0.0, gusts=None):
     """Pack the constants of one run into the flat vector ``p`` (see the layout above).
 
     ``blocks`` maps each kind of :data:`COMPONENTS` to its laid-out block
     (:func:`fwmav.components.base.pack_block`, placed from :func:`blocks_start`, in that
-    order). The realism entries default to "off": no saturation, dead zone, lag, step or
-    gust.
+    order). The realism entries default to "off": no step or gust.
     """
     gusts = np.zeros((0, 3, 6)) if gusts is None else np.asarray(gusts, dtype=float)
     at = blocks_start(gusts.shape[0])
@@ -118,8 +115,6 @@ def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, refere
         PITCH_LIMIT=pitch_limit, STATE_LIMIT=state_limit,
         REFERENCE=np.asarray(reference, dtype=float).reshape(4, 6),
         DISTURBANCE=np.asarray(disturbance, dtype=float).reshape(4, 6),
-        LIMIT=np.broadcast_to(limit, (6,)), DEAD_ZONE=np.broadcast_to(dead_zone, (6,)),
-        LAG=np.broadcast_to(lag, (6,)), ACTUATOR=actuator_offset,
         STEP_TIME=np.broadcast_to(step_time, (6,)), STEP_SIZE=np.broadcast_to(step_size, (6,)),
         GUSTS=gusts.shape[0], TAYLOR_ORDER=-1, TAYLOR_EVERY=1,
         WORK=max(b.scratch_size for b in blocks.values()))

@@ -1,10 +1,11 @@
 """Components of the closed loop, and the registry of the built-in ones.
 
 A component is one class (:mod:`.base`): it declares its file table, states and
-parameters, and provides a compiled law. There are four kinds, each a base class here:
+parameters, and provides a compiled law. There are five kinds, each a base class here:
 the attitude controller, the position controller, a disturbance that depends on time
-and the plant state, and the plant's effectors (what turns the applied inputs into the
-wrench on the rigid body). The paper's controllers are registered by name
+and the plant state, the plant's effectors (what turns the applied inputs into the
+wrench on the rigid body) and the actuators (what turns the commands into the applied
+inputs). The paper's controllers are registered by name
 (:mod:`.registry`); any other is named in a scenario by reference,
 ``"path/to/file.py:Class"`` (relative to the scenario file) or ``"package.module:Class"``.
 docs/extending.md is the contract.
@@ -68,5 +69,26 @@ class Plant(Component):
     equation = ""
 
 
-__all__ = ["AttitudeController", "Component", "Context", "Disturbance", "Param", "Plant",
-           "PositionController", "State", "compiled"]
+class Actuator(Component):
+    """The actuators: the commanded inputs in, the applied inputs out.
+
+    ``update(t, x, trig, u, **declared)`` returns ``(torque, force)``, two 3-tuples: the
+    applied torques (N m) and forces (N) that the plant receives, for the commands ``u``
+    (six: torques, then forces, as the controllers computed them, or as held by a
+    sampled-data loop). ``x`` is the true plant state, ``trig`` the sines and cosines of
+    its angles. Its states (a lag's) are integrated with the plant's.
+
+    ``settle(table, context, values, command)`` (optional) gives the states at t = 0 for
+    the first command, e.g. a lag that starts in steady state; None: ``initial()``'s.
+    """
+    kind = "actuator"
+    equation = ""
+
+    @classmethod
+    def settle(cls, table, context, values, command):
+        """The states at t = 0 once the first command is known; None: ``initial()``'s."""
+        return None
+
+
+__all__ = ["Actuator", "AttitudeController", "Component", "Context", "Disturbance", "Param",
+           "Plant", "PositionController", "State", "compiled"]

@@ -201,7 +201,7 @@ def pack_block(component, values, dims, initial, state_start, p_start):
             x_at += size
             v = np.broadcast_to(np.asarray(initial.get(name, 0.0), dtype=float), shape)
             init.append(v.ravel())
-            names += [f"{name}[{i}]" for i in range(size)] if size > 1 else [name]
+            names += [f"{name}[{i}]" for i in range(size)] if shape else [name]
             atol += [declared.atol] * size
         elif role == "param":
             value = _value(component, name, values, shape)
@@ -242,7 +242,8 @@ def update_arguments(component):
 
 
 FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y", "trig", "ref"),
-                   "disturbance": ("t", "x", "trig"), "plant": ("t", "x", "trig", "u")}
+                   "disturbance": ("t", "x", "trig"), "plant": ("t", "x", "trig", "u"),
+                   "actuator": ("t", "x", "trig", "u")}
 
 
 def is_compiled(component):

@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from ..errors import ConfigError
-from . import AttitudeController, Disturbance, Plant, PositionController
+from . import Actuator, AttitudeController, Disturbance, Plant, PositionController
 from .base import check_update
 
 #: The registered components of each kind, by the name a scenario gives.
@@ -33,14 +33,15 @@ BUILT_IN = {
     "position": {"model-based": "fwmav.controllers.position:ModelBasedPosition"},
     "disturbance": {"none": "fwmav.disturbances:NoDisturbance"},
     "plant": {"rigid-body": "fwmav.vehicle.rigid_body:RigidBody"},
+    "actuator": {"first-order": "fwmav.vehicle.actuators:FirstOrder"},
 }
 BASES = {"attitude": AttitudeController, "position": PositionController,
-         "disturbance": Disturbance, "plant": Plant}
+         "disturbance": Disturbance, "plant": Plant, "actuator": Actuator}
 #: The kinds, in the order a scenario lists its components (``Scenario.components``).
 KINDS = tuple(BUILT_IN)
 #: What each kind is called in messages.
 WORDS = {"attitude": "attitude controller", "position": "position controller",
-         "disturbance": "disturbance model", "plant": "plant"}
+         "disturbance": "disturbance model", "plant": "plant", "actuator": "actuator model"}
 
 
 def is_reference(value, kind="attitude"):

@@ -92,12 +92,14 @@ class Scenario:
     sample_rate : float or None
         Sampled-data controller rate (Hz); None for the paper's continuous-time loop.
     sensors, actuators, model_error, disturbance_extras
-        The realism options of :mod:`fwmav.scenarios.realism`, "off" by default.
+        The realism options of :mod:`fwmav.scenarios.realism`, "off" by default
+        (``actuators`` None when the scenario names actuators of its own).
     overrides : tuple of (str, value)
         The fields set on the file by dotted name (``--param``, a sweep), in order.
-    position_controller, disturbance_model, plant_model : str
+    position_controller, disturbance_model, plant_model, actuator_model : str
         The other components, built-in names or resolved references; ``position``,
-        ``disturbance_table`` and ``plant_table`` their validated tables.
+        ``disturbance_table``, ``plant_table`` and ``actuator_table`` their validated
+        tables.
     """
     name: str
     description: str
@@ -129,6 +131,8 @@ class Scenario:
     disturbance_table: object = None
     plant_model: str = "rigid-body"
     plant_table: object = None
+    actuator_model: str = "first-order"
+    actuator_table: object = None
 
     @property
     def label(self):
@@ -153,11 +157,11 @@ class Scenario:
 
     @property
     def components(self):
-        """The references of the attitude and position controllers, the disturbance model
-        and the plant, in the order of :data:`fwmav.components.registry.KINDS`
+        """The references of the attitude and position controllers, the disturbance model,
+        the plant and the actuators, in the order of :data:`fwmav.components.registry.KINDS`
         (:func:`fwmav.closed_loop.compose.compose`)."""
         return (self.attitude_controller, self.position_controller, self.disturbance_model,
-                self.plant_model)
+                self.plant_model, self.actuator_model)
 
 
 def _short(value):
@@ -237,7 +241,8 @@ def scenario_from_dict(data, source="scenario"):
         pitch_limit=np.deg2rad(float(meta.pitch_limit_deg)),
         sample_rate=None if rate is None else float(rate),
         sensors=sensors_from(file.sensors),
-        actuators=actuators_from(file.actuators),
+        actuators=(actuators_from(file.actuators)
+                   if file.actuators.model in BUILT_IN["actuator"] else None),
         model_error=model_error_from(file.model_error),
         disturbance_extras=disturbance_extras_from(file.disturbance),
         attitude=att,
@@ -247,6 +252,8 @@ def scenario_from_dict(data, source="scenario"):
         disturbance_table=model_table,
         plant_model=file.plant.model,
         plant_table=file.plant,
+        actuator_model=file.actuators.model,
+        actuator_table=file.actuators,
     )
 
 

@@ -3,7 +3,7 @@
 
 Numbers may be scalars (all three axes) or lists of three.
 """
-from typing import Optional
+from typing import Literal, Optional
 
 from pydantic import Field, field_validator
 
@@ -34,7 +34,12 @@ class Sensors(Table):
 
 
 class Actuators(Table):
-    """``[actuators]``: per axis (roll, pitch, yaw torques; x, y, z body forces)."""
+    """``[actuators]``: per axis (roll, pitch, yaw torques; x, y, z body forces): dead zone,
+    saturation and first-order lag; ``model = "file.py:Class"`` names other actuators
+    (docs/extending.md), the other keys then its own."""
+    model: Literal["first-order"] = Field("first-order", description="the actuators: "
+                                                                   "first-order, or a "
+                                                                   "reference 'file.py:Class'")
     torque_limit: Optional[PositiveVector] = Field(
         None, description="N m, saturation of the torques; none: no limit")
     force_limit: Optional[PositiveVector] = Field(

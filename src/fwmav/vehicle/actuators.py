@@ -88,3 +88,60 @@ def actuator_output(u_cmd, lag_state, width, limit, tau):
         state = lag_state[i] if has_lag else 0.0
         applied[i], rate[i] = actuator_1(u_cmd[i], width[i], limit[i], tau[i], has_lag, state)
     return applied, rate
+
+
+# ---- the scenario's actuators as a component ---------------------------------------------
+
+from ..components import Actuator, Param, State, compiled  # noqa: E402
+from ..schema.realism import Actuators as ActuatorsTable  # noqa: E402
+
+
+@compiled
+def first_order(t, x, trig, u, lag, lag_rate, dead_zone, limit, time_constant, applied):
+    """Dead zone, saturation and first-order lag of each axis (:func:`actuator_1`): the
+    applied torques and forces; the lag states' rates into ``lag_rate``."""
+    has_lag = lag.size > 0
+    for i in range(6):
+        applied[i], rate = actuator_1(u[i], dead_zone[i], limit[i], time_constant[i], has_lag,
+                                      lag[i] if has_lag else 0.0)
+        if has_lag:
+            lag_rate[i] = rate
+    return (applied[0], applied[1], applied[2]), (applied[3], applied[4], applied[5])
+
+
+class FirstOrder(Actuator):
+    """The scenario's ``[actuators]``: dead zone, saturation, first-order lag per axis.
+
+    The lag states exist only when some axis has a lag (``lagged`` is 6, else 0); they
+    start in steady state at the first command (:meth:`settle`).
+    """
+    name = "first-order"
+    Table = ActuatorsTable
+    states = {"lag": State("lagged", "applied inputs u_a of the lag", "N m, N")}
+    parameters = {"dead_zone": Param(6, "dead-zone half-widths", "N m, N"),
+                  "limit": Param(6, "saturation limits; inf: none", "N m, N"),
+                  "time_constant": Param(6, "lag time constants; 0: no lag", "s")}
+    scratch = {"applied": Param(6, "the applied inputs", "N m, N")}
+    update = first_order
+
+    @classmethod
+    def dims(cls, table, context):
+        return {"lagged": 6 if cls._shaped(table).has_lag else 0}
+
+    @classmethod
+    def values(cls, table, context):
+        a = cls._shaped(table)
+        return {"dead_zone": a.dead_zone, "limit": a.limit, "time_constant": a.lag}
+
+    @classmethod
+    def settle(cls, table, context, values, command):
+        """A lag starts at the shaped first command: in steady state."""
+        if not cls._shaped(table).has_lag:
+            return None
+        shaped = np.sign(command) * np.maximum(np.abs(command) - values["dead_zone"], 0.0)
+        return {"lag": np.clip(shaped, -values["limit"], values["limit"])}
+
+    @staticmethod
+    def _shaped(table):
+        from ..scenarios.realism import actuators_from
+        return actuators_from(table)
