@@ -174,9 +174,10 @@ def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None,
 
 
 def measurement_noise(scenario, n_samples):
-    """Seeded white noise of the sensors at each of ``n_samples`` samples, shape (n, 12)."""
+    """Seeded standard normal draws for the sensors at each of ``n_samples`` samples, shape
+    (n, 12); the sensor model scales them (:mod:`fwmav.vehicle.sensors`)."""
     rng = np.random.default_rng(scenario.sensors.seed)
-    return rng.standard_normal((n_samples, PLANT_SIZE)) * scenario.sensors.noise_std
+    return rng.standard_normal((n_samples, PLANT_SIZE))
 
 
 def simulate_sampled(run, rtol, callback=None):
@@ -195,8 +196,8 @@ def simulate_sampled(run, rtol, callback=None):
     python = python_controllers(sc, p)
     with compiled_code():
         from .closed_loop import sampled   # not loaded for continuous runs
-        args = (loop.control(), loop.plant(), loop.held_rhs(), dynamics.guard, run.x0, p,
-                1.0 / sc.sample_rate, n_samples, per_output, noise, delay,
+        args = (loop.control(), loop.sense(), loop.plant(), loop.held_rhs(), dynamics.guard,
+                run.x0, p, 1.0 / sc.sample_rate, n_samples, per_output, noise, delay,
                 run.controller_end, rtol, atol, MAX_STEPS)
         states, u_cmd, u, d, d_hat, status, t_stop, stats = (
             sampled.run_sampled_python(python, *args) if python else sampled.run_sampled(*args))

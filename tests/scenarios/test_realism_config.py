@@ -2,7 +2,9 @@
 import numpy as np
 import pytest
 
-from fwmav.closed_loop.layout import P_ACTUATOR, P_INERTIA, P_LIMIT, P_MASS
+from fwmav.closed_loop.layout import P_ACTUATOR, P_INERTIA, P_MASS
+from fwmav.components.base import views
+from fwmav.vehicle.actuators import FirstOrder
 from fwmav.components import Context
 from fwmav.config import read_toml
 from fwmav.errors import ConfigError
@@ -77,7 +79,9 @@ def test_actuator_lag_adds_six_states_after_the_controller():
     sc = load_scenario("paper-model-based", {"actuators.torque_lag": 0.01,
                                              "actuators.force_limit": 2.0})
     run = build_run(sc, load_vehicle("unit"))
-    end = run.states("actuator").start
-    assert run.x0.size == end + 6 and run.p[P_ACTUATOR] == end
-    np.testing.assert_array_equal(run.p[P_LIMIT:P_LIMIT + 6], [np.inf] * 3 + [2.0] * 3)
+    end = run.states("actuator.lag").start
+    assert run.x0.size == end + 6
+    named = views(FirstOrder, run.p, int(run.p[P_ACTUATOR]), run.x0, run.x0, np.empty(6))
+    assert named["lag"].base is run.x0 or np.shares_memory(named["lag"], run.x0[end:])
+    np.testing.assert_array_equal(named["limit"], [np.inf] * 3 + [2.0] * 3)
     assert np.all(np.abs(run.x0[end + 3:]) <= 2.0) and np.any(run.x0[end:] != 0)

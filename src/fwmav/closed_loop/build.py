@@ -1,7 +1,7 @@
 """A run of a scenario on a vehicle: its closed-loop state and parameters, laid out.
 
 :func:`build_run` asks each component of the scenario (attitude and position
-controllers, disturbance model, plant, actuators; :mod:`fwmav.components`) for its values and initial
+controllers, disturbance model, plant, actuators, sensors; :mod:`fwmav.components`) for its values and initial
 states, lays them out from their declarations (:mod:`fwmav.components.base`) after the
 plant's and packs the loop's own constants (:mod:`.layout`); the :class:`Run` it returns
 carries the compiled loop composed for those components (:mod:`.compose`).
@@ -67,13 +67,13 @@ class Run:
 
 
 _LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3),
-              "plant": slice(0, 3), "actuator": slice(0, 3)}
+              "plant": slice(0, 3), "actuator": slice(0, 3), "sensor": slice(0, 3)}
 
 
 def component_context(scenario, vehicle, kind):
     """The :class:`~fwmav.components.Context` a component of ``kind`` is built with: the
     initial plant state and the reference of its loop at t = 0 (the disturbance model, the
-    plant and the actuators get the attitude's)."""
+    plant, the actuators and the sensors get the attitude's)."""
     ref, dref, ddref = sinusoid_samples(np.zeros(1), scenario.reference)[:, 0]
     at = _LOOP_AXES[kind]
     return Context(scenario, vehicle, np.array(scenario.initial, dtype=float),
@@ -86,7 +86,7 @@ def _components(scenario):
     refs = dict(zip(KINDS, scenario.components))
     tables = {"position": scenario.position, "attitude": scenario.attitude,
               "disturbance": scenario.disturbance_table, "plant": scenario.plant_table,
-              "actuator": scenario.actuator_table}
+              "actuator": scenario.actuator_table, "sensor": scenario.sensor_table}
     return [(kind, refs[kind], load(refs[kind], kind), tables[kind]) for kind in COMPONENTS]
 
 

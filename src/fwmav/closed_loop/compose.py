@@ -2,13 +2,13 @@
 
 numba compiles a call to a function it knows at compile time into the caller, inlined,
 and caches the result; a function handed over at run time costs an indirect call and
-cannot be inlined. So fwmav writes, for each combination of an attitude controller, a
-position controller and a disturbance model, a small module that names them: the
-controllers on a measurement (``control_into``: each component's ``update`` on the views
-of its declared states and parameters), the vehicle: actuators, the plant's wrench and
-the rigid body with the disturbance model (``vehicle_into``) and the continuous-time loop (``evaluate_into``: the
-controllers on the true state, then the plant). A built-in component and a user's go
-through the same text.
+cannot be inlined. So fwmav writes, for each combination of components (attitude and
+position controllers, disturbance model, plant, actuators, sensors), a small module that
+names them: the controllers on a measurement (``control_into``: each component's
+``update`` on the views of its declared states and parameters), the vehicle (``vehicle_into``:
+the actuators, the plant's wrench, the rigid body with the disturbance model), the sensors
+(``sense``) and the continuous-time loop (``evaluate_into``: the controllers on the true
+state, then the vehicle). A built-in component and a user's go through the same text.
 
 The module is written once into fwmav's cache directory (:func:`cache_dir`,
 :mod:`fwmav.cache`), under a name that hashes its text, the components' source files and
@@ -82,9 +82,10 @@ from numba import cfunc, njit
 
 from fwmav.closed_loop.compose import checked, component_update
 from fwmav.closed_loop.control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
-from fwmav.closed_loop.dynamics import CONTROL_SIGNATURE, EVALUATE_SIGNATURE, body_into, work_size
+from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
+                                        body_into, work_size)
 from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL,
-                                      P_HOLD, P_PLANT, P_POSITION, Q)
+                                      P_HOLD, P_PLANT, P_POSITION, P_SENSOR, Q)
 from fwmav.engine.common import RHS_SIGNATURE
 from fwmav.linalg3 import load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
@@ -95,6 +96,7 @@ position_update = component_update(REFERENCES[1], "position")
 disturbance_update = component_update(REFERENCES[2], "disturbance")
 plant_update = component_update(REFERENCES[3], "plant")
 actuator_update = component_update(REFERENCES[4], "actuator")
+sensor_update = component_update(REFERENCES[5], "sensor")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -141,6 +143,11 @@ def vehicle_values(t, x, u_cmd, p, dx):
     sig = np.empty(SIGNALS)
     vehicle_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig, np.empty(work_size(p)))
     return sig[SIG_U:SIG_U + 6].copy(), sig[SIG_D:SIG_D + 6].copy()
+
+
+def _sense(t, x, noise, p, y):
+    b = int(p[P_SENSOR])
+    sensor_update{sensor}
 
 
 def _rhs(t, x, p):
@@ -215,6 +222,12 @@ def plant():
 
 
 @functools.cache
+def sense():
+    """The sensors on the delayed plant state, for the sampled-data driver."""
+    return checked(REFERENCES, cfunc(SENSE_SIGNATURE, cache=True, error_model="numpy"), _sense)
+
+
+@functools.cache
 def control():
     """The controllers on a measurement, for the sampled-data driver."""
     return checked(REFERENCES, cfunc(CONTROL_SIGNATURE, cache=True, error_model="numpy"),
@@ -245,10 +258,10 @@ def component_update(reference, kind):
 
 
 def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body",
-                actuator="first-order"):
+                actuator="first-order", sensor="white-noise"):
     """The text of the loop module of these components (built-in names or references)."""
-    refs = (attitude, position, disturbance, plant, actuator)
-    att, pos, dist, plt, act = (load(r, k) for r, k in zip(refs, KINDS))
+    refs = (attitude, position, disturbance, plant, actuator, sensor)
+    att, pos, dist, plt, act, sen = (load(r, k) for r, k in zip(refs, KINDS))
 
     def controller(kind, component, axis, external):
         if not is_compiled(component):      # plain Python: its outputs are written into p
@@ -262,7 +275,8 @@ def loop_source(attitude, position="model-based", disturbance="none", plant="rig
         plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"), plt,
                                      "b", 8),
         actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd[cmd_at:cmd_at + 6]"),
-                                           act, "b", 8))
+                                           act, "b", 8),
+        sensor=_call(("t", "x", "noise", "y"), sen, "b", 4))
 
 
 def _digest(refs, text):
@@ -284,12 +298,12 @@ def _damaged(path, text):
 
 @functools.cache
 def compose(attitude, position="model-based", disturbance="none", plant="rigid-body",
-            actuator="first-order"):
+            actuator="first-order", sensor="white-noise"):
     """The loop module of these components, written if need be and imported: ``rhs()``,
-    ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()`` (cfuncs), ``evaluate_values``,
+    ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()``, ``sense()`` (cfuncs), ``evaluate_values``,
     ``control_values`` and ``vehicle_values`` (compiled functions returning arrays, for
     Python)."""
-    refs = (attitude, position, disturbance, plant, actuator)
+    refs = (attitude, position, disturbance, plant, actuator, sensor)
     text = loop_source(*refs)
     name = f"fwmav_loop_{_digest(refs, text)}"
     if name in sys.modules:

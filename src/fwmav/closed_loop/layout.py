@@ -4,7 +4,7 @@ Compiled code receives every constant of a run in one float64 vector ``p`` (so t
 the integrator and the right-hand sides can be cached by numba) and integrates one
 state vector ``x``. Nothing in either is numbered by hand: the loop's own entries
 are laid out from the declaration :data:`LOOP_PARAMETERS` below, and each component
-(controllers, disturbance model, plant, actuators) lays out its own states and parameters from what it
+(controllers, disturbance model, plant, actuators, sensors) lays out its own states and parameters from what it
 declares (:mod:`fwmav.components.base`).
 
 State vector (every state the paper integrates is here, none hidden):
@@ -32,8 +32,8 @@ controllers themselves in sampled-data runs, sample by sample
 
 Parameter vector: the entries of :data:`LOOP_PARAMETERS` from 0, then the gust table,
 then each component's block (its header, then its parameters), which start at
-``p[P_POSITION]``, ``p[P_ATTITUDE]``, ``p[P_DISTURBANCE_MODEL]``, ``p[P_PLANT]`` and
-``p[P_ACTUATOR]``.
+``p[P_POSITION]``, ``p[P_ATTITUDE]``, ``p[P_DISTURBANCE_MODEL]``, ``p[P_PLANT]``,
+``p[P_ACTUATOR]`` and ``p[P_SENSOR]`` (sensors declare no states).
 """
 import numpy as np
 from numba import njit
@@ -65,6 +65,7 @@ LOOP_PARAMETERS = (
     ("DISTURBANCE_MODEL", 1, "index of the disturbance model's block"),
     ("PLANT", 1, "index of the plant's block"),
     ("ACTUATOR", 1, "index of the actuators' block"),
+    ("SENSOR", 1, "index of the sensors' block"),
     ("WORK", 1, "floats of scratch the components declare (the most of any one)"),
     ("EXTERNAL", 12, "torques and their estimates, forces and their estimates, of "
                      "controllers written in plain Python (sampled-data runs)"),
@@ -83,8 +84,8 @@ _OFFSET, P_FIXED_SIZE = _offsets(LOOP_PARAMETERS)
 # the offsets as module constants, which numba reads as compile-time constants
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
  P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR,
- P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION, P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_WORK,
- P_EXTERNAL) = _OFFSET.values()
+ P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION, P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR,
+ P_WORK, P_EXTERNAL) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
 
@@ -95,9 +96,9 @@ def gust_offset(p):
 
 
 #: The order of the components' states in x (and of their blocks in p).
-COMPONENTS = ("position", "attitude", "disturbance", "plant", "actuator")
+COMPONENTS = ("position", "attitude", "disturbance", "plant", "actuator", "sensor")
 _BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "DISTURBANCE_MODEL",
-               "plant": "PLANT", "actuator": "ACTUATOR"}
+               "plant": "PLANT", "actuator": "ACTUATOR", "sensor": "SENSOR"}
 
 
 def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,

@@ -1,8 +1,9 @@
 """Sampled-data control: the controller acts at a fixed rate, the plant runs in between.
 
 At each sample instant ``t_k = k T`` the loop's controllers (:mod:`.compose`) read a
-measurement of the plant state — the state of ``d`` samples earlier (sensor delay)
-plus seeded white noise — computes the command and the rates of its own states
+measurement of the plant state — the loop's sensor model (:mod:`fwmav.vehicle.sensors`)
+on the state of ``d`` samples earlier (sensor delay), with seeded standard normal
+draws — compute the command and the rates of its own states
 (observers, RBF weights, high-gain observer), and
 
 - the command is held (zero-order hold) until ``t_{k+1}``, while the plant and its
@@ -35,8 +36,8 @@ Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h sta
 
 
 @njit(cache=True, error_model="numpy")
-def run_sampled(control, plant, rhs_held, guard, x0, p, period, n_samples, per_output, noise,
-                delay, controller_end, rtol, atol, max_steps):
+def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples, per_output,
+                noise, delay, controller_end, rtol, atol, max_steps):
     """Simulate ``n_samples`` sample periods; record every ``per_output``-th sample.
 
     Parameters
@@ -44,6 +45,9 @@ def run_sampled(control, plant, rhs_held, guard, x0, p, period, n_samples, per_o
     control : cfunc
         The controllers of the loop on a measurement (``compose(...).control()``,
         signature :data:`.dynamics.CONTROL_SIGNATURE`).
+    sense : cfunc
+        The loop's sensors on the delayed plant state (``compose(...).sense()``,
+        :data:`.dynamics.SENSE_SIGNATURE`).
     plant, rhs_held, guard : cfunc
         The loop's plant under the command in ``sig`` (for the recorded signals), its
         plant under the command held in ``p[P_HOLD:P_HOLD+6]`` (``f(t, x, p) -> ẋ``) and
@@ -61,7 +65,7 @@ def run_sampled(control, plant, rhs_held, guard, x0, p, period, n_samples, per_o
     n_samples, per_output : int
         Number of periods; samples per recorded output (``n_samples % per_output == 0``).
     noise : ndarray (n_samples + 1, 12)
-        Measurement noise added at each sample (angles, rates, position, velocity).
+        Standard normal draws handed to the sensors at each sample.
     delay : int
         Sensor delay in samples.
     controller_end : int
@@ -77,7 +81,7 @@ def run_sampled(control, plant, rhs_held, guard, x0, p, period, n_samples, per_o
     """
     b = _buffers(x0, p, n_samples, per_output, delay)
     for k in range(n_samples + 1):
-        t = _measure(k, period, x0, p, noise, delay, b)
+        t = _measure(k, period, x0, p, noise, delay, sense, b)
         control(t, b.y, b.x, p, b.dx, b.sig, b.work)
         status, t_stop = _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard,
                                   p, controller_end, rtol, atol, max_steps, b)
@@ -100,9 +104,10 @@ def _buffers(x0, p, n_samples, per_output, delay):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _measure(k, period, x0, p, noise, delay, b):
+def _measure(k, period, x0, p, noise, delay, sense, b):
     """Start sample ``k``: the Taylor polynomial of the disturbance if due, and the
-    measurement ``b.y`` (delayed, noisy); clears the controllers' rates. Returns ``t_k``."""
+    measurement ``b.y`` (the sensors on the delayed state); clears the controllers' rates.
+    Returns ``t_k``."""
     t = k * period
     order, every = int(p[P_TAYLOR_ORDER]), int(p[P_TAYLOR_EVERY])
     if order >= 0 and k % every == 0:   # the smooth disturbance over the next `every`
@@ -111,8 +116,7 @@ def _measure(k, period, x0, p, noise, delay, b):
                                  p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], b.work)
     b.history[k % (delay + 1)] = b.x[:PLANT_SIZE]
     measured = b.history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
-    for i in range(PLANT_SIZE):
-        b.y[i] = measured[i] + noise[k, i]
+    sense(t, measured, noise[k], p, b.y)
     b.dx[:] = 0.0
     return t
 
@@ -154,8 +158,9 @@ def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, con
     return SUCCESS, t + period
 
 
-def run_sampled_python(controllers, control, plant, rhs_held, guard, x0, p, period, n_samples,
-                       per_output, noise, delay, controller_end, rtol, atol, max_steps):
+def run_sampled_python(controllers, control, sense, plant, rhs_held, guard, x0, p, period,
+                       n_samples, per_output, noise, delay, controller_end, rtol, atol,
+                       max_steps):
     """:func:`run_sampled` with controllers written in plain Python, called once per sample.
 
     ``controllers``: ``(update, views, axis, external)`` of each plain-Python controller:
@@ -168,7 +173,7 @@ def run_sampled_python(controllers, control, plant, rhs_held, guard, x0, p, peri
     bound = [(update, build(b), axis, at) for update, build, axis, at in controllers]
     measure, control_advance = _measure, _control_advance
     for k in range(n_samples + 1):
-        args = (k, period, x0, p, noise, delay, b)
+        args = (k, period, x0, p, noise, delay, sense, b)
         t = measure(*args)
         python_outputs(bound, t, b.y, p)
         more = (k, t, period, n_samples, per_output, control, plant, rhs_held, guard, p,

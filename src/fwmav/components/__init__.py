@@ -1,11 +1,11 @@
 """Components of the closed loop, and the registry of the built-in ones.
 
 A component is one class (:mod:`.base`): it declares its file table, states and
-parameters, and provides a compiled law. There are five kinds, each a base class here:
+parameters, and provides a compiled law. There are six kinds, each a base class here:
 the attitude controller, the position controller, a disturbance that depends on time
 and the plant state, the plant's effectors (what turns the applied inputs into the
-wrench on the rigid body) and the actuators (what turns the commands into the applied
-inputs). The paper's controllers are registered by name
+wrench on the rigid body), the actuators (what turns the commands into the applied
+inputs) and the sensors (what the controllers measure of the plant state). The paper's controllers are registered by name
 (:mod:`.registry`); any other is named in a scenario by reference,
 ``"path/to/file.py:Class"`` (relative to the scenario file) or ``"package.module:Class"``.
 docs/extending.md is the contract.
@@ -90,5 +90,27 @@ class Actuator(Component):
         return None
 
 
+class Sensor(Component):
+    """The sensors of a sampled-data loop: the plant state in, the measurement out.
+
+    ``update(t, x, noise, y, **declared)`` writes the measurement (12: angles, rates,
+    position, velocity, as the controllers read them) into ``y``. ``x`` is the true plant
+    state the loop's delay gives (the state of ``delay`` seconds before), ``noise`` 12
+    independent standard normal draws for this sample (seeded), to scale as the sensor
+    needs. It is called once per sample; it declares parameters, no states.
+
+    ``timing(table)`` gives ``(delay, seed)``: the delay (s, a whole number of sample
+    periods) and the seed of the noise; by default the table's ``delay`` and ``seed``
+    keys, 0 where it has none.
+    """
+    kind = "sensor"
+    equation = ""
+
+    @classmethod
+    def timing(cls, table):
+        """``(delay in s, seed of the noise)`` of the sensors described by ``table``."""
+        return float(getattr(table, "delay", 0.0)), int(getattr(table, "seed", 0))
+
+
 __all__ = ["Actuator", "AttitudeController", "Component", "Context", "Disturbance", "Param",
-           "Plant", "PositionController", "State", "compiled"]
+           "Plant", "PositionController", "Sensor", "State", "compiled"]

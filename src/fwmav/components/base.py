@@ -243,7 +243,7 @@ def update_arguments(component):
 
 FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y", "trig", "ref"),
                    "disturbance": ("t", "x", "trig"), "plant": ("t", "x", "trig", "u"),
-                   "actuator": ("t", "x", "trig", "u")}
+                   "actuator": ("t", "x", "trig", "u"), "sensor": ("t", "x", "noise", "y")}
 
 
 def is_compiled(component):

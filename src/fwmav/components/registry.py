@@ -19,7 +19,8 @@ import sys
 from pathlib import Path
 
 from ..errors import ConfigError
-from . import Actuator, AttitudeController, Disturbance, Plant, PositionController
+from . import (Actuator, AttitudeController, Disturbance, Plant, PositionController,
+               Sensor)
 from .base import check_update
 
 #: The registered components of each kind, by the name a scenario gives.
@@ -34,14 +35,16 @@ BUILT_IN = {
     "disturbance": {"none": "fwmav.disturbances:NoDisturbance"},
     "plant": {"rigid-body": "fwmav.vehicle.rigid_body:RigidBody"},
     "actuator": {"first-order": "fwmav.vehicle.actuators:FirstOrder"},
+    "sensor": {"white-noise": "fwmav.vehicle.sensors:WhiteNoise"},
 }
 BASES = {"attitude": AttitudeController, "position": PositionController,
-         "disturbance": Disturbance, "plant": Plant, "actuator": Actuator}
+         "disturbance": Disturbance, "plant": Plant, "actuator": Actuator, "sensor": Sensor}
 #: The kinds, in the order a scenario lists its components (``Scenario.components``).
 KINDS = tuple(BUILT_IN)
 #: What each kind is called in messages.
 WORDS = {"attitude": "attitude controller", "position": "position controller",
-         "disturbance": "disturbance model", "plant": "plant", "actuator": "actuator model"}
+         "disturbance": "disturbance model", "plant": "plant", "actuator": "actuator model",
+         "sensor": "sensor model"}
 
 
 def is_reference(value, kind="attitude"):
@@ -127,6 +130,9 @@ def load(reference, kind="attitude"):
         raise ConfigError(f"{cls.__name__} declares no Table (the keys of its table in a "
                           f"scenario; an empty fwmav.schema.Table subclass if it has none)")
     check_update(cls, kind)
+    if kind == "sensor" and cls.states:
+        raise ConfigError(f"{cls.__name__}: a sensor model declares no states (it is called "
+                          f"once per sample); got {', '.join(cls.states)}")
     return cls
 
 

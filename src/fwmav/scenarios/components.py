@@ -2,8 +2,8 @@
 
 A scenario names its attitude controller in ``[attitude] controller``, its position
 controller in ``[position] controller``, its disturbance model in
-``[disturbance.model] component``, its plant in ``[plant] model`` and its actuators in
-``[actuators] model``: a built-in's name or a reference to a user's class
+``[disturbance.model] component``, its plant in ``[plant] model``, its actuators in
+``[actuators] model`` and its sensors in ``[sensors] model``: a built-in's name or a reference to a user's class
 (:mod:`fwmav.components.registry`). The format of a file that names a user's component is
 the shipped one with that component's ``Table`` in its place (:func:`scenario_model`).
 """
@@ -18,10 +18,10 @@ from ..schema.scenario import ScenarioFile
 #: Where a scenario names each kind of component: (table path, key).
 SLOTS = {"attitude": (("attitude",), "controller"), "position": (("position",), "controller"),
          "disturbance": (("disturbance", "model"), "component"), "plant": (("plant",), "model"),
-         "actuator": (("actuators",), "model")}
+         "actuator": (("actuators",), "model"), "sensor": (("sensors",), "model")}
 #: The component of each kind a scenario that names none has.
 DEFAULTS = {"position": "model-based", "disturbance": "none", "plant": "rigid-body",
-            "actuator": "first-order"}
+            "actuator": "first-order", "sensor": "white-noise"}
 
 
 def _with_table(model, path, table, description):
@@ -40,18 +40,19 @@ def _with_table(model, path, table, description):
 
 @functools.cache
 def scenario_model(attitude, position="model-based", disturbance="none", plant="rigid-body",
-                   actuator="first-order"):
+                   actuator="first-order", sensor="white-noise"):
     """The model of a scenario file that names these components (built-in names or
     resolved references).
 
     The paper's share :class:`fwmav.schema.scenario.ScenarioFile` (a tagged union on the
     attitude ``controller``); a user's component gets the same file format with its own
     ``Table`` in its place (``[attitude]``, ``[position]``, ``[disturbance.model]``,
-    ``[plant]`` or ``[actuators]``).
+    ``[plant]``, ``[actuators]`` or ``[sensors]``).
     """
     from pydantic import Field, create_model
     model = ScenarioFile
-    for kind, reference in zip(SLOTS, (attitude, position, disturbance, plant, actuator)):
+    for kind, reference in zip(SLOTS, (attitude, position, disturbance, plant, actuator,
+                                                sensor)):
         if not is_reference(reference, kind):
             continue
         component = load(reference, kind)

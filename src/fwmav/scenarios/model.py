@@ -93,13 +93,14 @@ class Scenario:
         Sampled-data controller rate (Hz); None for the paper's continuous-time loop.
     sensors, actuators, model_error, disturbance_extras
         The realism options of :mod:`fwmav.scenarios.realism`, "off" by default
-        (``actuators`` None when the scenario names actuators of its own).
+        (``actuators`` None when the scenario names actuators of its own; ``sensors``
+        then holds only the delay and seed its sensor model gives).
     overrides : tuple of (str, value)
         The fields set on the file by dotted name (``--param``, a sweep), in order.
-    position_controller, disturbance_model, plant_model, actuator_model : str
+    position_controller, disturbance_model, plant_model, actuator_model, sensor_model : str
         The other components, built-in names or resolved references; ``position``,
-        ``disturbance_table``, ``plant_table`` and ``actuator_table`` their validated
-        tables.
+        ``disturbance_table``, ``plant_table``, ``actuator_table`` and ``sensor_table``
+        their validated tables.
     """
     name: str
     description: str
@@ -133,6 +134,8 @@ class Scenario:
     plant_table: object = None
     actuator_model: str = "first-order"
     actuator_table: object = None
+    sensor_model: str = "white-noise"
+    sensor_table: object = None
 
     @property
     def label(self):
@@ -158,10 +161,10 @@ class Scenario:
     @property
     def components(self):
         """The references of the attitude and position controllers, the disturbance model,
-        the plant and the actuators, in the order of :data:`fwmav.components.registry.KINDS`
+        the plant, the actuators and the sensors, in the order of :data:`fwmav.components.registry.KINDS`
         (:func:`fwmav.closed_loop.compose.compose`)."""
         return (self.attitude_controller, self.position_controller, self.disturbance_model,
-                self.plant_model, self.actuator_model)
+                self.plant_model, self.actuator_model, self.sensor_model)
 
 
 def _short(value):
@@ -240,7 +243,7 @@ def scenario_from_dict(data, source="scenario"):
                                 for k in ("attitude", "attitude_rate", "position", "velocity")]),
         pitch_limit=np.deg2rad(float(meta.pitch_limit_deg)),
         sample_rate=None if rate is None else float(rate),
-        sensors=sensors_from(file.sensors),
+        sensors=_sensors(file.sensors),
         actuators=(actuators_from(file.actuators)
                    if file.actuators.model in BUILT_IN["actuator"] else None),
         model_error=model_error_from(file.model_error),
@@ -254,7 +257,19 @@ def scenario_from_dict(data, source="scenario"):
         plant_table=file.plant,
         actuator_model=file.actuators.model,
         actuator_table=file.actuators,
+        sensor_model=file.sensors.model,
+        sensor_table=file.sensors,
     )
+
+
+def _sensors(table):
+    """:class:`~fwmav.scenarios.realism.Sensors` of the built-in sensors; for a user's, the
+    delay and seed its ``timing`` gives (its noise is its own)."""
+    if table.model in BUILT_IN["sensor"]:
+        return sensors_from(table)
+    from .realism import Sensors
+    delay, seed = load(table.model, "sensor").timing(table)
+    return Sensors(delay=delay, seed=seed)
 
 
 def apply_overrides(data, overrides):

@@ -21,7 +21,7 @@ def _choose(controller):
 
 
 def _model(components):
-    built_in = ("model-based", "none", "rigid-body", "first-order")   # the others' defaults
+    built_in = ("model-based", "none", "rigid-body", "first-order", "white-noise")  # defaults
     if components[0] in ATTITUDE_CONTROLLERS and components[1:] == built_in[:len(components) - 1]:
         return ScenarioFile
     from ..scenarios.components import scenario_model    # a user's component (a reference)
@@ -31,7 +31,7 @@ def _model(components):
 def scenario_fields(controller, *others):
     """``{dotted name: field}`` of every value a scenario with this attitude controller
     (a built-in name or a resolved reference to a component) has; ``others``: its position
-    controller, disturbance model, plant and actuators, if not the built-in ones."""
+    controller, disturbance model, plant, actuators and sensors, if not the built-in ones."""
     return leaves(_model((controller,) + others), _choose(controller))
 
 

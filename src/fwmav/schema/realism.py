@@ -19,7 +19,12 @@ class Control(Table):
 
 
 class Sensors(Table):
-    """``[sensors]``: white measurement noise and delay; they need ``[control] sample_rate``."""
+    """``[sensors]``: white measurement noise and delay; they need ``[control] sample_rate``.
+    ``model = "file.py:Class"`` names other sensors (docs/extending.md), the other keys then
+    its own."""
+    model: Literal["white-noise"] = Field("white-noise", description="the sensors: "
+                                                                   "white-noise, or a "
+                                                                   "reference 'file.py:Class'")
     attitude_noise: NonNegativeVector = Field(
         0.0, description="rad, standard deviation of the measured Euler angles")
     rate_noise: NonNegativeVector = Field(
