@@ -160,3 +160,9 @@ def inv3(a):
 def skew(v):
     """Cross-product matrix: ``mv(skew(a), b) == a × b``."""
     return (0.0, -v[2], v[1]), (v[2], 0.0, -v[0]), (-v[1], v[0], 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def cross(a, b):
+    """``a × b`` of 3-vectors."""
+    return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]

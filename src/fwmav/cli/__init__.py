@@ -1,4 +1,5 @@
-"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep`` and ``list``.
+"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep``, ``tethered``
+and ``list``.
 
 Exit codes: 0 success; 1 a run failed or diverged (``simulate``, ``reproduce``), a
 stability condition is violated (``check``), or an output could not be written; 2 bad
@@ -20,6 +21,7 @@ import sys
 from ..errors import ConfigError
 from .commands import (EXIT_INPUT_ERROR, EXIT_INTERRUPTED, EXIT_RUN_FAILED, cmd_check,
                        cmd_list, cmd_reproduce, cmd_simulate, cmd_sweep)
+from .tethered import add_parser as add_tethered
 
 SWEEP_EPILOG = """\
 a sweep specification, for example:
@@ -142,6 +144,7 @@ def build_parser():
     p.add_argument("--batch", type=int, default=2,
                    help="runs per task, at least 1 (default: 2)")
     p.set_defaults(func=cmd_sweep)
+    add_tethered(sub, _positive_int)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)
     return parser

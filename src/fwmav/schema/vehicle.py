@@ -4,10 +4,12 @@ from typing import Optional
 from pydantic import Field, model_validator
 
 from .base import Matrix, NonNegative, Positive, Table, matrix, spd_problem
+from .flapping import Flapping, total_mass_problem
 
 
 class Wing(Table):
-    """``[vehicle.wing]``: kept for aerodynamic models; unused by the rigid-body model."""
+    """``[vehicle.wing]``: kept for aerodynamic models; unused by the rigid-body model (the
+    flapping-wing model reads ``[vehicle.flapping.wing]``)."""
     length: Optional[Positive] = Field(None, description="m, wing length")
     mean_chord: Optional[Positive] = Field(None, description="m, mean chord")
     wingbeat_frequency: Optional[Positive] = Field(None, description="Hz")
@@ -27,6 +29,8 @@ class VehicleTable(Table):
     inertia_scale: Positive = Field(1.0, description="factor on inertia (1e-9: the matrix is "
                                                      "in 1e-9 kg m^2)")
     wing: Wing = Field(default_factory=Wing, description="wing geometry")
+    flapping: Optional[Flapping] = Field(None, description="the flapping-wing model; none: "
+                                                           "a rigid body only")
 
     @model_validator(mode="after")
     def _inertia_is_spd(self):
@@ -35,6 +39,10 @@ class VehicleTable(Table):
             problem = spd_problem(matrix(self.inertia) * self.inertia_scale)
         if problem:
             raise ValueError(f"inertia {problem}")
+        if self.flapping is not None:
+            problem = total_mass_problem(self.flapping, self.mass)
+            if problem:
+                raise ValueError(problem)
         return self
 
 

@@ -38,6 +38,10 @@ class Vehicle:
         wingbeat frequency Hz); not used by the rigid-body model.
     description : str
         Where the numbers come from.
+    flapping : fwmav.schema.flapping.Flapping or None
+        The validated ``[vehicle.flapping]`` table (the flapping-wing model,
+        :mod:`fwmav.vehicle.flapping`), or None for a rigid body only. ``mass`` and
+        ``inertia`` stay the rigid-body totals.
     """
 
     name: str
@@ -46,6 +50,7 @@ class Vehicle:
     inertia: np.ndarray
     wing: dict = field(default_factory=dict)
     description: str = ""
+    flapping: object = None
 
     def __post_init__(self):
         self.inertia.setflags(write=False)
@@ -63,6 +68,7 @@ def vehicle_from_dict(data, source="vehicle"):
         inertia=matrix(table.inertia) * float(table.inertia_scale),
         wing=wing,
         description=table.description,
+        flapping=table.flapping,
     )
 
 

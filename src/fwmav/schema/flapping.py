@@ -1,0 +1,127 @@
+"""``[vehicle.flapping]``: the flapping-wing model of a vehicle (docs/flapping-model.md).
+
+Every length is in fwmav's body frame (x forward, y right, z down), from the body origin;
+the left wing is the mirror image of the right one in the x-z plane. The non-dimensional
+moments of the wing shape are those of Ellington (1984), ``r̂_k^k = ∫ c r^k dr /
+(c̄ R^(k+1))`` and alike; a file lists them as published for the wing it describes.
+"""
+from typing import Annotated, Literal
+
+from annotated_types import Ge, Gt, Le, Len
+from pydantic import Field, model_validator
+
+from .base import NonNegative, Positive, Table, toml_text
+
+_List = list[float]
+RadiusMoments = Annotated[_List, Len(4, 4)]
+ChordMoments = Annotated[_List, Len(3, 3)]
+CubeMoments = Annotated[_List, Len(2, 2)]
+Triple = Annotated[_List, Len(3, 3)]
+Angle = Annotated[float, Gt(0), Le(3.2)]
+Fraction = Annotated[float, Gt(0), Le(1)]
+
+
+def _positive_items(name, values):
+    if any(not v > 0 for v in values):
+        raise ValueError(f"{name} must be positive, got {toml_text(values)}")
+
+
+class FlappingWing(Table):
+    """``[vehicle.flapping.wing]``: geometry of the right wing (the left one is its mirror
+    image)."""
+    length: Positive = Field(description="m, wing length R (hinge to tip)")
+    mean_chord: Positive = Field(description="m, mean chord c̄ = area / R")
+    radius_moments: RadiusMoments = Field(
+        description="[r̂00, r̂11, r̂22, r̂33], r̂kk = ∫ c r^k dr / (c̄ R^(k+1)): force and its "
+                    "spanwise moment")
+    chord_moments: ChordMoments = Field(
+        description="[ẑ0, ẑ1, ẑ2], ẑk = ∫ c² r^k dr / (c̄² R^(k+1)): chordwise centre of "
+                    "pressure (Flappy's z_cp0..2), rotational force and added mass")
+    chord_cube_moments: CubeMoments = Field(
+        description="[ĉ0, ĉ1], ĉk = ∫ c³ r^k dr / (c̄³ R^(k+1)): only the added mass and the "
+                    "chordwise place of the rotational force use them")
+    damping_moment: Positive = Field(
+        description="ẑ_rd = ∫ c⁴ dr / (c̄⁴ R), of the rotational damping torque")
+    damping_coefficient: NonNegative = Field(
+        5.0, description="drag coefficient of a plate pitching about its leading edge "
+                         "(rotational damping); 0 turns the damping off")
+    hinge: Triple = Field(
+        description="m, the right wing's hinge (stroke and rotation axes meet there) in the "
+                    "body frame from the body origin; the left hinge has -y")
+
+    @model_validator(mode="after")
+    def _moments_positive(self):
+        for name in ("radius_moments", "chord_moments", "chord_cube_moments"):
+            _positive_items(name, getattr(self, name))
+        return self
+
+
+class MovingPart(Table):
+    """A moving part of a wing (its leading-edge spar moves with the stroke; the membrane
+    also rotates): a rigid body of its own for the inertial reaction on the body."""
+    mass: NonNegative = Field(description="kg")
+    centre: Triple = Field(
+        description="m, centre of mass from the hinge along [span, chord (leading to trailing "
+                    "edge), wing normal] of the part's own frame")
+    inertia: Triple = Field(
+        description="kg m^2, principal moments of inertia about the part's centre of mass "
+                    "along [span, chord, normal]")
+
+    @model_validator(mode="after")
+    def _inertia_non_negative(self):
+        if any(v < 0 for v in self.inertia):
+            raise ValueError(f"inertia must not be negative, got {toml_text(self.inertia)}")
+        return self
+
+
+class Kinematics(Table):
+    """``[vehicle.flapping.kinematics]``: the nominal wing rotation, used where a caller gives
+    none (hover identification, the allocation)."""
+    pitch_amplitude: Angle = Field(description="rad, ψm of ψ(t) = ψm tanh(C sin θ)/tanh C "
+                                               "(Berman & Wang 2007)")
+    rotation_sharpness: Annotated[float, Gt(0), Le(50)] = Field(
+        description="C of ψ(t): near 0 sinusoidal, large a square wave")
+    rotation_phase: Annotated[float, Ge(-3.2), Le(3.2)] = Field(
+        0.0, description="rad, δ: > 0 the rotation leads the stroke reversal")
+
+
+class Flapping(Table):
+    """``[vehicle.flapping]``: wings, their moving masses and the quasi-steady aerodynamics
+    (docs/flapping-model.md). A vehicle with it can be flown tethered (``fwmav tethered``)."""
+    wingbeat_frequency: Positive = Field(description="Hz, f")
+    air_density: Positive = Field(1.18009, description="kg/m^3, ρ")
+    stroke_limit: Angle = Field(description="rad, |φ| the stroke may reach (mechanical stop)")
+    rotation_limit: Angle = Field(description="rad, |ψ| at the rotation stops")
+    centre_of_mass: Triple = Field(
+        [0.0, 0.0, 0.0], description="m, the vehicle's centre of mass (wings at rest) in the body frame "
+                         "from the body origin; the wrench is about it")
+    torso_mass: Positive = Field(
+        description="kg; torso + 2 x (leading edge + membrane) must equal [vehicle] mass")
+    coefficients: Literal["flappy", "dickinson-1999"] = Field(
+        "flappy", description="translational force coefficient C_N(α): Flappy's fit, or "
+                              "C_L cos α + C_D sin α of Dickinson, Lehmann & Sane (1999)")
+    rotational_circulation: bool = Field(
+        False, description="add the rotational force of Sane & Dickinson (2002)")
+    rotational_coefficient: Positive = Field(
+        2.356, description="C_rot = π(3/4 - x̂0) for a rotation axis at x̂0 chords from the "
+                           "leading edge (x̂0 = 0: 2.356)")
+    added_mass: bool = Field(False, description="add the added-mass force of the wing's own "
+                                                "acceleration (Sane & Dickinson 2002)")
+    wing_inertia: bool = Field(True, description="add the reaction of the wings' prescribed "
+                                                 "motion on the body")
+    wing: FlappingWing = Field(description="geometry and aerodynamic moments")
+    leading_edge: MovingPart = Field(description="the spar: stroke only")
+    membrane: MovingPart = Field(description="the membrane: stroke and rotation")
+    kinematics: Kinematics = Field(description="nominal wing rotation")
+
+
+def total_mass_problem(flapping, mass):
+    """Why the parts of ``flapping`` do not add up to the rigid body's ``mass``, or None."""
+    parts = flapping.torso_mass + 2 * (flapping.leading_edge.mass + flapping.membrane.mass)
+    if abs(parts - mass) > 1e-3 * mass:
+        return (f"flapping: torso_mass + 2 x (leading_edge.mass + membrane.mass) = {parts:.6g} kg "
+                f"must equal mass = {mass:.6g} kg (within 0.1 %)")
+    return None
+
+
+__all__ = ["Flapping", "FlappingWing", "Kinematics", "MovingPart", "total_mass_problem"]

@@ -1,0 +1,151 @@
+"""The two flat arrays the body wrench reads: the vehicle's geometry and one wingbeat's
+kinematic parameters.
+
+Both layouts are declared once, as (name, size, meaning); the offsets are computed from the
+declaration and kept as module constants, which numba compiles in. :func:`pack_geometry`
+fills the geometry from a vehicle's ``[vehicle.flapping]`` table, :func:`pack_cycle` and
+:func:`cycle_from_commands` fill the parameters of a wingbeat.
+
+Wings are indexed 0 (left, side sign s = −1) and 1 (right, s = +1).
+"""
+import numpy as np
+
+from ...errors import ConfigError
+
+#: The geometry, in SI units, body frame (x forward, y right, z down); lengths from the
+#: centre of mass. Switches are 0.0 or 1.0.
+GEOMETRY = (
+    ("AIR_DENSITY", 1, "ρ, kg/m^3"),
+    ("LENGTH", 1, "R, m"),
+    ("CHORD", 1, "c̄, m"),
+    ("RADIUS_MOMENTS", 4, "r̂00, r̂11, r̂22, r̂33"),
+    ("CHORD_MOMENTS", 3, "ẑ0, ẑ1, ẑ2 (chord squared)"),
+    ("CUBE_MOMENTS", 2, "ĉ0, ĉ1 (chord cubed)"),
+    ("DAMPING_MOMENT", 1, "ẑ_rd (chord to the fourth)"),
+    ("DAMPING_COEFFICIENT", 1, "C_rd of the rotational damping"),
+    ("HINGE", 3, "right hinge from the centre of mass, m (left: y negated)"),
+    ("COM_Y", 1, "y of the centre of mass from the body origin, m (mirrors the left hinge)"),
+    ("COEFFICIENTS", 1, "0: Flappy's C_N, 1: Dickinson, Lehmann & Sane (1999)"),
+    ("ROTATIONAL", 1, "1: add the rotational force (Sane & Dickinson 2002)"),
+    ("ROTATIONAL_COEFFICIENT", 1, "C_rot"),
+    ("ADDED_MASS", 1, "1: add the added-mass force"),
+    ("INERTIAL", 1, "1: add the reaction of the wings' motion"),
+    ("SPAR_MASS", 1, "kg, leading edge"),
+    ("SPAR_CENTRE", 3, "m, [span, chord, normal] from the hinge"),
+    ("SPAR_INERTIA", 3, "kg m^2 about its centre, [span, chord, normal]"),
+    ("MEMBRANE_MASS", 1, "kg"),
+    ("MEMBRANE_CENTRE", 3, "m, [span, chord, normal] from the hinge"),
+    ("MEMBRANE_INERTIA", 3, "kg m^2 about its centre, [span, chord, normal]"),
+)
+
+#: One wing's parameters for one wingbeat (piecewise constant: they change at reversal).
+WING = (
+    ("AMPLITUDE", 1, "Φ, rad peak to peak"),
+    ("BIAS", 1, "φ0, rad (> 0: the mean stroke forward of the hinge)"),
+    ("FRACTION", 1, "σ, the fraction of the wingbeat spent going from front to back"),
+    ("PITCH_AMPLITUDE", 1, "ψm, rad"),
+    ("SHARPNESS", 1, "C of the rotation"),
+    ("PHASE", 1, "δ, rad (> 0: the rotation leads)"),
+)
+
+#: One wingbeat: when it starts, its frequency, then WING for the left and the right wing.
+CYCLE = (
+    ("START", 1, "t at which the wingbeat starts (the wings at their front stroke reversal), s"),
+    ("FREQUENCY", 1, "f, Hz"),
+    ("LEFT", len(WING), "the left wing's WING"),
+    ("RIGHT", len(WING), "the right wing's WING"),
+)
+
+
+def offsets(entries):
+    """``({name: offset}, size)`` of a declaration of (name, size, meaning)."""
+    out, at = {}, 0
+    for name, size, _ in entries:
+        out[name] = at
+        at += size
+    return out, at
+
+
+GEOMETRY_OFFSET, GEOMETRY_SIZE = offsets(GEOMETRY)
+WING_OFFSET, WING_SIZE = offsets(WING)
+CYCLE_OFFSET, CYCLE_SIZE = offsets(CYCLE)
+# module constants, compiled in by numba
+(G_RHO, G_LENGTH, G_CHORD, G_RADIUS, G_ZCP, G_CUBE, G_ZRD, G_CRD, G_HINGE, G_COM_Y,
+ G_COEFFICIENTS, G_ROTATIONAL, G_CROT, G_ADDED_MASS, G_INERTIAL, G_SPAR_MASS, G_SPAR_CENTRE,
+ G_SPAR_INERTIA, G_MEMBRANE_MASS, G_MEMBRANE_CENTRE, G_MEMBRANE_INERTIA) = \
+    GEOMETRY_OFFSET.values()
+W_AMPLITUDE, W_BIAS, W_FRACTION, W_PITCH, W_SHARPNESS, W_PHASE = WING_OFFSET.values()
+C_START, C_FREQUENCY, C_LEFT, C_RIGHT = CYCLE_OFFSET.values()
+
+
+def flapping_table(vehicle):
+    """The ``[vehicle.flapping]`` table of a :class:`~fwmav.vehicle.model.Vehicle`, or
+    :class:`ConfigError` if it has none."""
+    table = getattr(vehicle, "flapping", None)
+    if table is None:
+        raise ConfigError(f"vehicle {vehicle.name}: has no [vehicle.flapping] table, so it "
+                          f"has no wings to flap (e.g. flapping-hummingbird has one)")
+    return table
+
+
+def pack_geometry(vehicle):
+    """The geometry array (:data:`GEOMETRY`) of a vehicle with a ``[vehicle.flapping]``
+    table (a :class:`~fwmav.vehicle.model.Vehicle`, or the table itself)."""
+    table = vehicle if hasattr(vehicle, "wing_inertia") else flapping_table(vehicle)
+    w = table.wing
+    com = np.asarray(table.centre_of_mass, dtype=float)
+    values = {
+        "AIR_DENSITY": table.air_density, "LENGTH": w.length, "CHORD": w.mean_chord,
+        "RADIUS_MOMENTS": w.radius_moments, "CHORD_MOMENTS": w.chord_moments,
+        "CUBE_MOMENTS": w.chord_cube_moments, "DAMPING_MOMENT": w.damping_moment,
+        "DAMPING_COEFFICIENT": w.damping_coefficient,
+        "HINGE": np.asarray(w.hinge, dtype=float) - com, "COM_Y": com[1],
+        "COEFFICIENTS": {"flappy": 0.0, "dickinson-1999": 1.0}[table.coefficients],
+        "ROTATIONAL": float(table.rotational_circulation),
+        "ROTATIONAL_COEFFICIENT": table.rotational_coefficient,
+        "ADDED_MASS": float(table.added_mass), "INERTIAL": float(table.wing_inertia),
+        "SPAR_MASS": table.leading_edge.mass, "SPAR_CENTRE": table.leading_edge.centre,
+        "SPAR_INERTIA": table.leading_edge.inertia, "MEMBRANE_MASS": table.membrane.mass,
+        "MEMBRANE_CENTRE": table.membrane.centre, "MEMBRANE_INERTIA": table.membrane.inertia,
+    }
+    g = np.empty(GEOMETRY_SIZE)
+    for name, size, _ in GEOMETRY:
+        g[GEOMETRY_OFFSET[name]:GEOMETRY_OFFSET[name] + size] = values[name]
+    return g
+
+
+def pack_cycle(start, frequency, left, right):
+    """The wingbeat array (:data:`CYCLE`); ``left`` and ``right`` map the names of
+    :data:`WING` (lower case) to values."""
+    c = np.empty(CYCLE_SIZE)
+    c[C_START], c[C_FREQUENCY] = start, frequency
+    for base, wing in ((C_LEFT, left), (C_RIGHT, right)):
+        for name, _, _ in WING:
+            c[base + WING_OFFSET[name]] = wing[name.lower()]
+    return c
+
+
+def cycle_from_commands(start, frequency, amplitude, pitch_amplitude, sharpness, *,
+                        differential=0.0, bias=0.0, split_cycle=0.0, phase=0.0):
+    """A wingbeat from the four control inputs (docs/flapping-model.md, "Sign conventions").
+
+    Parameters
+    ----------
+    amplitude : float
+        Φ, rad, mean peak-to-peak stroke of the two wings.
+    differential : float
+        rad, Φ_left − Φ_right (each wing ± half of it): > 0 rolls right (+Mx).
+    bias : float
+        φ0, rad, the same on both wings: > 0 (mean stroke forward) pitches up (+My).
+    split_cycle : float
+        s: the right wing spends σ = 0.5 + s of the wingbeat going from front to back, the
+        left 0.5 − s.
+    pitch_amplitude, sharpness, phase
+        ψm (rad), C and δ (rad) of the rotation of both wings.
+    """
+    common = {"bias": bias, "pitch_amplitude": pitch_amplitude, "sharpness": sharpness,
+              "phase": phase}
+    left = {"amplitude": amplitude + 0.5 * differential, "fraction": 0.5 - split_cycle, **common}
+    right = {"amplitude": amplitude - 0.5 * differential, "fraction": 0.5 + split_cycle,
+             **common}
+    return pack_cycle(start, frequency, left, right)
