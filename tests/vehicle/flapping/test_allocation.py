@@ -1,0 +1,48 @@
+"""Hover and the allocation identified from the model's own tethered means."""
+import numpy as np
+import pytest
+
+from fwmav.vehicle.flapping.allocation import identify
+from fwmav.vehicle.flapping.layout import cycle_from_commands, pack_geometry
+from fwmav.vehicle.flapping.tethered import mean_wrench
+
+from flapping_cases import TABLE, VEHICLE
+
+ALLOCATION = identify(VEHICLE)
+
+
+def test_at_the_hover_amplitude_the_mean_thrust_is_the_weight():
+    assert -ALLOCATION.hover_wrench[2] == pytest.approx(VEHICLE.mass * VEHICLE.gravity, rel=1e-10)
+    assert np.abs(ALLOCATION.hover_wrench[[0, 1, 3, 4, 5]]).max() < 1e-12
+
+
+def test_the_allocation_is_diagonal_with_positive_entries():
+    b = ALLOCATION.sensitivity
+    assert (np.diag(b) > 0).all()
+    off = b - np.diag(np.diag(b))
+    assert (np.abs(off) < 1e-6 * np.abs(np.diag(b))).all()      # off[i, j] against b[j, j]
+
+
+def test_the_allocation_predicts_the_mean_wrench_of_a_small_command():
+    du = np.array([0.02, 0.02, 0.02, 0.01])
+    cycle = cycle_from_commands(0.0, TABLE.wingbeat_frequency, ALLOCATION.hover_amplitude + du[0],
+                                ALLOCATION.pitch_amplitude, ALLOCATION.sharpness,
+                                differential=du[1], bias=du[2], split_cycle=du[3])
+    w = mean_wrench(cycle, pack_geometry(VEHICLE))
+    y = np.array([-w[2], w[3], w[4], w[5]])
+    y0 = np.array([-ALLOCATION.hover_wrench[2], 0.0, 0.0, 0.0])
+    predicted = y0 + ALLOCATION.sensitivity @ du
+    np.testing.assert_allclose(y, predicted, rtol=0.05)
+
+
+def test_the_thrust_grows_as_the_square_of_the_amplitude():
+    # T ∝ Φ² for a sinusoidal stroke (F_N ∝ φ̇²): dT/dΦ = 2 T / Φ at hover
+    expected = 2 * VEHICLE.mass * VEHICLE.gravity / ALLOCATION.hover_amplitude
+    assert ALLOCATION.sensitivity[0, 0] == pytest.approx(expected, rel=1e-6)
+
+
+def test_the_table_names_every_input_and_output():
+    text = ALLOCATION.table()
+    for word in ("amplitude", "differential", "bias", "split_cycle", "thrust", "roll", "pitch",
+                 "yaw"):
+        assert word in text
