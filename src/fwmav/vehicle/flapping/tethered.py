@@ -10,7 +10,7 @@ the two wings' fractions): within each piece the wrench is smooth but for the ki
 rotational damping |ψ̇|ψ̇ where ψ̇ = 0. The wing flips within a phase of about 1/C of the
 reversal, so the panels grow with the sharpness C: 64 per piece up to C = 4, doubled for each
 doubling of C beyond (:func:`panels_for`). Doubling them then changes the mean by less than
-1e-8 of its size for C up to 50 (tests/vehicle/flapping/test_tethered.py).
+1e-10 of its size for C up to 50 (tests/vehicle/flapping/test_tethered.py checks < 1e-6).
 """
 import math
 from dataclasses import dataclass
