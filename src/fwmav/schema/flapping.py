@@ -5,7 +5,7 @@ the left wing is the mirror image of the right one in the x-z plane. The non-dim
 moments of the wing shape are those of Ellington (1984), ``r̂_k^k = ∫ c r^k dr /
 (c̄ R^(k+1))`` and alike; a file lists them as published for the wing it describes.
 """
-from typing import Annotated, Literal
+from typing import Annotated, Literal, Optional
 
 from annotated_types import Ge, Gt, Le, Len
 from pydantic import Field, model_validator
@@ -85,6 +85,23 @@ class Kinematics(Table):
         0.0, description="rad, δ: > 0 the rotation leads the stroke reversal")
 
 
+class Actuator(Table):
+    """``[vehicle.flapping.actuator]``: the motor and spring that drive each wing's stroke, and
+    the stops of its passive rotation (the dynamic kinematics, :mod:`fwmav.vehicle.flapping.
+    dynamics`). Without it the kinematics can only be prescribed."""
+    resistance: Positive = Field(description="ohm, the motor's winding resistance")
+    torque_constant: Positive = Field(description="N m/A, K_t (also V s/rad of back EMF)")
+    gear_ratio: Positive = Field(description="N, motor turns per wing stroke turn")
+    efficiency: Fraction = Field(description="η of the gearbox")
+    rotor_inertia: NonNegative = Field(description="kg m^2, at the motor")
+    damping: NonNegative = Field(description="N m s/rad, viscous, at the motor")
+    friction: NonNegative = Field(description="N m, Coulomb, at the motor")
+    stroke_spring: NonNegative = Field(description="N m/rad, on the stroke, at the wing")
+    stop_stiffness: Positive = Field(0.05, description="N m/rad of the rotation stops beyond "
+                                                       "rotation_limit")
+    stop_damping: NonNegative = Field(2e-5, description="N m s/rad of the stops while engaged")
+
+
 class Flapping(Table):
     """``[vehicle.flapping]``: wings, their moving masses and the quasi-steady aerodynamics
     (docs/flapping-model.md). A vehicle with it can be flown tethered (``fwmav tethered``)."""
@@ -113,6 +130,8 @@ class Flapping(Table):
     leading_edge: MovingPart = Field(description="the spar: stroke only")
     membrane: MovingPart = Field(description="the membrane: stroke and rotation")
     kinematics: Kinematics = Field(description="nominal wing rotation")
+    actuator: Optional[Actuator] = Field(None, description="motor and stops of the dynamic "
+                                                           "kinematics; none: prescribed only")
 
 
 def total_mass_problem(flapping, mass):
@@ -124,4 +143,4 @@ def total_mass_problem(flapping, mass):
     return None
 
 
-__all__ = ["Flapping", "FlappingWing", "Kinematics", "MovingPart", "total_mass_problem"]
+__all__ = ["Actuator", "Flapping", "FlappingWing", "Kinematics", "MovingPart", "total_mass_problem"]

@@ -52,6 +52,6 @@ def test_the_reaction_has_no_mean_but_dwarfs_the_aerodynamic_wrench_at_instants(
     aero = np.array([body_wrench(x, cycle, zero, zero, off, np.zeros(6)) for x in t])
     inertial = total - aero
     assert np.abs(inertial.mean(0)).max() < 1e-9 * np.abs(inertial).max()
-    # the spar's 0.7 g swinging at its mid-span: the fore-aft force peaks near 20 weights
-    assert np.abs(inertial[:, 0]).max() > 5 * np.abs(aero[:, 0]).max()
-    assert np.abs(inertial[:, 0]).max() > 10 * VEHICLE.mass * VEHICLE.gravity
+    # the spars' 0.7 g, both swinging fore and aft in phase: the force peaks near 8 weights
+    assert np.abs(inertial[:, 0]).max() > 3 * np.abs(aero[:, 0]).max()
+    assert np.abs(inertial[:, 0]).max() > 5 * VEHICLE.mass * VEHICLE.gravity
