@@ -6,5 +6,6 @@ aerodynamics, the reaction of the wings' motion and the wrench on the body
 - :mod:`.kinematics` φ(t), ψ(t); :mod:`.frames` the wing's axes;
 - :mod:`.aerodynamics` and :mod:`.inertia` one wing's wrench; :mod:`.wrench` both wings';
 - :mod:`.reference` the same physics in plain NumPy, by quadrature over the span;
-- :mod:`.tethered` the body held fixed; :mod:`.allocation` hover and the control sensitivities.
+- :mod:`.tethered` the body held fixed; :mod:`.allocation` hover and the control sensitivities;
+- :mod:`.dynamics` the stroke driven by its motor, the rotation passive between its stops.
 """

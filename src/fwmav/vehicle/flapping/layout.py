@@ -91,7 +91,8 @@ def flapping_table(vehicle):
 def pack_geometry(vehicle):
     """The geometry array (:data:`GEOMETRY`) of a vehicle with a ``[vehicle.flapping]``
     table (a :class:`~fwmav.vehicle.model.Vehicle`, or the table itself)."""
-    table = vehicle if hasattr(vehicle, "wing_inertia") else flapping_table(vehicle)
+    from ...schema.flapping import Flapping
+    table = vehicle if isinstance(vehicle, Flapping) else flapping_table(vehicle)
     w = table.wing
     com = np.asarray(table.centre_of_mass, dtype=float)
     values = {

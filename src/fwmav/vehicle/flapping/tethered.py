@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, W_FRACTION, W_SHARPNESS,
-                     cycle_from_commands, pack_geometry)
+                     cycle_from_commands, flapping_table, pack_geometry)
 from .wrench import body_wrench
 
 PANELS = 64
@@ -101,15 +101,16 @@ class TetheredResult:
 def tethered(vehicle, amplitude, pitch_amplitude, sharpness, *, bias=0.0, differential=0.0,
              split_cycle=0.0, phase=0.0, frequency=None, cycles=1, samples=400,
              panels=None):
-    """Flap the wings of ``vehicle`` (with a ``[vehicle.flapping]`` table) on a fixed body.
+    """Flap the wings of ``vehicle`` (a :class:`~fwmav.vehicle.model.Vehicle` with a
+    ``[vehicle.flapping]`` table) on a fixed body.
 
     Angles in rad; ``frequency`` in Hz (default: the vehicle's); the commands as in
     :func:`~.layout.cycle_from_commands`, the same in every wingbeat. Returns a
     :class:`TetheredResult` with ``cycles`` wingbeat means and ``samples`` instants of the
     last wingbeat.
     """
-    geometry = pack_geometry(vehicle)
-    table = getattr(vehicle, "flapping", vehicle)
+    table = flapping_table(vehicle)
+    geometry = pack_geometry(table)
     f = table.wingbeat_frequency if frequency is None else frequency
     means = np.empty((cycles, 6))
     for k in range(cycles):
