@@ -64,6 +64,8 @@ def rotation_phase(tau, frequency, fraction):
         start, length, t = math.pi, period - split, tau - split
     kappa = 2.0 * math.pi * frequency
     excess = math.pi / length - kappa
+    if excess == 0.0:                                   # σ = 1/2: θ_r = 2πfτ
+        return start + kappa * t, kappa, 0.0
     w = 2.0 * math.pi / length
     s, c = math.sin(w * t), math.cos(w * t)
     return (start + kappa * t + excess * (t - s / w), kappa + excess * (1.0 - c),
@@ -90,8 +92,9 @@ def rotation(theta, rate, accel, pitch_amplitude, sharpness, phase):
     sx, cx = math.sin(x), math.cos(x)
     u = sharpness * sx
     th = math.tanh(u)
-    k = pitch_amplitude / math.tanh(sharpness) * sharpness * (1.0 - th * th)
-    return (pitch_amplitude / math.tanh(sharpness) * th, k * cx * rate,
+    scale = pitch_amplitude / math.tanh(sharpness)
+    k = scale * sharpness * (1.0 - th * th)
+    return (scale * th, k * cx * rate,
             k * (cx * accel - (2.0 * sharpness * th * cx * cx + sx) * rate * rate))
 
 
