@@ -24,7 +24,7 @@ from .engine import radau as engine
 from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
 from .interrupt import compiled_code
-from .references import sinusoid_samples
+from .closed_loop.control import SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD
 from .scenarios.model import Scenario, load_scenario
 from .status import Outcome, describe
 from .vehicle.model import Vehicle, load_vehicle
@@ -199,11 +199,11 @@ def simulate_sampled(run, rtol, callback=None):
         args = (loop.control(), loop.sense(), loop.plant(), loop.held_rhs(), dynamics.guard,
                 run.x0, p, 1.0 / sc.sample_rate, n_samples, per_output, noise, delay,
                 run.controller_end, rtol, atol, MAX_STEPS)
-        states, u_cmd, u, d, d_hat, status, t_stop, stats = (
+        states, signals, status, t_stop, stats = (
             sampled.run_sampled_python(python, *args) if python else sampled.run_sampled(*args))
     if callback is not None:
         callback(t_stop)
-    return record(run, states, status, t_stop, stats, (u_cmd, u, d, d_hat))
+    return record(run, states, status, t_stop, stats, signals)
 
 
 def absolute_tolerance(run, rtol):
@@ -257,20 +257,22 @@ def failure_message(status, t_stop):
     return f"diverged at t = {t_stop:.6g} s: {why}"
 
 
-def record(run, states, status, t_stop, stats, inputs=None):
+def record(run, states, status, t_stop, stats, signals=None):
     """Turn integrated states into a :class:`SimulationResult` with the named signals:
     the plant's, the references, errors, inputs, disturbances and estimates, then every
     component's states under their names (``attitude.observer[0]``, ``plant.wrench[5]``).
 
-    ``inputs`` = ``(u_cmd, u_applied, D, D̂)`` at the samples; by default evaluated from
-    the states by the continuous-time loop (:func:`fwmav.closed_loop.dynamics.signals`).
+    ``signals``: the loop's signals at the samples, ``(len(t), SIGNALS)``
+    (:mod:`fwmav.closed_loop.control`); by default evaluated from the states by the
+    continuous-time loop (:func:`fwmav.closed_loop.dynamics.signals`). The references are
+    the ones the controllers tracked: (78)–(79), or the attitude that a position controller
+    steering the thrust commanded.
     """
-    if inputs is None:
+    if signals is None:
         with compiled_code():
-            inputs = dynamics.signals(run.loop.evaluate(), run.t, states, run.p)
-    u_cmd, u, d, d_hat = inputs
-    ref = sinusoid_samples(run.t, np.ascontiguousarray(run.scenario.reference, dtype=float))[0]
-    ref[~np.isfinite(states[:, 0])] = np.nan
+            signals = dynamics.signals(run.loop.evaluate(), run.t, states, run.p)
+    u_cmd, u, d, d_hat, ref = (signals[:, at:at + 6] for at in (SIG_U_CMD, SIG_U, SIG_D,
+                                                                 SIG_D_HAT, SIG_REF))
     pose = np.concatenate([states[:, Q:Q + 3], states[:, QT:QT + 3]], axis=1)
     rates = np.concatenate([states[:, DQ:DQ + 3], states[:, DQT:DQT + 3]], axis=1)
     axes = ("roll", "pitch", "yaw", "x", "y", "z")

@@ -81,7 +81,8 @@ import numpy as np
 from numba import cfunc, njit
 
 from fwmav.closed_loop.compose import checked, component_update
-from fwmav.closed_loop.control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
+from fwmav.closed_loop.control import (SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS,
+                                       reference)
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
                                         body_into, work_size)
 from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL,
@@ -102,14 +103,7 @@ sensor_update = component_update(REFERENCES[5], "sensor")
 @njit(cache=True, error_model="numpy", inline="always")
 def control_into(t, y, x, p, trig, dx, sig, work):
     """The controllers on the measurement ``y``: commands and estimates into ``sig``."""
-    b = int(p[P_ATTITUDE])
-    torque, d_hat = {attitude}
-    store3(sig, torque, SIG_U_CMD)
-    store3(sig, d_hat, SIG_D_HAT)
-    b = int(p[P_POSITION])
-    force, d_hat = {position}
-    store3(sig, force, SIG_U_CMD + 3)
-    store3(sig, d_hat, SIG_D_HAT + 3)
+{controllers}
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -263,20 +257,46 @@ def loop_source(attitude, position="model-based", disturbance="none", plant="rig
     refs = (attitude, position, disturbance, plant, actuator, sensor)
     att, pos, dist, plt, act, sen = (load(r, k) for r, k in zip(refs, KINDS))
 
-    def controller(kind, component, axis, external):
-        if not is_compiled(component):      # plain Python: its outputs are written into p
-            return f"load3(p, P_EXTERNAL + {external}), load3(p, P_EXTERNAL + {external + 3})"
-        return f"{kind}_update" + _call(("t", "y", "trig", f"reference(t, p, {axis})"),
-                                        component, "b", 8)
     return TEMPLATE.format(
         title=", ".join(f"{k} {r}" for k, r in zip(KINDS, refs)), references=refs,
-        attitude=controller("attitude", att, 0, 0), position=controller("position", pos, 3, 6),
+        controllers=_controllers(att, pos),
         disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), dist, "b", 8),
         plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"), plt,
                                      "b", 8),
         actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd[cmd_at:cmd_at + 6]"),
                                            act, "b", 8),
         sensor=_call(("t", "x", "noise", "y"), sen, "b", 4))
+
+
+def _controller(kind, component, ref, external, indent):
+    """The call of a controller on its reference ``ref`` (text), or, for one in plain
+    Python, its outputs read from ``p[P_EXTERNAL:]``."""
+    if not is_compiled(component):
+        return f"load3(p, P_EXTERNAL + {external}), load3(p, P_EXTERNAL + {external + 3})"
+    fixed = ("t", "y", "trig") + tuple(ref)
+    return f"{kind}_update" + _call(fixed, component, "b", indent)
+
+
+def _controllers(att, pos):
+    """The body of ``control_into``: both controllers, their commands, estimates and the
+    references they tracked into ``sig``. A position controller that steers the thrust
+    (``steers_attitude``) runs first and gives the attitude controller its reference."""
+    store = ("    store3(sig, {out}, SIG_U_CMD + {at})\n    store3(sig, d_hat, SIG_D_HAT + {at})\n"
+             "    store3(sig, {ref}[0], SIG_REF + {at})\n")
+    if getattr(pos, "steers_attitude", False):
+        return ("    b = int(p[P_POSITION])\n    position_ref = reference(t, p, 3)\n"
+                "    force, d_hat, attitude_ref = "
+                + _controller("position", pos, ("position_ref", "reference(t, p, 0)"), 6, 8)
+                + "\n" + store.format(out="force", at=3, ref="position_ref")
+                + "    b = int(p[P_ATTITUDE])\n    torque, d_hat = "
+                + _controller("attitude", att, ("attitude_ref",), 0, 8)
+                + "\n" + store.format(out="torque", at=0, ref="attitude_ref"))
+    return ("    b = int(p[P_ATTITUDE])\n    attitude_ref = reference(t, p, 0)\n"
+            "    torque, d_hat = " + _controller("attitude", att, ("attitude_ref",), 0, 8)
+            + "\n" + store.format(out="torque", at=0, ref="attitude_ref")
+            + "    b = int(p[P_POSITION])\n    position_ref = reference(t, p, 3)\n"
+            "    force, d_hat = " + _controller("position", pos, ("position_ref",), 6, 8)
+            + "\n" + store.format(out="force", at=3, ref="position_ref"))
 
 
 def _digest(refs, text):

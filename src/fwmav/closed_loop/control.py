@@ -16,7 +16,9 @@ SIG_U_CMD = 0      # commanded inputs u_c (6): torques, then forces
 SIG_U = 6          # applied inputs u_a (6), after the actuators (fwmav.closed_loop.dynamics)
 SIG_D = 12         # true disturbance D (6)
 SIG_D_HAT = 18     # disturbance estimates D̂ (6); NaN where a controller has no observer
-SIGNALS = 24
+SIG_REF = 24       # the references the controllers tracked (6): attitude (78), or the one a
+                   # position controller that steers the thrust set; position (79)
+SIGNALS = 30
 
 
 @njit(cache=True, error_model="numpy")

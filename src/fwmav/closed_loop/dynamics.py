@@ -18,7 +18,7 @@ from ..linalg3 import load3, load33, store3
 from ..status import GUARD_BASE, Outcome
 from ..vehicle.attitude import attitude_acceleration_t
 from ..vehicle.position import position_acceleration_t
-from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, control_work_size
+from .control import SIG_D, SIGNALS, control_work_size
 from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
                      P_INERTIA, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
                      P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
@@ -115,11 +115,12 @@ SENSE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V)
 
 
 def signals(evaluate, t, states, p):
-    """Commanded and applied inputs, disturbances and estimates at each sample.
+    """The signals of the loop at each sample: ``(len(t), SIGNALS)``, NaN where the state
+    is not finite (commanded and applied inputs, disturbances, estimates and references at
+    the offsets ``SIG_*`` of :mod:`.control`).
 
     ``evaluate`` is a loop's compiled evaluation (signature :data:`EVALUATE_SIGNATURE`,
-    :func:`fwmav.closed_loop.compose.compose`). Four arrays of shape ``(len(t), 6)``,
-    NaN where the state is not finite.
+    :func:`fwmav.closed_loop.compose.compose`).
     """
     return _signals(evaluate, t, np.ascontiguousarray(states), p)
 
@@ -136,5 +137,4 @@ def _signals(evaluate, t, states, p):
             evaluate(t[i], states[i], p, dx, sig, work)
             for j in range(SIGNALS):
                 out[i, j] = sig[j]
-    return (out[:, SIG_U_CMD:SIG_U_CMD + 6].copy(), out[:, SIG_U:SIG_U + 6].copy(),
-            out[:, SIG_D:SIG_D + 6].copy(), out[:, SIG_D_HAT:SIG_D_HAT + 6].copy())
+    return out

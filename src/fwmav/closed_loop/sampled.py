@@ -22,7 +22,7 @@ from numba import njit
 from ..disturbances import taylor_coefficients_into
 from ..engine.common import GUARD_BASE, SUCCESS
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
-from .control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS
+from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, work_size
 from .layout import (P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER,
                      P_TAYLOR_T0, PLANT_SIZE, gust_offset)
@@ -31,8 +31,7 @@ from .layout import (P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY, P
 #: The arrays a sampled-data run carries from sample to sample: the state, the measurement
 #: history and measurement, the controllers' rates, scratch, the signals, the step size
 #: (one float), the integrator's counters and the recorded outputs.
-Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats "
-                                "X U_cmd U D D_hat")
+Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats X S")
 
 
 @njit(cache=True, error_model="numpy")
@@ -75,9 +74,10 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
 
     Returns
     -------
-    X, U_cmd, U, D, D_hat : ndarray
-        States, held commands, applied inputs, disturbances and estimates at the
-        recorded samples (NaN after a stop); then ``status, t_stop, stats``.
+    X, S : ndarray
+        States and signals (:data:`.control.SIGNALS`: held commands, applied inputs,
+        disturbances, estimates, references) at the recorded samples (NaN after a stop);
+        then ``status, t_stop, stats``.
     """
     b = _buffers(x0, p, n_samples, per_output, delay)
     for k in range(n_samples + 1):
@@ -86,8 +86,8 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
         status, t_stop = _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard,
                                   p, controller_end, rtol, atol, max_steps, b)
         if status != SUCCESS or k == n_samples:
-            return b.X, b.U_cmd, b.U, b.D, b.D_hat, status, t_stop, b.stats
-    return b.X, b.U_cmd, b.U, b.D, b.D_hat, SUCCESS, n_samples * period, b.stats
+            return b.X, b.S, status, t_stop, b.stats
+    return b.X, b.S, SUCCESS, n_samples * period, b.stats
 
 
 @njit(cache=True, error_model="numpy")
@@ -98,9 +98,7 @@ def _buffers(x0, p, n_samples, per_output, delay):
     return Buffers(x0.copy(), np.empty((delay + 1, PLANT_SIZE)), np.empty(PLANT_SIZE),
                    np.zeros(n), np.zeros(n), np.empty(SIGNALS), np.empty(work_size(p)),
                    np.empty((WORK_ROWS, n)), np.zeros(1), np.zeros(4, dtype=np.int64),
-                   np.full((n_out, n), np.nan), np.full((n_out, 6), np.nan),
-                   np.full((n_out, 6), np.nan), np.full((n_out, 6), np.nan),
-                   np.full((n_out, 6), np.nan))
+                   np.full((n_out, n), np.nan), np.full((n_out, SIGNALS), np.nan))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -134,10 +132,7 @@ def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, con
         j = k // per_output
         plant(t, b.x, p, b.scratch, b.sig, b.work)
         b.X[j] = b.x
-        b.U_cmd[j] = b.sig[SIG_U_CMD:SIG_U_CMD + 6]
-        b.U[j] = b.sig[SIG_U:SIG_U + 6]
-        b.D[j] = b.sig[SIG_D:SIG_D + 6]
-        b.D_hat[j] = b.sig[SIG_D_HAT:SIG_D_HAT + 6]
+        b.S[j] = b.sig
     if k == n_samples:
         return SUCCESS, n_samples * period
     p[P_HOLD:P_HOLD + 6] = b.sig[SIG_U_CMD:SIG_U_CMD + 6]
@@ -185,8 +180,8 @@ def run_sampled_python(controllers, control, sense, plant, rhs_held, guard, x0, 
             # after the first sample the compiled versions are called directly.
             measure, control_advance = _entry(_measure, args), _entry(_control_advance, more)
         if status != SUCCESS or k == n_samples:
-            return b.X, b.U_cmd, b.U, b.D, b.D_hat, status, t_stop, b.stats
-    return b.X, b.U_cmd, b.U, b.D, b.D_hat, SUCCESS, n_samples * period, b.stats
+            return b.X, b.S, status, t_stop, b.stats
+    return b.X, b.S, SUCCESS, n_samples * period, b.stats
 
 
 @njit(cache=True, error_model="numpy")

@@ -33,7 +33,9 @@ BUILT_IN = {
     },
     "position": {"model-based": "fwmav.controllers.position:ModelBasedPosition"},
     "disturbance": {"none": "fwmav.disturbances:NoDisturbance"},
-    "plant": {"rigid-body": "fwmav.vehicle.rigid_body:RigidBody"},
+    "plant": {"rigid-body": "fwmav.vehicle.rigid_body:RigidBody",
+              "flapping": "fwmav.vehicle.flapping.plant:FlappingWings",
+              "flapping-averaged": "fwmav.vehicle.flapping.plant:AveragedFlapping"},
     "actuator": {"first-order": "fwmav.vehicle.actuators:FirstOrder"},
     "sensor": {"white-noise": "fwmav.vehicle.sensors:WhiteNoise"},
 }

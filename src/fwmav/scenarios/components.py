@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Literal
 
-from ..components.registry import WORDS, is_reference, load, resolve_reference
+from ..components.registry import BUILT_IN, WORDS, is_reference, load, resolve_reference
 from ..schema.scenario import ScenarioFile
 
 #: Where a scenario names each kind of component: (table path, key).
@@ -45,15 +45,16 @@ def scenario_model(attitude, position="model-based", disturbance="none", plant="
     resolved references).
 
     The paper's share :class:`fwmav.schema.scenario.ScenarioFile` (a tagged union on the
-    attitude ``controller``); a user's component gets the same file format with its own
-    ``Table`` in its place (``[attitude]``, ``[position]``, ``[disturbance.model]``,
+    attitude ``controller``); a user's component, or a built-in other than the default of
+    its kind (the ``flapping`` plant), gets the same file format with its own ``Table`` in
+    its place (``[attitude]``, ``[position]``, ``[disturbance.model]``,
     ``[plant]``, ``[actuators]`` or ``[sensors]``).
     """
     from pydantic import Field, create_model
     model = ScenarioFile
     for kind, reference in zip(SLOTS, (attitude, position, disturbance, plant, actuator,
                                                 sensor)):
-        if not is_reference(reference, kind):
+        if not has_own_table(reference, kind):
             continue
         component = load(reference, kind)
         path, key = SLOTS[kind]
@@ -63,6 +64,15 @@ def scenario_model(attitude, position="model-based", disturbance="none", plant="
                                  description=f"the {WORDS[kind]}: a reference"))})
         model = _with_table(model, path, table, f"the {WORDS[kind]}")
     return model
+
+
+def has_own_table(reference, kind):
+    """True if the component ``reference`` of ``kind`` brings its table into the file
+    format: a user's (a reference), or a built-in other than the one the shipped format
+    declares (the attitude controllers are all declared there, a tagged union)."""
+    if is_reference(reference, kind):
+        return True
+    return kind != "attitude" and reference in BUILT_IN[kind] and reference != DEFAULTS[kind]
 
 
 def _named(data, path, key):

@@ -23,7 +23,7 @@ from ..schema.fields import (ATTITUDE_CONTROLLERS, nearest_field, scenario_field
                              scenario_tables)
 from ..schema.messages import validate
 from ..schema.tree import is_table, keys
-from .components import (DEFAULTS, SLOTS, component_references, scenario_model,
+from .components import (DEFAULTS, SLOTS, component_references, has_own_table, scenario_model,
                          set_reference)
 from .realism import (Actuators, DisturbanceExtras, ModelError, Sensors, actuators_from,
                       disturbance_extras_from, model_error_from, sensors_from)
@@ -206,7 +206,7 @@ def scenario_from_dict(data, source="scenario"):
             except ConfigError as exc:
                 raise ConfigError(f"{source}: {where}: {exc}") from None
             data = set_reference(data, path, key, reference)
-    model = scenario_model(*(r if is_reference(r, k) else DEFAULTS.get(k, "pd")
+    model = scenario_model(*(r if has_own_table(r, k) else DEFAULTS.get(k, "pd")
                              for k, r in refs.items()))
     file = validate(model, data, source)
     meta, att, pos = file.scenario, file.attitude, file.position

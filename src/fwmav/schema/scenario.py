@@ -155,8 +155,9 @@ class RigidBodyPlant(Table):
     paper's is the rigid body itself, its torques and forces the inputs (5), (63);
     ``model = "file.py:Class"`` names another (docs/extending.md), the other keys its own."""
     model: Literal["rigid-body"] = Field("rigid-body", description="the plant: rigid-body, "
-                                                                 "or a reference "
-                                                                 "'file.py:Class'")
+                                                                 "flapping, "
+                                                                 "flapping-averaged, or a "
+                                                                 "reference 'file.py:Class'")
 
 
 class Initial(Table):

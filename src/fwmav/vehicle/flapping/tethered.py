@@ -27,12 +27,12 @@ _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(4)
 
 
 @njit(cache=True, error_model="numpy")
-def cycle_mean(cycle, geometry, panels, nodes, weights, out):
-    """Mean wrench over the wingbeat of ``cycle`` on a fixed body, into ``out[0:6]``."""
+def cycle_mean(cycle, geometry, panels, nodes, weights, out, nu, omega):
+    """Mean wrench over the wingbeat of ``cycle`` into ``out[0:6]``, on a body that moves at
+    the velocity ``nu`` and rate ``omega`` (body frame) throughout; zeros: held fixed."""
     period = 1.0 / cycle[C_FREQUENCY]
     a = min(cycle[C_LEFT + W_FRACTION], cycle[C_RIGHT + W_FRACTION]) * period
     b = max(cycle[C_LEFT + W_FRACTION], cycle[C_RIGHT + W_FRACTION]) * period
-    zero = np.zeros(3)
     w = np.zeros(6)
     for k in range(6):
         out[k] = 0.0
@@ -45,7 +45,7 @@ def cycle_mean(cycle, geometry, panels, nodes, weights, out):
         for p in range(panels):
             mid = lo + (p + 0.5) * h
             for j in range(nodes.size):
-                body_wrench(cycle[C_START] + mid + 0.5 * h * nodes[j], cycle, zero, zero,
+                body_wrench(cycle[C_START] + mid + 0.5 * h * nodes[j], cycle, nu, omega,
                             geometry, w)
                 for k in range(6):
                     out[k] += 0.5 * h * weights[j] * w[k]
@@ -73,7 +73,8 @@ def mean_wrench(cycle, geometry, panels=None):
     """The mean wrench (6,) over the wingbeat ``cycle`` of a fixed body (N, N m; body frame,
     about the centre of mass); ``panels`` per piece, by default :func:`panels_for`."""
     panels = panels_for(cycle) if panels is None else panels
-    return cycle_mean(cycle, geometry, panels, _NODES, _WEIGHTS, np.empty(6))
+    return cycle_mean(cycle, geometry, panels, _NODES, _WEIGHTS, np.empty(6), (0.0, 0.0, 0.0),
+                      (0.0, 0.0, 0.0))
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,164 @@
+"""The flapping wings as the plant of a closed loop: allocation, kinematics, wrench.
+
+The controllers command body torques and forces, as on the averaged rigid body of the
+paper. This plant (:class:`fwmav.components.Plant`) turns the applied inputs into wing
+kinematics and flies them (docs/flapping-model.md, docs/paper-notes.md "Flapping plant"):
+
+1. **Allocation.** The thrust ``T = −u_z`` (body z is down) and the torques
+   ``(u_roll, u_pitch, u_yaw)`` become the four kinematic commands (amplitude Φ,
+   differential ΔΦ, bias φ0, split cycle s) through the inverse of the hover
+   sensitivity ``B`` that :func:`~.allocation.identify` finds from the vehicle's own
+   wingbeat-mean wrench when the run is built: ``k = k_h + B⁻¹ (y − y_h)``. The forces
+   ``u_x``, ``u_y`` cannot be made and are ignored: a position controller for this plant
+   tilts the thrust instead (:mod:`fwmav.controllers.thrust_vector`).
+2. **Limits.** The split cycle is held within ``±split_cycle_limit``, the bias within half
+   the stroke limit, and each wing's stroke ``|φ0| + Φ_w/2`` within the stroke limit (the
+   amplitude gives way first, the attitude commands last).
+3. **Wingbeats.** The commands hold for the wingbeat in progress, which starts at the
+   front stroke reversal ``t = n/f``. A sampled-data loop at the wingbeat frequency (the
+   scenario's ``[control] sample_rate = f``) changes them only there.
+4. **Wrench.** ``flapping``: the instantaneous blade-element wrench of both wings with the
+   body's velocity and rate in the blade velocity (:func:`~.wrench.body_wrench`);
+   ``flapping-averaged``: its mean over the wingbeat at the body's present velocity and
+   rate (:func:`~.tethered.cycle_mean`), the averaged model the paper's kind of design
+   assumes.
+"""
+import numpy as np
+from pydantic import Field
+
+from ...components import Param, Plant, compiled
+from ...errors import ConfigError
+from ...linalg3 import mtv, mv
+from ...schema import Table
+from ..kinematics import euler_rate_matrix_t, rotation_inertial_from_body_t
+from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, CYCLE_SIZE, GEOMETRY_SIZE,
+                     W_AMPLITUDE, W_BIAS, W_FRACTION, W_PHASE, W_PITCH, W_SHARPNESS)
+from .tethered import _NODES, _WEIGHTS, cycle_mean
+from .wrench import body_wrench
+
+
+class FlappingTable(Table):
+    """``[plant]`` of the flapping wings (besides ``model``)."""
+    split_cycle_limit: float = Field(0.15, gt=0, lt=0.5,
+                                     description="largest |split cycle| the allocation "
+                                                 "commands (Flappy: 0.15)")
+    panels: int = Field(8, ge=1, le=256,
+                        description="flapping-averaged: Gauss-Legendre panels (4 nodes) per "
+                                    "piece of the wingbeat for its mean")
+
+
+@compiled
+def _row(hover, inverse, j, d0, d1, d2, d3):
+    return (hover[j] + inverse[j, 0] * d0 + inverse[j, 1] * d1 + inverse[j, 2] * d2
+            + inverse[j, 3] * d3)
+
+
+@compiled
+def allocate(u, hover, inverse, limits):
+    """Kinematic commands ``(Φ, ΔΦ, φ0, s)`` for the applied inputs ``u`` (torques, forces):
+    ``k_h + B⁻¹ (y − y_h)`` with ``y = (−u_z, u_roll, u_pitch, u_yaw)``, within the limits
+    ``(stroke limit, split-cycle limit)``."""
+    d0, d1, d2, d3 = -u[5] - hover[4], u[0] - hover[5], u[1] - hover[6], u[2] - hover[7]
+    k0, k1 = _row(hover, inverse, 0, d0, d1, d2, d3), _row(hover, inverse, 1, d0, d1, d2, d3)
+    k2, k3 = _row(hover, inverse, 2, d0, d1, d2, d3), _row(hover, inverse, 3, d0, d1, d2, d3)
+    stroke = limits[0]
+    split = min(max(k3, -limits[1]), limits[1])
+    bias = min(max(k2, -0.5 * stroke), 0.5 * stroke)
+    room = 2.0 * (stroke - abs(bias))                   # the widest stroke a wing may have
+    differential = min(max(k1, -room), room)
+    amplitude = min(max(k0, 0.5 * abs(differential)), room - 0.5 * abs(differential))
+    return amplitude, differential, bias, split
+
+
+@compiled
+def _wingbeat(t, u, rotation, hover, inverse, limits, cycle):
+    """The wingbeat in progress at ``t`` for the applied inputs ``u``, into ``cycle``."""
+    amplitude, differential, bias, split = allocate(u, hover, inverse, limits)
+    f = rotation[3]
+    cycle[C_START] = np.floor(t * f) / f
+    cycle[C_FREQUENCY] = f
+    _wing(cycle, C_LEFT, amplitude + 0.5 * differential, bias, 0.5 - split, rotation)
+    _wing(cycle, C_RIGHT, amplitude - 0.5 * differential, bias, 0.5 + split, rotation)
+
+
+@compiled
+def _wing(cycle, base, amplitude, bias, fraction, rotation):
+    cycle[base + W_AMPLITUDE] = amplitude
+    cycle[base + W_BIAS] = bias
+    cycle[base + W_FRACTION] = fraction
+    cycle[base + W_PITCH] = rotation[0]
+    cycle[base + W_SHARPNESS] = rotation[1]
+    cycle[base + W_PHASE] = rotation[2]
+
+
+@compiled
+def _body_motion(x, trig):
+    """The body's velocity and rate in body axes: ``R_IBᵀ ẋ_t`` and ``T(q_r) q̇_r`` (1)."""
+    v = (x[9], x[10], x[11])
+    dq = (x[3], x[4], x[5])
+    return mtv(rotation_inertial_from_body_t(trig), v), mv(euler_rate_matrix_t(trig), dq)
+
+
+@compiled
+def flapping_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, cycle, wrench):
+    """The instantaneous wrench of the wings flapping the wingbeat that ``u`` commands."""
+    _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
+    nu, omega = _body_motion(x, trig)
+    body_wrench(t, cycle, nu, omega, geometry, wrench)
+    return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
+
+
+@compiled
+def averaged_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, cycle, wrench):
+    """The wingbeat-mean wrench of that wingbeat at the body's present velocity and rate."""
+    _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
+    nu, omega = _body_motion(x, trig)
+    cycle_mean(cycle, geometry, int(rotation[4]), _NODES, _WEIGHTS, wrench, nu, omega)
+    return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
+
+
+class FlappingWings(Plant):
+    """Two flapping wings: allocation, prescribed kinematics, blade-element wrench."""
+    name = "flapping"
+    Table = FlappingTable
+    parameters = {
+        "geometry": Param(GEOMETRY_SIZE, "the wing geometry (layout.GEOMETRY)"),
+        "rotation": Param(5, "ψm (rad), C, δ (rad), f (Hz), quadrature panels"),
+        "hover": Param(8, "hover commands (Φ_h, 0, 0, 0) and outputs y_h = (T, Mx, My, Mz)"),
+        "inverse": Param((4, 4), "B⁻¹: kinematic commands per (T, Mx, My, Mz)"),
+        "limits": Param(2, "stroke limit (rad), split-cycle limit"),
+    }
+    scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
+               "wrench": Param(6, "the wings' wrench")}
+    update = flapping_wrench
+    #: The wingbeat must not change between reversals: the loop samples once per wingbeat.
+    needs_wingbeat_sampling = True
+
+    @classmethod
+    def values(cls, table, context):
+        from .allocation import identify
+        from .layout import flapping_table, pack_geometry
+        vehicle, scenario = context.vehicle, context.scenario
+        wings = flapping_table(vehicle)
+        f = wings.wingbeat_frequency
+        rate = scenario.sample_rate
+        if cls.needs_wingbeat_sampling and (rate is None or abs(rate - f) > 1e-9 * f):
+            raise ConfigError(f"the {cls.name} plant changes its wingbeat at stroke reversal "
+                              f"only: set [control] sample_rate = {f:g} (the wingbeat "
+                              f"frequency of {vehicle.name}); got "
+                              f"{'none' if rate is None else f'{rate:g}'}")
+        alloc = identify(vehicle)
+        y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
+        return {"geometry": pack_geometry(vehicle),
+                "rotation": [alloc.pitch_amplitude, alloc.sharpness, alloc.phase, f,
+                             table.panels],
+                "hover": np.concatenate([[alloc.hover_amplitude, 0.0, 0.0, 0.0], y_h]),
+                "inverse": np.linalg.inv(alloc.sensitivity),
+                "limits": [wings.stroke_limit, table.split_cycle_limit]}
+
+
+class AveragedFlapping(FlappingWings):
+    """The averaged counterpart: the wingbeat-mean wrench of the same allocation."""
+    name = "flapping-averaged"
+    update = averaged_wrench
+    needs_wingbeat_sampling = False
