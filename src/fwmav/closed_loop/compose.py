@@ -2,13 +2,13 @@
 
 numba compiles a call to a function it knows at compile time into the caller, inlined,
 and caches the result; a function handed over at run time costs an indirect call and
-cannot be inlined. So fwmav writes, for each combination of an attitude controller, a
-position controller and a disturbance model, a small module that names them: the
-controllers on a measurement (``control_into``: each component's ``update`` on the views
-of its declared states and parameters), the vehicle: actuators, the plant's wrench and
-the rigid body with the disturbance model (``vehicle_into``) and the continuous-time loop (``evaluate_into``: the
-controllers on the true state, then the plant). A built-in component and a user's go
-through the same text.
+cannot be inlined. So fwmav writes, for each combination of components (attitude and
+position controllers, disturbance model, plant, actuators, sensors), a small module that
+names them: the controllers on a measurement (``control_into``: each component's
+``update`` on the views of its declared states and parameters), the vehicle (``vehicle_into``:
+the actuators, the plant's wrench, the rigid body with the disturbance model), the sensors
+(``sense``) and the continuous-time loop (``evaluate_into``: the controllers on the true
+state, then the vehicle). A built-in component and a user's go through the same text.
 
 The module is written once into fwmav's cache directory (:func:`cache_dir`,
 :mod:`fwmav.cache`), under a name that hashes its text, the components' source files and
@@ -81,11 +81,11 @@ import numpy as np
 from numba import cfunc, njit
 
 from fwmav.closed_loop.compose import checked, component_update
-from fwmav.closed_loop.control import SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
-from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, actuators_into,
+from fwmav.closed_loop.control import SIG_D, SIG_D_HAT, SIG_U, SIG_U_CMD, SIGNALS, reference
+from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
                                         body_into, work_size)
-from fwmav.closed_loop.layout import (P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL, P_HOLD,
-                                      P_PLANT, P_POSITION, Q)
+from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL,
+                                      P_HOLD, P_PLANT, P_POSITION, P_SENSOR, Q)
 from fwmav.engine.common import RHS_SIGNATURE
 from fwmav.linalg3 import load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
@@ -95,6 +95,8 @@ attitude_update = component_update(REFERENCES[0], "attitude")
 position_update = component_update(REFERENCES[1], "position")
 disturbance_update = component_update(REFERENCES[2], "disturbance")
 plant_update = component_update(REFERENCES[3], "plant")
+actuator_update = component_update(REFERENCES[4], "actuator")
+sensor_update = component_update(REFERENCES[5], "sensor")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -114,7 +116,10 @@ def control_into(t, y, x, p, trig, dx, sig, work):
 def vehicle_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
     """The vehicle under the command ``cmd[cmd_at:cmd_at+6]``: the actuators, the plant's
     wrench, the rigid body under it and the disturbances with the disturbance model."""
-    actuators_into(x, cmd, cmd_at, p, dx, sig)
+    b = int(p[P_ACTUATOR])
+    torque, force = {actuator}
+    store3(sig, torque, SIG_U)
+    store3(sig, force, SIG_U + 3)
     b = int(p[P_DISTURBANCE_MODEL])
     added = {disturbance}
     b = int(p[P_PLANT])
@@ -128,6 +133,21 @@ def evaluate_into(t, x, p, dx, sig, work):
     trig = euler_trig(x[Q:Q + 3])
     control_into(t, x, x, p, trig, dx, sig, work)
     vehicle_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
+
+
+@njit(cache=True, error_model="numpy")
+def vehicle_values(t, x, u_cmd, p, dx):
+    """The vehicle under the commands ``u_cmd`` (6), no controller: ``ẋ`` of the plant,
+    actuator and disturbance-model states into ``dx``; returns the applied inputs and the
+    disturbance (6 each), fresh arrays."""
+    sig = np.empty(SIGNALS)
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig, np.empty(work_size(p)))
+    return sig[SIG_U:SIG_U + 6].copy(), sig[SIG_D:SIG_D + 6].copy()
+
+
+def _sense(t, x, noise, p, y):
+    b = int(p[P_SENSOR])
+    sensor_update{sensor}
 
 
 def _rhs(t, x, p):
@@ -202,6 +222,12 @@ def plant():
 
 
 @functools.cache
+def sense():
+    """The sensors on the delayed plant state, for the sampled-data driver."""
+    return checked(REFERENCES, cfunc(SENSE_SIGNATURE, cache=True, error_model="numpy"), _sense)
+
+
+@functools.cache
 def control():
     """The controllers on a measurement, for the sampled-data driver."""
     return checked(REFERENCES, cfunc(CONTROL_SIGNATURE, cache=True, error_model="numpy"),
@@ -231,10 +257,11 @@ def component_update(reference, kind):
     return load(reference, kind).update
 
 
-def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body"):
+def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body",
+                actuator="first-order", sensor="white-noise"):
     """The text of the loop module of these components (built-in names or references)."""
-    refs = (attitude, position, disturbance, plant)
-    att, pos, dist, plt = (load(r, k) for r, k in zip(refs, KINDS))
+    refs = (attitude, position, disturbance, plant, actuator, sensor)
+    att, pos, dist, plt, act, sen = (load(r, k) for r, k in zip(refs, KINDS))
 
     def controller(kind, component, axis, external):
         if not is_compiled(component):      # plain Python: its outputs are written into p
@@ -246,7 +273,10 @@ def loop_source(attitude, position="model-based", disturbance="none", plant="rig
         attitude=controller("attitude", att, 0, 0), position=controller("position", pos, 3, 6),
         disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), dist, "b", 8),
         plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"), plt,
-                                     "b", 8))
+                                     "b", 8),
+        actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd[cmd_at:cmd_at + 6]"),
+                                           act, "b", 8),
+        sensor=_call(("t", "x", "noise", "y"), sen, "b", 4))
 
 
 def _digest(refs, text):
@@ -267,11 +297,13 @@ def _damaged(path, text):
 
 
 @functools.cache
-def compose(attitude, position="model-based", disturbance="none", plant="rigid-body"):
+def compose(attitude, position="model-based", disturbance="none", plant="rigid-body",
+            actuator="first-order", sensor="white-noise"):
     """The loop module of these components, written if need be and imported: ``rhs()``,
-    ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()`` (cfuncs), ``evaluate_values``
-    and ``control_values`` (compiled functions returning arrays, for Python)."""
-    refs = (attitude, position, disturbance, plant)
+    ``held_rhs()``, ``evaluate()``, ``plant()``, ``control()``, ``sense()`` (cfuncs), ``evaluate_values``,
+    ``control_values`` and ``vehicle_values`` (compiled functions returning arrays, for
+    Python)."""
+    refs = (attitude, position, disturbance, plant, actuator, sensor)
     text = loop_source(*refs)
     name = f"fwmav_loop_{_digest(refs, text)}"
     if name in sys.modules:

@@ -1,10 +1,11 @@
 """Components of the closed loop, and the registry of the built-in ones.
 
 A component is one class (:mod:`.base`): it declares its file table, states and
-parameters, and provides a compiled law. There are four kinds, each a base class here:
+parameters, and provides a compiled law. There are six kinds, each a base class here:
 the attitude controller, the position controller, a disturbance that depends on time
-and the plant state, and the plant's effectors (what turns the applied inputs into the
-wrench on the rigid body). The paper's controllers are registered by name
+and the plant state, the plant's effectors (what turns the applied inputs into the
+wrench on the rigid body), the actuators (what turns the commands into the applied
+inputs) and the sensors (what the controllers measure of the plant state). The paper's controllers are registered by name
 (:mod:`.registry`); any other is named in a scenario by reference,
 ``"path/to/file.py:Class"`` (relative to the scenario file) or ``"package.module:Class"``.
 docs/extending.md is the contract.
@@ -68,5 +69,48 @@ class Plant(Component):
     equation = ""
 
 
-__all__ = ["AttitudeController", "Component", "Context", "Disturbance", "Param", "Plant",
-           "PositionController", "State", "compiled"]
+class Actuator(Component):
+    """The actuators: the commanded inputs in, the applied inputs out.
+
+    ``update(t, x, trig, u, **declared)`` returns ``(torque, force)``, two 3-tuples: the
+    applied torques (N m) and forces (N) that the plant receives, for the commands ``u``
+    (six: torques, then forces, as the controllers computed them, or as held by a
+    sampled-data loop). ``x`` is the true plant state, ``trig`` the sines and cosines of
+    its angles. Its states (a lag's) are integrated with the plant's.
+
+    ``settle(table, context, values, command)`` (optional) gives the states at t = 0 for
+    the first command, e.g. a lag that starts in steady state; None: ``initial()``'s.
+    """
+    kind = "actuator"
+    equation = ""
+
+    @classmethod
+    def settle(cls, table, context, values, command):
+        """The states at t = 0 once the first command is known; None: ``initial()``'s."""
+        return None
+
+
+class Sensor(Component):
+    """The sensors of a sampled-data loop: the plant state in, the measurement out.
+
+    ``update(t, x, noise, y, **declared)`` writes the measurement (12: angles, rates,
+    position, velocity, as the controllers read them) into ``y``. ``x`` is the true plant
+    state the loop's delay gives (the state of ``delay`` seconds before), ``noise`` 12
+    independent standard normal draws for this sample (seeded), to scale as the sensor
+    needs. It is called once per sample; it declares parameters, no states.
+
+    ``timing(table)`` gives ``(delay, seed)``: the delay (s, a whole number of sample
+    periods) and the seed of the noise; by default the table's ``delay`` and ``seed``
+    keys, 0 where it has none.
+    """
+    kind = "sensor"
+    equation = ""
+
+    @classmethod
+    def timing(cls, table):
+        """``(delay in s, seed of the noise)`` of the sensors described by ``table``."""
+        return float(getattr(table, "delay", 0.0)), int(getattr(table, "seed", 0))
+
+
+__all__ = ["Actuator", "AttitudeController", "Component", "Context", "Disturbance", "Param",
+           "Plant", "PositionController", "Sensor", "State", "compiled"]
