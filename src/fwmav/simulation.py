@@ -92,7 +92,8 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
         ``rtol`` outside ``[MIN_RTOL, 1)``; a ``callback`` that is not callable; or a
         run whose arrays would exceed ``MAX_RUN_BYTES`` (:func:`run_bytes`).
     """
-    scenario, vehicle = _as_scenario(scenario), _as_vehicle(vehicle)
+    scenario = _as_scenario(scenario)
+    vehicle = _as_vehicle(scenario.vehicle if vehicle is None else vehicle)
     if duration is not None:
         duration = _finite(duration, "duration")
         if not duration >= scenario.output_step:
@@ -135,15 +136,16 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
     return scenario, vehicle, rtol
 
 
-def simulate(scenario, vehicle="hummingbird-robot", *, rtol=None, duration=None, callback=None):
+def simulate(scenario, vehicle=None, *, rtol=None, duration=None, callback=None):
     """Simulate a scenario on a vehicle and return a :class:`SimulationResult`.
 
     Parameters
     ----------
     scenario : str, path or Scenario
         Shipped scenario name, TOML path, or a loaded :class:`Scenario`.
-    vehicle : str, path or Vehicle
-        Shipped vehicle name, TOML path, or a loaded :class:`Vehicle`.
+    vehicle : str, path or Vehicle, optional
+        Shipped vehicle name, TOML path, or a loaded :class:`Vehicle`; default: the
+        scenario's (``[scenario] vehicle``, hummingbird-robot unless it names another).
     rtol : float, optional
         Relative tolerance of the integrator (default: the scenario's), in
         ``[MIN_RTOL, 1)``; the absolute tolerance is ``ATOL_PER_RTOL * rtol`` (see

@@ -63,14 +63,34 @@ def test_a_biased_roll_sensor_offsets_the_true_roll_by_the_bias(tmp_path):
     assert abs(np.mean(runs[0.02]["e_pitch"][late] - runs[0.0]["e_pitch"][late])) < 2e-3
 
 
-def test_a_sensor_model_needs_a_sampled_loop_and_declares_no_states(tmp_path):
+def test_a_sensor_model_needs_a_sampled_loop_and_a_track_law_for_its_states(tmp_path):
     (tmp_path / "biased.py").write_text(BIASED)
     with pytest.raises(ConfigError, match="sample_rate"):
         load_scenario("paper-pd", {"sensors.model": f"{tmp_path / 'biased.py'}:RollBias"})
     (tmp_path / "stateful.py").write_text(BIASED.replace(
         "    update = biased", "    states = {'drift': State(3)}\n    update = biased").replace(
         "import Param, Sensor", "import Param, Sensor, State").replace(
-        "def biased(t, x, noise, y, roll_bias)", "def biased(t, x, noise, y, roll_bias, drift, "
-                                                 "drift_rate)"))
-    with pytest.raises(ConfigError, match="declares no states"):
+        "def biased(t, x, noise, y, roll_bias)", "def biased(t, x, noise, y, roll_bias, drift)"))
+    with pytest.raises(ConfigError, match="no compiled track"):
         load_scenario("realistic-pd", {"sensors.model": f"{tmp_path / 'stateful.py'}:RollBias"})
+
+
+def test_the_anti_aliasing_filter_is_integrated_with_the_plant_and_tracks_the_state():
+    from fwmav.simulation import build_run
+    from fwmav.vehicle.model import load_vehicle
+    plain = build_run(load_scenario("realistic-pd"), load_vehicle("hummingbird-robot"))
+    assert not any(n.startswith("sensor.") for n in plain.state_names)
+    sc = load_scenario("realistic-pd", {"sensors.filter_frequency": 100.0,
+                                        "sensors.delay": 0.0})
+    run = build_run(sc, load_vehicle("hummingbird-robot"))
+    at = run.states("sensor.filtered[")
+    assert at.stop - at.start == 12
+    np.testing.assert_array_equal(run.x0[at], run.x0[:12])        # starts at the state
+    result = simulate(sc, duration=2.0)
+    assert result.status == 0
+    late = result.t > 1.0
+    # a 100 Hz second-order filter lags the 0.2 rad, 2 rad/s roll by about √2/ω_c
+    lag = np.abs(result["sensor.filtered[0]"][late] - result["roll"][late]).max()
+    assert 1e-5 < lag < 0.2 * 2.0 * np.sqrt(2) / (2 * np.pi * 100.0) * 3
+    with pytest.raises(ConfigError, match="filter_frequency and a delay"):
+        load_scenario("realistic-pd", {"sensors.filter_frequency": 10.0})

@@ -253,7 +253,7 @@ def _position(sc, veh, out, young):
         "; position conditions are state-independent (Mt = m I)")
 
 
-def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, psi=None,
+def check(scenario, vehicle=None, *, samples=None, times=None, psi=None,
           young=None):
     """Evaluate the stability conditions of Sec. IV for ``scenario`` on ``vehicle``.
 
@@ -261,8 +261,9 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
     ----------
     scenario : str, path or Scenario
         Shipped scenario name, TOML path or a loaded :class:`Scenario`.
-    vehicle : str, path or Vehicle
-        Shipped vehicle name, TOML path or a loaded :class:`Vehicle`.
+    vehicle : str, path or Vehicle, optional
+        Shipped vehicle name, TOML path or a loaded :class:`Vehicle`; default: the
+        scenario's.
     samples : int, optional
         Number of envelope samples over ``[0, duration]`` (default: :func:`sample_count`).
     times : array_like, optional
@@ -288,7 +289,8 @@ def check(scenario, vehicle="hummingbird-robot", *, samples=None, times=None, ps
         ``young``.
     """
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
-    veh = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+    veh = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(
+        sc.vehicle if vehicle is None else vehicle)
     if (samples is not None and samples < 1) or (times is not None and np.size(times) == 0) \
             or (psi is not None and not psi > 0) or young not in (None, "paper", "auto"):
         raise ConfigError("check: samples must be >= 1, times non-empty, psi positive and "

@@ -95,9 +95,10 @@ def build_parser():
     parser.add_argument("--version", action=_Version, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True)
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--vehicle", default="hummingbird-robot",
+    common.add_argument("--vehicle", default=None,
                         help="shipped vehicle name or path to a vehicle TOML file "
-                             "(default: hummingbird-robot)")
+                             "(default: the scenario's, hummingbird-robot unless it names "
+                             "another)")
     common.add_argument("--rtol", type=_positive_finite, default=None,
                         help="relative tolerance of the integrator, in [1e-13, 1) "
                              "(default: the scenario's)")
@@ -126,9 +127,9 @@ def build_parser():
     p = sub.add_parser("check", parents=[params], help="evaluate the paper's stability conditions (23), (37), "
                                      "(60), (77) for a scenario on a vehicle")
     p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
-    p.add_argument("--vehicle", default="hummingbird-robot",
+    p.add_argument("--vehicle", default=None,
                    help="shipped vehicle name or path to a vehicle TOML file "
-                        "(default: hummingbird-robot)")
+                        "(default: the scenario's)")
     p.set_defaults(func=cmd_check)
     p = sub.add_parser("sweep", help="run a grid or random sample of scenario fields; "
                                      "resumable, local or on a Dask cluster",

@@ -99,9 +99,10 @@ def _prepare(names, args):
     from ..simulation import check_run
     from ..vehicle.model import load_vehicle
     parameters = _parameters(args.param)
-    vehicle = load_vehicle(args.vehicle)
-    scenarios = [check_run(load_scenario(n, parameters), vehicle, rtol=args.rtol,
-                           duration=args.duration)[0] for n in names]
+    loaded = [load_scenario(n, parameters) for n in names]
+    vehicle = load_vehicle(args.vehicle or loaded[0].vehicle)
+    scenarios = [check_run(s, vehicle, rtol=args.rtol, duration=args.duration)[0]
+                 for s in loaded]
     return scenarios, vehicle, parameters
 
 

@@ -51,12 +51,14 @@ def _view(array, slot, ndim, base):
 
 
 def _arguments(component, base, x="x", dx="dx"):
-    """``name=view`` of every state, rate, parameter and scratch array a component declares."""
+    """``name=view`` of every state, rate, parameter and scratch array a component declares
+    (``dx=None``: the states without their rates)."""
     args = []
     for s in block_plan(component)[0]:
         if s.role == "state":
             args.append(f"{s.name}={_view(x, s.slot, max(s.ndim, 1), base)}")
-            args.append(f"{s.name}_rate={_view(dx, s.slot, max(s.ndim, 1), base)}")
+            if dx is not None:
+                args.append(f"{s.name}_rate={_view(dx, s.slot, max(s.ndim, 1), base)}")
         elif s.role == "param":
             args.append(f"{s.name}={_view('p', s.slot, s.ndim, base)}")
         else:
@@ -80,7 +82,7 @@ import functools
 import numpy as np
 from numba import cfunc, njit
 
-from fwmav.closed_loop.compose import checked, component_update
+from fwmav.closed_loop.compose import checked, component_update, load_component
 from fwmav.closed_loop.control import (SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS,
                                        reference)
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
@@ -98,6 +100,7 @@ disturbance_update = component_update(REFERENCES[2], "disturbance")
 plant_update = component_update(REFERENCES[3], "plant")
 actuator_update = component_update(REFERENCES[4], "actuator")
 sensor_update = component_update(REFERENCES[5], "sensor")
+sensor_track = load_component(REFERENCES[5], "sensor").track
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -119,6 +122,7 @@ def vehicle_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
     b = int(p[P_PLANT])
     torque, force = {plant}
     body_into(t, x, trig, p, dx, sig, work, added, torque, force)
+{track}
 
 
 @njit(cache=True, error_model="numpy")
@@ -139,7 +143,7 @@ def vehicle_values(t, x, u_cmd, p, dx):
     return sig[SIG_U:SIG_U + 6].copy(), sig[SIG_D:SIG_D + 6].copy()
 
 
-def _sense(t, x, noise, p, y):
+def _sense(t, x, state, noise, p, y):
     b = int(p[P_SENSOR])
     sensor_update{sensor}
 
@@ -246,6 +250,11 @@ def checked(references, function, *args):
                           f"3-tuples; docs/extending.md)") from None
 
 
+def load_component(reference, kind):
+    """The component class ``reference`` of ``kind`` names (for generated loops)."""
+    return load(reference, kind)
+
+
 def component_update(reference, kind):
     """The compiled law of the component ``reference`` of ``kind`` (for generated loops)."""
     return load(reference, kind).update
@@ -265,7 +274,9 @@ def loop_source(attitude, position="model-based", disturbance="none", plant="rig
                                      "b", 8),
         actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd[cmd_at:cmd_at + 6]"),
                                            act, "b", 8),
-        sensor=_call(("t", "x", "noise", "y"), sen, "b", 4))
+        sensor=_call(("t", "x", "noise", "y"), sen, "b", 4, x="state", dx=None),
+        track=("    b = int(p[P_SENSOR])\n    sensor_track"
+               + _call(("t", "x[0:12]", "trig"), sen, "b", 8) + "\n") if sen.states else "")
 
 
 def _controller(kind, component, ref, external, indent):

@@ -110,8 +110,9 @@ def guard(t, x, p):
 _V = types.float64[::1]
 EVALUATE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V)
 CONTROL_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V, _V)
-# sense(t, x, noise, p, y): the sensors on the (delayed) plant state x, the measurement into y
-SENSE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V)
+# sense(t, x, state, noise, p, y): the sensors on the (delayed) plant state x, with their own
+# states in the closed-loop state ``state``; the measurement into y
+SENSE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V)
 
 
 def signals(evaluate, t, states, p):

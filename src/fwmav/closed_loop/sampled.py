@@ -114,7 +114,7 @@ def _measure(k, period, x0, p, noise, delay, sense, b):
                                  p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], b.work)
     b.history[k % (delay + 1)] = b.x[:PLANT_SIZE]
     measured = b.history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
-    sense(t, measured, noise[k], p, b.y)
+    sense(t, measured, b.x, noise[k], p, b.y)
     b.dx[:] = 0.0
     return t
 

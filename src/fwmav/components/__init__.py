@@ -36,9 +36,17 @@ class PositionController(Component):
     forces in the body frame (N) and its estimate of the disturbance forces (NaN where it
     has none). ``ref`` is the position reference (79): value, rate and acceleration,
     three 3-tuples; the rest is as for :class:`AttitudeController`.
+
+    A vehicle whose thrust is along its body axis only (a flapping-wing one) reaches a
+    position by tilting. A controller for it sets ``steers_attitude = True``: its
+    ``update(t, y, trig, ref, attitude_ref, **declared)`` also receives the scenario's
+    attitude reference (78) and returns ``(force, d_hat, attitude)``, where ``attitude``
+    (value, rate, acceleration) is what the attitude controller then tracks; it runs
+    first.
     """
     kind = "position"
     equation = ""
+    steers_attitude = False
 
 
 class Disturbance(Component):
@@ -97,7 +105,11 @@ class Sensor(Component):
     position, velocity, as the controllers read them) into ``y``. ``x`` is the true plant
     state the loop's delay gives (the state of ``delay`` seconds before), ``noise`` 12
     independent standard normal draws for this sample (seeded), to scale as the sensor
-    needs. It is called once per sample; it declares parameters, no states.
+    needs. It is called once per sample, with its states (not their rates).
+
+    States are what a sensor integrates between samples, an analog filter before the
+    sampler: ``track(t, x, trig, **declared)``, compiled, writes their rates from the true
+    plant state ``x``; it is called with the plant's right-hand side.
 
     ``timing(table)`` gives ``(delay, seed)``: the delay (s, a whole number of sample
     periods) and the seed of the noise; by default the table's ``delay`` and ``seed``
@@ -105,6 +117,7 @@ class Sensor(Component):
     """
     kind = "sensor"
     equation = ""
+    track = None
 
     @classmethod
     def timing(cls, table):

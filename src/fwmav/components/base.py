@@ -232,18 +232,36 @@ def _value(component, name, values, shape):
     return value
 
 
-def update_arguments(component):
+def update_arguments(component, rates=True):
     """The keyword arguments ``update`` receives after ``(t, y, trig, ref)``, in order:
-    each state and its rate (``<name>_rate``), each parameter, each scratch array."""
+    each state and its rate (``<name>_rate``; not with ``rates=False``), each parameter,
+    each scratch array."""
     names = []
     for role, name, _ in _entries(component):
-        names += [name, f"{name}_rate"] if role == "state" else [name]
+        names += [name, f"{name}_rate"] if role == "state" and rates else [name]
     return names
+
+
+def _check_signature(component, law, fixed, want):
+    got = list(inspect.signature(law).parameters)
+    fixed = list(fixed)
+    if got[:len(fixed)] != fixed or sorted(got[len(fixed):]) != sorted(want):
+        raise ConfigError(f"{component.__name__}.{law.__name__} must take "
+                          f"({', '.join(fixed + list(want))}) (the last ones in any order), "
+                          f"got ({', '.join(got)})")
 
 
 FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y", "trig", "ref"),
                    "disturbance": ("t", "x", "trig"), "plant": ("t", "x", "trig", "u"),
                    "actuator": ("t", "x", "trig", "u"), "sensor": ("t", "x", "noise", "y")}
+
+
+def fixed_arguments(component, kind):
+    """The arguments ``update`` takes before its declared ones: those of its kind, and for a
+    position controller that steers the attitude (``steers_attitude``) ``attitude_ref``,
+    the scenario's attitude reference (78)."""
+    steers = kind == "position" and getattr(component, "steers_attitude", False)
+    return FIXED_ARGUMENTS[kind] + (("attitude_ref",) if steers else ())
 
 
 def is_compiled(component):
@@ -269,19 +287,28 @@ def check_update(component, kind):
                           f"plain Python")
     if isinstance(py, staticmethod):
         py = py.__func__
-    fixed = FIXED_ARGUMENTS[kind]
+    fixed = fixed_arguments(component, kind)
+    if len(fixed) > len(FIXED_ARGUMENTS[kind]) and not is_compiled(component):
+        raise ConfigError(f"{component.__name__}.update must be compiled: a position "
+                          f"controller that steers the attitude runs inside the loop")
     for role, name, _ in _entries(component):
         for n in (name, f"{name}_rate") if role == "state" else (name,):
             if not n.isidentifier() or keyword.iskeyword(n) or n in fixed or n == "b":
                 raise ConfigError(f"{component.__name__}: {role} name {n!r} cannot be an "
                                   f"argument of update (a Python identifier, not a keyword "
                                   f"nor one of {', '.join(fixed + ('b',))})")
-    got = list(inspect.signature(py).parameters)
-    fixed = list(fixed)
-    want = fixed + update_arguments(component)
-    if got[:len(fixed)] != fixed or sorted(got[len(fixed):]) != sorted(want[len(fixed):]):
-        raise ConfigError(f"{component.__name__}.update must take ({', '.join(want)}) "
-                          f"(the last ones in any order), got ({', '.join(got)})")
+    if kind != "sensor":
+        return _check_signature(component, py, fixed, update_arguments(component))
+    # A sensor reads its states at a sample (update) and integrates them between samples
+    # (track, with their rates), like an analog filter before the sampler.
+    _check_signature(component, py, fixed, update_arguments(component, rates=False))
+    if component.states:
+        track = getattr(component, "track", None)
+        if not hasattr(track, "py_func"):
+            raise ConfigError(f"{component.__name__} declares states ({', '.join(component.states)}"
+                              f") but no compiled track(t, x, trig, ...) to integrate them")
+        _check_signature(component, track.py_func, ("t", "x", "trig"),
+                         update_arguments(component))
 
 
 def views(component, p, base, x, dx, work):

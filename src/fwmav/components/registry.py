@@ -31,7 +31,8 @@ BUILT_IN = {
         "nn-full-state": "fwmav.controllers.nn_full_state:NNFullState",
         "nn-output-feedback": "fwmav.controllers.nn_output_feedback:NNOutputFeedback",
     },
-    "position": {"model-based": "fwmav.controllers.position:ModelBasedPosition"},
+    "position": {"model-based": "fwmav.controllers.position:ModelBasedPosition",
+                 "thrust-vector": "fwmav.controllers.thrust_vector:ThrustVector"},
     "disturbance": {"none": "fwmav.disturbances:NoDisturbance"},
     "plant": {"rigid-body": "fwmav.vehicle.rigid_body:RigidBody",
               "flapping": "fwmav.vehicle.flapping.plant:FlappingWings",
@@ -132,9 +133,6 @@ def load(reference, kind="attitude"):
         raise ConfigError(f"{cls.__name__} declares no Table (the keys of its table in a "
                           f"scenario; an empty fwmav.schema.Table subclass if it has none)")
     check_update(cls, kind)
-    if kind == "sensor" and cls.states:
-        raise ConfigError(f"{cls.__name__}: a sensor model declares no states (it is called "
-                          f"once per sample); got {', '.join(cls.states)}")
     return cls
 
 

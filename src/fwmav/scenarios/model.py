@@ -63,6 +63,8 @@ class Scenario:
     Attributes
     ----------
     name, description : str
+    vehicle : str
+        The vehicle it is flown on unless one is named: a shipped name or a path.
     duration, output_step : float
         Horizon and sampling interval of the recorded signals, s.
     rtol : float
@@ -104,6 +106,7 @@ class Scenario:
     """
     name: str
     description: str
+    vehicle: str
     duration: float
     output_step: float
     rtol: float
@@ -222,7 +225,7 @@ def scenario_from_dict(data, source="scenario"):
     rate = file.control.sample_rate
     return Scenario(
         name=meta.name if meta.name is not None else Path(str(source)).stem,
-        description=meta.description,
+        description=meta.description, vehicle=meta.vehicle,
         duration=float(meta.duration), output_step=float(meta.output_step),
         rtol=float(meta.rtol),
         attitude_controller=att.controller,

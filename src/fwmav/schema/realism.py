@@ -5,7 +5,7 @@ Numbers may be scalars (all three axes) or lists of three.
 """
 from typing import Literal, Optional
 
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 from .base import Count, NonNegative, NonNegativeVector, Positive, PositiveVector, Seed, Table
 from .base import Interval, Vector
@@ -36,6 +36,15 @@ class Sensors(Table):
     delay: NonNegative = Field(
         0.0, description="s, measurement delay, a whole number of sample periods")
     seed: Seed = Field(0, description="seed of the noise")
+    filter_frequency: NonNegative = Field(
+        0.0, description="Hz, cut-off of a second-order Butterworth anti-aliasing filter "
+                         "on every measured quantity before the sampler; 0: none")
+
+    @model_validator(mode="after")
+    def _filter_or_delay(self):
+        if self.filter_frequency > 0 and self.delay > 0:
+            raise ValueError("a filter_frequency and a delay together are not supported")
+        return self
 
 
 class Actuators(Table):

@@ -19,6 +19,9 @@ class ScenarioMeta(Table):
     name: Optional[str] = Field(None, description="name in tables and figures; "
                                                   "none: the file name without .toml")
     description: str = Field("", description="one line shown by `fwmav list`")
+    vehicle: str = Field("hummingbird-robot",
+                         description="the vehicle it is flown on unless one is named "
+                                     "(--vehicle): a shipped name or a path")
     duration: Positive = Field(20.0, description="s, horizon of the run")
     output_step: Positive = Field(0.01, description="s, sampling of the recorded signals")
     rtol: Tolerance = Field(1e-8, description="default relative tolerance of the integrator")
