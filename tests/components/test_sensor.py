@@ -75,22 +75,25 @@ def test_a_sensor_model_needs_a_sampled_loop_and_a_track_law_for_its_states(tmp_
         load_scenario("realistic-pd", {"sensors.model": f"{tmp_path / 'stateful.py'}:RollBias"})
 
 
-def test_the_anti_aliasing_filter_is_integrated_with_the_plant_and_tracks_the_state():
+def test_an_averaging_sensor_integrates_with_the_plant_and_dumps_at_each_sample():
     from fwmav.simulation import build_run
     from fwmav.vehicle.model import load_vehicle
-    plain = build_run(load_scenario("realistic-pd"), load_vehicle("hummingbird-robot"))
+    vehicle = load_vehicle("hummingbird-robot")
+    plain = build_run(load_scenario("realistic-pd"), vehicle)
     assert not any(n.startswith("sensor.") for n in plain.state_names)
-    sc = load_scenario("realistic-pd", {"sensors.filter_frequency": 100.0,
-                                        "sensors.delay": 0.0})
-    run = build_run(sc, load_vehicle("hummingbird-robot"))
-    at = run.states("sensor.filtered[")
+    sc = load_scenario("realistic-pd", {"sensors.average": True, "sensors.delay": 0.0})
+    run = build_run(sc, vehicle)
+    at = run.states("sensor.integral[")
     assert at.stop - at.start == 12
-    np.testing.assert_array_equal(run.x0[at], run.x0[:12])        # starts at the state
-    result = simulate(sc, duration=2.0)
-    assert result.status == 0
-    late = result.t > 1.0
-    # a 100 Hz second-order filter lags the 0.2 rad, 2 rad/s roll by about √2/ω_c
-    lag = np.abs(result["sensor.filtered[0]"][late] - result["roll"][late]).max()
-    assert 1e-5 < lag < 0.2 * 2.0 * np.sqrt(2) / (2 * np.pi * 100.0) * 3
-    with pytest.raises(ConfigError, match="filter_frequency and a delay"):
-        load_scenario("realistic-pd", {"sensors.filter_frequency": 10.0})
+    np.testing.assert_allclose(run.x0[at], run.x0[:12] * 1e-3)      # a period at x(0)
+    averaged = simulate(sc, duration=2.0)
+    exact = simulate(load_scenario("realistic-pd", {"sensors.delay": 0.0}), duration=2.0)
+    assert averaged.status == exact.status == 0
+    for i in range(12):      # recorded after each sample has read and reset the integral
+        assert np.all(averaged[f"sensor.integral[{i}]"] == 0.0)
+    late = averaged.t > 1.0
+    rms = {name: np.sqrt(np.mean(r["e_roll"][late] ** 2)) for name, r in
+           (("averaged", averaged), ("exact", exact))}
+    assert rms["averaged"] != rms["exact"] and rms["averaged"] < 2 * rms["exact"]
+    with pytest.raises(ConfigError, match="average and a delay"):
+        load_scenario("realistic-pd", {"sensors.average": True})

@@ -36,14 +36,14 @@ class Sensors(Table):
     delay: NonNegative = Field(
         0.0, description="s, measurement delay, a whole number of sample periods")
     seed: Seed = Field(0, description="seed of the noise")
-    filter_frequency: NonNegative = Field(
-        0.0, description="Hz, cut-off of a second-order Butterworth anti-aliasing filter "
-                         "on every measured quantity before the sampler; 0: none")
+    average: bool = Field(
+        False, description="measure the mean of the state over the sample period before "
+                           "each sample (integrate and dump) instead of its value")
 
     @model_validator(mode="after")
-    def _filter_or_delay(self):
-        if self.filter_frequency > 0 and self.delay > 0:
-            raise ValueError("a filter_frequency and a delay together are not supported")
+    def _average_or_delay(self):
+        if self.average and self.delay > 0:
+            raise ValueError("average and a delay together are not supported")
         return self
 
 

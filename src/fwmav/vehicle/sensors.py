@@ -8,64 +8,66 @@ white noise of the standard deviations the table gives, per measured quantity (a
 rates, position, velocity). The paper's simulations measure the state exactly; so do
 scenarios without a sample rate, which run no sensor at all.
 
-With ``filter_frequency`` the state first passes a second-order Butterworth low-pass
-filter, integrated with the plant between samples (an anti-aliasing filter before the
-sampler),
-
-    ÿ_f = ω_c² (x − y_f) − √2 ω_c ẏ_f,        ω_c = 2π filter_frequency,
-
-and the sample reads ``y_f``. A flapping-wing vehicle needs it: sampled once per
-wingbeat, always at the same phase, its unfiltered rates carry the wingbeat's
-oscillation as a constant offset (docs/flapping-results.md).
+With ``average = true`` each sample reads instead the mean of the state over the sample
+period before it, an integrate-and-dump sampler: the sensor integrates the state with
+the plant, ``İ = x``, and at the sample reads ``I / T`` and resets ``I`` to zero. In a
+loop that samples once per wingbeat it measures the wingbeat mean, which a flapping
+vehicle's controller needs: sampled at the same phase of every wingbeat, the
+instantaneous state carries the wingbeat's oscillation as a constant offset
+(docs/flapping-results.md).
 """
-import numpy as np
-
 from ..components import Param, Sensor, State, compiled
+from ..errors import ConfigError
 from ..schema.realism import Sensors as SensorsTable
 
 
 @compiled
-def white_noise(t, x, noise, y, filtered, filtered_speed, std, cutoff):
-    """``y = x + σ ⊙ n``: the (delayed, or filtered) state plus white noise of deviations σ."""
-    source = filtered if filtered.size > 0 else x
-    for i in range(12):
-        y[i] = source[i] + std[i] * noise[i]
+def white_noise(t, x, noise, y, integral, std, period):
+    """``y = x + σ ⊙ n``: the (delayed) state, or its mean over the last period, plus white
+    noise of standard deviations σ; the integral is then reset."""
+    if integral.size > 0:
+        for i in range(12):
+            y[i] = integral[i] / period[0] + std[i] * noise[i]
+            integral[i] = 0.0
+    else:
+        for i in range(12):
+            y[i] = x[i] + std[i] * noise[i]
 
 
 @compiled
-def low_pass(t, x, trig, filtered, filtered_rate, filtered_speed, filtered_speed_rate, std,
-             cutoff):
-    """The second-order Butterworth filter of each measured quantity (none: no states)."""
-    w = cutoff[0]
-    for i in range(filtered.size):
-        filtered_rate[i] = filtered_speed[i]
-        filtered_speed_rate[i] = (w * w * (x[i] - filtered[i])
-                                  - np.sqrt(2.0) * w * filtered_speed[i])
+def integrate(t, x, trig, integral, integral_rate, std, period):
+    """``İ = x`` between samples (no states without ``average``)."""
+    for i in range(integral.size):
+        integral_rate[i] = x[i]
 
 
 class WhiteNoise(Sensor):
-    """The scenario's ``[sensors]``: white noise on each measured quantity, a delay, and an
-    optional anti-aliasing filter."""
+    """The scenario's ``[sensors]``: white noise on each measured quantity, a delay, or the
+    mean over the sample period."""
     name = "white-noise"
     Table = SensorsTable
-    states = {"filtered": State("filtered", "the filtered plant state", "rad, rad/s, m, m/s"),
-              "filtered_speed": State("filtered", "its rate")}
+    states = {"integral": State("averaged", "integral of the plant state since the last "
+                                            "sample", "rad s, rad, m s, m")}
     parameters = {"std": Param(12, "standard deviations of the measured angles, rates, "
                                    "position and velocity", "rad, rad/s, m, m/s"),
-                  "cutoff": Param(1, "ω_c of the filter; 0: none", "rad/s")}
+                  "period": Param(1, "the sample period T", "s")}
     update = white_noise
-    track = low_pass
+    track = integrate
 
     @classmethod
     def dims(cls, table, context):
-        return {"filtered": 12 if table.filter_frequency > 0 else 0}
+        return {"averaged": 12 if table.average else 0}
 
     @classmethod
     def values(cls, table, context):
         from ..scenarios.realism import sensors_from
+        rate = context.scenario.sample_rate
+        if table.average and rate is None:
+            raise ConfigError("[sensors] average needs [control] sample_rate")
         return {"std": sensors_from(table).noise_std,
-                "cutoff": [2.0 * np.pi * table.filter_frequency]}
+                "period": [1.0 / rate if rate else 0.0]}
 
     @classmethod
     def initial(cls, table, context, values):
-        return {"filtered": context.y0} if table.filter_frequency > 0 else {}
+        # the first sample (t = 0) reads the initial state: as if it had held it a period
+        return {"integral": context.y0 * values["period"][0]} if table.average else {}

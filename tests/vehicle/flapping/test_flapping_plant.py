@@ -92,10 +92,20 @@ def test_the_wings_change_only_at_stroke_reversal_so_the_loop_samples_once_a_win
 
 
 def test_flapping_hover_on_the_averaged_wings_holds_the_point():
-    result = simulate("flapping-hover")
+    result = simulate(load_scenario("flapping-hover", {"plant.model": "flapping-averaged"}))
     assert result.status == 0
     late = result.t > 5.0
     for axis in ("x", "y", "z"):
         assert np.abs(result[f"e_{axis}"][late]).max() < 0.01       # m, from 1 cm
     for axis in ("roll", "pitch", "yaw"):
         assert np.abs(result[f"e_{axis}"][late]).max() < 0.01       # rad, from 0.05
+
+
+def test_flapping_hover_on_the_beating_wings_stays_near_the_point():
+    # Fore-aft and height are held within centimetres; sideways the loop keeps a limit
+    # cycle of about 0.13 m (docs/flapping-results.md), which this bound pins.
+    result = simulate("flapping-hover")
+    assert result.status == 0
+    late = result.t > 5.0
+    for axis, bound in (("x", 0.02), ("z", 0.05), ("y", 0.3)):
+        assert np.abs(result[f"e_{axis}"][late]).max() < bound
