@@ -96,6 +96,7 @@ from . import lyapunov as ly
 from .envelope import reference_envelope, sample_count
 from .stability_report import Condition, EnvelopeState, StabilityReport
 from .young import choose_weights, condition_tag, weights_note
+from ..components.registry import component_name, load
 from ..errors import ConfigError
 from ..scenarios.controller_model import high_gain_epsilon, nominal_inertia
 from ..scenarios.model import Scenario, load_scenario
@@ -319,7 +320,8 @@ def check(scenario, vehicle=None, *, samples=None, times=None, psi=None,
         conditions=out["conditions"], rates=out["rates"], bounds=out["bounds"],
         assumptions=out["assumptions"], unchecked=unchecked, parameters=out["parameters"],
         samples=int(env.t.size),
-        t_range=(float(env.t[0]), float(env.t[-1])))
+        t_range=(float(env.t[0]), float(env.t[-1])),
+        position_controller=component_name(sc.position_controller, "position"))
 
 
 def _component_conditions(sc, veh, out, unchecked):
@@ -345,6 +347,15 @@ PAPER_CONDITIONS = ("model-based", "nn-full-state", "nn-output-feedback")
 def _conditions(sc, veh, env, bad, out, unchecked, psi, young):
     """Fill ``out`` with the conditions, rates and bounds of every loop (:func:`check`)."""
     kind = sc.attitude_controller
+    if sc.position_controller != "model-based":
+        name = component_name(sc.position_controller, "position")
+        if getattr(load(sc.position_controller, "position"), "steers_attitude", False):
+            unchecked.append(f"position controller {name} steers the attitude: the attitude "
+                             f"reference is its command, not (78), and (77) holds for (73) "
+                             f"with a force in every direction (not checked)")
+            return
+        unchecked.append(f"position controller {name}: (77) holds for the paper's (73) "
+                         f"(not checked)")
     if kind == "pd":
         unchecked.append("PD (81): the paper states no stability condition (not checked)")
     elif kind not in PAPER_CONDITIONS:
@@ -364,7 +375,8 @@ def _conditions(sc, veh, env, bad, out, unchecked, psi, young):
         if np.any(bad):
             out["assumptions"].append("the reference reaches pitch +-90 deg: T singular there, "
                                       "margins -inf")
-    _position(sc, veh, out, young)
+    if sc.position_controller == "model-based":
+        _position(sc, veh, out, young)
     out["assumptions"] += [weights_note(loop, w, (sc.attitude_gains if loop == "attitude" else
                                                   sc.position_gains).get("e1_weight", EYE))
                            for loop, w in out["weights"].items()]

@@ -74,6 +74,7 @@ class StabilityReport:
     parameters: dict = field(default_factory=dict)
     samples: int = 0
     t_range: tuple = (0.0, 0.0)
+    position_controller: str = "model-based"
 
     @property
     def violated(self):
@@ -85,7 +86,8 @@ class StabilityReport:
         att = CONTROLLER_EQUATION.get(self.attitude_controller, "")
         lines = [f"stability conditions: {self.scenario} on {self.vehicle} "
                  f"(attitude {' '.join(filter(None, (self.attitude_controller, att)))}, "
-                 f"position model-based (73))",
+                 f"position {self.position_controller}"
+                 f"{' (73)' if self.position_controller == 'model-based' else ''})",
                  f"evaluated on the reference envelope: {self.samples} samples over t in "
                  f"[{self.t_range[0]:g}, {self.t_range[1]:g}] s (not the closed-loop trajectory)",
                  "",
@@ -97,7 +99,8 @@ class StabilityReport:
             lines.append(f"{c.loop:<9} {eq:<6} {c.name:<51} {c.margin:>11.4g}  "
                          f"{'OK' if c.holds else 'VIOLATED':<8}  {c.weights or '-':<37} {where}")
         for u in self.unchecked:
-            lines.append(f"{'attitude':<9} {'':<6} {u}")
+            lines.append(f"{'position' if u.startswith('position') else 'attitude':<9} "
+                         f"{'':<6} {u}")
         if any(c.implicit for c in self.conditions):
             lines.append("* premise the paper does not state (positive-definite Lyapunov function)")
         forms = sorted({(c.loop, c.form) for c in self.conditions})
@@ -112,6 +115,7 @@ class StabilityReport:
         lines += [f"  {k:<8} {BOUND_EQUATION.get(k, ''):<6} "
                   + ("not computable" if v is None else f"{v:.4g}") for k, v in self.bounds.items()]
         lines += ["assumptions:"] + [f"  - {a}" for a in self.assumptions]
-        verdict = ("all conditions hold" if not self.violated else
+        verdict = ("no condition checked" if not self.conditions else
+                   "all conditions hold" if not self.violated else
                    f"{len(self.violated)} condition(s) VIOLATED")
         return "\n".join(lines + ["", verdict])
