@@ -21,7 +21,7 @@ def test_a_directory_named_like_a_shipped_file_does_not_hide_it(tmp_path, monkey
     ("x\x00y", "scenario"),
     (3, "a shipped name or a path"),
     (None, "a shipped name or a path"),
-    ("nosuch", "unknown scenario 'nosuch' .shipped: paper-model-based"),
+    ("nosuch", "unknown scenario 'nosuch' .shipped: .*paper-model-based"),
     ("dir/nosuch", "does not exist"),
 ])
 def test_a_name_that_is_neither_shipped_nor_a_file_is_one_config_error(name, message):

@@ -82,5 +82,5 @@ def test_a_plant_update_with_the_wrong_arguments_is_refused(tmp_path):
         "from fwmav.schema import Table\n\n\n"
         "@compiled\ndef law(t, x, trig):\n    return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)\n\n\n"
         "class Bad(Plant):\n    Table = Table\n    update = law\n")
-    with pytest.raises(ConfigError, match=r"update must take \(t, x, trig, u\)"):
+    with pytest.raises(ConfigError, match=r"Bad.law must take \(t, x, trig, u\)"):
         load_scenario("paper-pd", {"plant.model": f"{tmp_path / 'bad.py'}:Bad"})

@@ -25,8 +25,8 @@ def walk(table, prefix=()):
 def declared(path, data, build):
     if build is vehicle_from_dict:
         return set(vehicle_fields()), vehicle_tables()
-    controller = data["attitude"]["controller"]
-    return set(scenario_fields(controller)), scenario_tables(controller)
+    components = scenario_from_dict(data, str(path)).components
+    return set(scenario_fields(*components)), scenario_tables(*components)
 
 
 @pytest.mark.parametrize("path, build", FILES, ids=[p.name for p, _ in FILES])

@@ -38,6 +38,8 @@ then each component's block (its header, then its parameters), which start at
 import numpy as np
 from numba import njit
 
+from ..layouts import offsets
+
 # plant state offsets (the rigid body of eqs. 4-5, 62-63); the components' states follow
 Q, DQ, QT, DQT = 0, 3, 6, 9
 PLANT_SIZE = 12
@@ -72,15 +74,7 @@ LOOP_PARAMETERS = (
 )
 
 
-def _offsets(entries):
-    out, at = {}, 0
-    for name, size, _ in entries:
-        out[name] = at
-        at += size
-    return out, at
-
-
-_OFFSET, P_FIXED_SIZE = _offsets(LOOP_PARAMETERS)
+_OFFSET, P_FIXED_SIZE = offsets(LOOP_PARAMETERS)
 # the offsets as module constants, which numba reads as compile-time constants
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
  P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR,

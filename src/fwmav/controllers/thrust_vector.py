@@ -35,6 +35,7 @@ from ..schema import scenario as _schema
 from ..vehicle.kinematics import rotation_inertial_from_body_t
 from ..vehicle.position import gravity_vector_t
 from .backstepping import backstepping_law, tracking_errors_t
+from .position import ModelBasedPosition
 
 
 class ThrustVectorTable(_schema.Position):
@@ -96,23 +97,15 @@ class ThrustVector(PositionController):
     equation = "(73)"
     steers_attitude = True
     Table = ThrustVectorTable
-    states = {"observer": State(3, "disturbance observer state ê_t3 of (69)"),
+    states = {**ModelBasedPosition.states,
               "tilt": State(2, "roll and pitch of the command filter", "rad"),
               "tilt_speed": State(2, "their rates", "rad/s")}
-    parameters = {
-        "mass": Param((), "the controller's model of m", "kg"),
-        "gravity": Param((), "g", "m/s^2"),
-        "K3": Param((3, 3), "K_3 of (65)", "1/s"),
-        "K4": Param((3, 3), "K_4 of (73)", "N s/m"),
-        "observer_gain": Param((3, 3), "gain K_d of the observer (67)-(69)", "N s/m"),
-        "e1_weight": Param((3, 3), "weight P_t of -P_t e_t1 in (73)", "N/m"),
-        "command_filter": Param(3, "ω_f (rad/s), ζ, tilt limit (rad)"),
-    }
+    parameters = {**ModelBasedPosition.parameters,
+                  "command_filter": Param(3, "ω_f (rad/s), ζ, tilt limit (rad)")}
     update = thrust_vector_update
 
     @classmethod
     def values(cls, table, context):
-        from .position import ModelBasedPosition
         values = ModelBasedPosition.values(table, context)
         values["command_filter"] = [table.filter_frequency, table.filter_damping,
                                     table.tilt_limit]

@@ -30,11 +30,14 @@ def validate(model, data, source):
 def describe(errors, model, source):
     """One line for the first error (and how many more there are).
 
-    Unknown keys come first: a misspelt key of a required field is reported as the
-    misspelling (with the name it is close to), not as the missing field.
+    Unknown keys come first, and among them those close to a valid name: a misspelt key
+    is reported as the misspelling (with the name it is close to), not as the missing field
+    nor as the keys it made unknown (a misspelt ``controller`` leaves its table's own keys
+    unknown to the default controller's table).
     """
-    errors = sorted(errors, key=lambda e: e["type"] != "extra_forbidden")
-    text = f"{source}: {_one(errors[0], model)}"
+    lines = [(e["type"] != "extra_forbidden", _one(e, model)) for e in errors]
+    lines.sort(key=lambda item: (item[0], "did you mean" not in item[1]))
+    text = f"{source}: {lines[0][1]}"
     more = len(errors) - 1
     return text if not more else f"{text} (and {more} more problem{'s' if more > 1 else ''})"
 

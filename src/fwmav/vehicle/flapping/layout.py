@@ -11,6 +11,7 @@ Wings are indexed 0 (left, side sign s = −1) and 1 (right, s = +1).
 import numpy as np
 
 from ...errors import ConfigError
+from ...layouts import offsets
 
 #: The geometry, in SI units, body frame (x forward, y right, z down); lengths from the
 #: centre of mass. Switches are 0.0 or 1.0.
@@ -55,15 +56,6 @@ CYCLE = (
     ("LEFT", len(WING), "the left wing's WING"),
     ("RIGHT", len(WING), "the right wing's WING"),
 )
-
-
-def offsets(entries):
-    """``({name: offset}, size)`` of a declaration of (name, size, meaning)."""
-    out, at = {}, 0
-    for name, size, _ in entries:
-        out[name] = at
-        at += size
-    return out, at
 
 
 GEOMETRY_OFFSET, GEOMETRY_SIZE = offsets(GEOMETRY)
