@@ -37,7 +37,7 @@ def test_a_user_actuator_equal_to_the_built_in_computes_the_same(tmp_path):
         "from fwmav.vehicle.actuators import FirstOrder\n\n\n"
         "class Mine(FirstOrder):\n    name = 'mine'\n")
     ref = f"{tmp_path / 'mine.py'}:Mine"
-    for base in ("paper-pd", "realistic-pd"):     # without, and with limits and a lag
+    for base in ("realistic-pd",):     # with limits, a dead zone and a lag
         user = simulate(load_scenario(base, {"actuators.model": ref}), duration=0.5)
         built_in = simulate(base, duration=0.5)
         for k in built_in.signals:

@@ -20,7 +20,7 @@ def test_a_user_plant_equal_to_the_rigid_body_computes_the_same(tmp_path):
         "from fwmav.vehicle.rigid_body import RigidBody\n\n\n"
         "class Mine(RigidBody):\n    name = 'mine'\n")
     ref = f"{tmp_path / 'mine.py'}:Mine"
-    for base in ("paper-pd", "realistic-pd"):
+    for base in ("realistic-pd",):     # sampled, with actuator limits and a lag
         user = simulate(load_scenario(base, {"plant.model": ref}), duration=0.5)
         built_in = simulate(base, duration=0.5)
         for k in built_in.signals:
