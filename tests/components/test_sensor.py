@@ -63,14 +63,37 @@ def test_a_biased_roll_sensor_offsets_the_true_roll_by_the_bias(tmp_path):
     assert abs(np.mean(runs[0.02]["e_pitch"][late] - runs[0.0]["e_pitch"][late])) < 2e-3
 
 
-def test_a_sensor_model_needs_a_sampled_loop_and_declares_no_states(tmp_path):
+def test_a_sensor_model_needs_a_sampled_loop_and_a_track_law_for_its_states(tmp_path):
     (tmp_path / "biased.py").write_text(BIASED)
     with pytest.raises(ConfigError, match="sample_rate"):
         load_scenario("paper-pd", {"sensors.model": f"{tmp_path / 'biased.py'}:RollBias"})
     (tmp_path / "stateful.py").write_text(BIASED.replace(
         "    update = biased", "    states = {'drift': State(3)}\n    update = biased").replace(
         "import Param, Sensor", "import Param, Sensor, State").replace(
-        "def biased(t, x, noise, y, roll_bias)", "def biased(t, x, noise, y, roll_bias, drift, "
-                                                 "drift_rate)"))
-    with pytest.raises(ConfigError, match="declares no states"):
+        "def biased(t, x, noise, y, roll_bias)", "def biased(t, x, noise, y, roll_bias, drift)"))
+    with pytest.raises(ConfigError, match="no compiled track"):
         load_scenario("realistic-pd", {"sensors.model": f"{tmp_path / 'stateful.py'}:RollBias"})
+
+
+def test_an_averaging_sensor_integrates_with_the_plant_and_dumps_at_each_sample():
+    from fwmav.simulation import build_run
+    from fwmav.vehicle.model import load_vehicle
+    vehicle = load_vehicle("hummingbird-robot")
+    plain = build_run(load_scenario("realistic-pd"), vehicle)
+    assert not any(n.startswith("sensor.") for n in plain.state_names)
+    sc = load_scenario("realistic-pd", {"sensors.average": True, "sensors.delay": 0.0})
+    run = build_run(sc, vehicle)
+    at = run.states("sensor.integral[")
+    assert at.stop - at.start == 12
+    np.testing.assert_allclose(run.x0[at], run.x0[:12] * 1e-3)      # a period at x(0)
+    averaged = simulate(sc, duration=2.0)
+    exact = simulate(load_scenario("realistic-pd", {"sensors.delay": 0.0}), duration=2.0)
+    assert averaged.status == exact.status == 0
+    for i in range(12):      # recorded after each sample has read and reset the integral
+        assert np.all(averaged[f"sensor.integral[{i}]"] == 0.0)
+    late = averaged.t > 1.0
+    rms = {name: np.sqrt(np.mean(r["e_roll"][late] ** 2)) for name, r in
+           (("averaged", averaged), ("exact", exact))}
+    assert rms["averaged"] != rms["exact"] and rms["averaged"] < 2 * rms["exact"]
+    with pytest.raises(ConfigError, match="average and a delay"):
+        load_scenario("realistic-pd", {"sensors.average": True})

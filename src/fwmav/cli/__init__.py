@@ -1,4 +1,5 @@
-"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep`` and ``list``.
+"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep``, ``tethered``
+and ``list``.
 
 Exit codes: 0 success; 1 a run failed or diverged (``simulate``, ``reproduce``), a
 stability condition is violated (``check``), or an output could not be written; 2 bad
@@ -20,6 +21,7 @@ import sys
 from ..errors import ConfigError
 from .commands import (EXIT_INPUT_ERROR, EXIT_INTERRUPTED, EXIT_RUN_FAILED, cmd_check,
                        cmd_list, cmd_reproduce, cmd_simulate, cmd_sweep)
+from .tethered import add_parser as add_tethered
 
 SWEEP_EPILOG = """\
 a sweep specification, for example:
@@ -93,9 +95,10 @@ def build_parser():
     parser.add_argument("--version", action=_Version, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True)
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--vehicle", default="hummingbird-robot",
+    common.add_argument("--vehicle", default=None,
                         help="shipped vehicle name or path to a vehicle TOML file "
-                             "(default: hummingbird-robot)")
+                             "(default: the scenario's, hummingbird-robot unless it names "
+                             "another)")
     common.add_argument("--rtol", type=_positive_finite, default=None,
                         help="relative tolerance of the integrator, in [1e-13, 1) "
                              "(default: the scenario's)")
@@ -124,9 +127,9 @@ def build_parser():
     p = sub.add_parser("check", parents=[params], help="evaluate the paper's stability conditions (23), (37), "
                                      "(60), (77) for a scenario on a vehicle")
     p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
-    p.add_argument("--vehicle", default="hummingbird-robot",
+    p.add_argument("--vehicle", default=None,
                    help="shipped vehicle name or path to a vehicle TOML file "
-                        "(default: hummingbird-robot)")
+                        "(default: the scenario's)")
     p.set_defaults(func=cmd_check)
     p = sub.add_parser("sweep", help="run a grid or random sample of scenario fields; "
                                      "resumable, local or on a Dask cluster",
@@ -142,6 +145,7 @@ def build_parser():
     p.add_argument("--batch", type=int, default=2,
                    help="runs per task, at least 1 (default: 2)")
     p.set_defaults(func=cmd_sweep)
+    add_tethered(sub, _positive_int)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)
     return parser

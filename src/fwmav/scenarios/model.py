@@ -23,7 +23,7 @@ from ..schema.fields import (ATTITUDE_CONTROLLERS, nearest_field, scenario_field
                              scenario_tables)
 from ..schema.messages import validate
 from ..schema.tree import is_table, keys
-from .components import (DEFAULTS, SLOTS, component_references, scenario_model,
+from .components import (DEFAULTS, SLOTS, component_references, has_own_table, scenario_model,
                          set_reference)
 from .realism import (Actuators, DisturbanceExtras, ModelError, Sensors, actuators_from,
                       disturbance_extras_from, model_error_from, sensors_from)
@@ -63,6 +63,8 @@ class Scenario:
     Attributes
     ----------
     name, description : str
+    vehicle : str
+        The vehicle it is flown on unless one is named: a shipped name or a path.
     duration, output_step : float
         Horizon and sampling interval of the recorded signals, s.
     rtol : float
@@ -104,6 +106,7 @@ class Scenario:
     """
     name: str
     description: str
+    vehicle: str
     duration: float
     output_step: float
     rtol: float
@@ -206,7 +209,7 @@ def scenario_from_dict(data, source="scenario"):
             except ConfigError as exc:
                 raise ConfigError(f"{source}: {where}: {exc}") from None
             data = set_reference(data, path, key, reference)
-    model = scenario_model(*(r if is_reference(r, k) else DEFAULTS.get(k, "pd")
+    model = scenario_model(*(r if has_own_table(r, k) else DEFAULTS.get(k, "pd")
                              for k, r in refs.items()))
     file = validate(model, data, source)
     meta, att, pos = file.scenario, file.attitude, file.position
@@ -222,7 +225,7 @@ def scenario_from_dict(data, source="scenario"):
     rate = file.control.sample_rate
     return Scenario(
         name=meta.name if meta.name is not None else Path(str(source)).stem,
-        description=meta.description,
+        description=meta.description, vehicle=meta.vehicle,
         duration=float(meta.duration), output_step=float(meta.output_step),
         rtol=float(meta.rtol),
         attitude_controller=att.controller,
