@@ -205,14 +205,14 @@ class ScenarioFile(Table):
                                  f"of controller sample periods (1/{rate:g} s)")
         s = self.sensors
         if isinstance(s, Sensors):
-            noisy = any(vector(v).any() for v in (s.attitude_noise, s.rate_noise,
-                                                  s.position_noise, s.velocity_noise))
+            noisy = s.average or any(vector(v).any() for v in (
+                s.attitude_noise, s.rate_noise, s.position_noise, s.velocity_noise))
         else:       # a user's sensor model: it measures in sampled-data loops only
             noisy = True
         delay = float(getattr(s, "delay", 0.0) or 0.0)
         if (noisy or delay > 0) and rate is None:
-            raise ValueError("[sensors] noise, delay and sensor models need a sampled-data "
-                             "controller: set [control] sample_rate")
+            raise ValueError("[sensors] noise, delay, averaging and sensor models need a "
+                             "sampled-data controller: set [control] sample_rate")
         if rate is not None and delay > 0 and abs(delay * rate - round(delay * rate)) > 1e-6:
             raise ValueError(f"[sensors] delay must be a whole number of sample periods "
                              f"(1/{rate:g} s), got {delay:g} s")
