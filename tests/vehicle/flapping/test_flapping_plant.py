@@ -101,11 +101,11 @@ def test_flapping_hover_on_the_averaged_wings_holds_the_point():
         assert np.abs(result[f"e_{axis}"][late]).max() < 0.01       # rad, from 0.05
 
 
-def test_flapping_hover_on_the_beating_wings_stays_near_the_point():
-    # Fore-aft and height are held within centimetres; sideways the loop keeps a limit
-    # cycle of about 0.13 m (docs/flapping-results.md), which this bound pins.
+def test_flapping_hover_on_the_beating_wings_holds_the_point():
     result = simulate("flapping-hover")
     assert result.status == 0
     late = result.t > 5.0
-    for axis, bound in (("x", 0.02), ("z", 0.05), ("y", 0.3)):
-        assert np.abs(result[f"e_{axis}"][late]).max() < bound
+    for axis in ("x", "y", "z"):
+        assert np.abs(result[f"e_{axis}"][late]).max() < 0.01       # m, from 1 cm
+    for axis in ("roll", "yaw"):     # the recorded pitch is the wingbeat's phase at reversal
+        assert np.abs(result[f"e_{axis}"][late]).max() < 0.01
