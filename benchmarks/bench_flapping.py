@@ -1,0 +1,144 @@
+"""Free flapping flight: fwmav's compiled plant against a NumPy + SciPy reference of the same plant.
+
+The plant is the rigid body of ``flapping-hummingbird`` under the instantaneous wrench of its two
+beating wings (docs/flapping-model.md), flying the hover kinematics open loop from the offset of
+``flapping-hover`` (1 cm, 0.05 rad). Both sides fly the same wing: one whose chord is a known
+polynomial, so that the reference can integrate the blade elements over span stations
+(:func:`fwmav.vehicle.flapping.reference.reference_wrench`, NumPy, vectorised over the stations)
+while fwmav uses that wing's radius moments in closed form (one compiled call,
+:func:`fwmav.vehicle.flapping.wrench.body_wrench`, inside the composed loop's right-hand side).
+
+In one run, on one machine:
+
+1. a tight fwmav solve (rtol 1e-10) is the truth;
+2. the reference (``solve_ivp(method="RK45")``, rtol 1e-6, atol 1e-9, what most users would
+   write for a non-stiff flapping body) is timed and its error against the truth measured (the
+   largest of the angle and position errors at the end, rad and m);
+3. fwmav (its adaptive Dormand–Prince, the integrator of its sampled-data runs) is timed at the
+   loosest rtol of a ladder whose error is no larger than the reference's (equal accuracy).
+
+Prints both times and the ratio. Usage::
+
+    python benchmarks/bench_flapping.py [--horizon 0.5] [--repeat 2]
+"""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from reference_numpy import R_BI, T, Tdot  # noqa: E402
+
+from fwmav.closed_loop.layout import P_HOLD, P_PLANT, PLANT_SIZE  # noqa: E402
+from fwmav.components.base import views  # noqa: E402
+from fwmav.engine.explicit import WORK_ROWS, dopri5_interval_work  # noqa: E402
+from fwmav.scenarios.model import load_scenario  # noqa: E402
+from fwmav.simulation import build_run  # noqa: E402
+from fwmav.vehicle.flapping.layout import C_START, pack_geometry  # noqa: E402
+from fwmav.vehicle.flapping.plant import FlappingWings, _wingbeat  # noqa: E402
+from fwmav.vehicle.flapping.reference import reference_wrench, wing_moments  # noqa: E402
+from fwmav.vehicle.model import load_vehicle  # noqa: E402
+
+LADDER = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8)
+
+
+def chord(r, length=0.07):
+    """A tapered wing of about the hummingbird's size (root 12 mm, tip 14 mm)."""
+    x = r / length
+    return 0.012 + 0.03 * x - 0.028 * x ** 2
+
+
+def setup():
+    """The run of ``flapping-hover`` with the polynomial wing, its hover command held."""
+    vehicle = load_vehicle("flapping-hummingbird")
+    table = vehicle.flapping
+    table = table.model_copy(update={"wing": table.wing.model_copy(
+        update=wing_moments(lambda r: chord(r, table.wing.length), table.wing.length))})
+    run = build_run(load_scenario("flapping-hover"), vehicle)
+    p = run.p.copy()
+    p[P_HOLD:P_HOLD + 6] = [0, 0, 0, 0, 0, -vehicle.mass * vehicle.gravity]
+    plant = views(FlappingWings, p, int(p[P_PLANT]), run.x0.copy(), run.x0.copy(),
+                  np.empty(max(1, run.x0.size)))
+    plant["geometry"][:] = pack_geometry(table)
+    return vehicle, table, run, p, plant
+
+
+def fwmav_solve(run, p, horizon, rtol):
+    x = run.x0.copy()
+    atol = run.atol * rtol
+    stats = np.zeros(4, dtype=np.int64)
+    status, t, _ = dopri5_interval_work(run.loop.held_rhs(), x, 0.0, horizon, p, rtol, atol,
+                                        0.0, 10_000_000, stats, np.empty((WORK_ROWS, x.size)))
+    assert status == 0 and t == horizon, (status, t)
+    return x[:PLANT_SIZE]
+
+
+class ReferencePlant:
+    """The same plant as plain NumPy: kinematics of the held command, span-station wrench."""
+
+    def __init__(self, vehicle, table, plant, u):
+        self.ip, self.m, self.g = vehicle.inertia, vehicle.mass, vehicle.gravity
+        self.table, self.f = table, plant["rotation"][3]
+        self.cycle = np.empty(plant["cycle"].size)
+        _wingbeat(0.0, u, np.asarray(plant["rotation"]), np.asarray(plant["hover"]),
+                  np.asarray(plant["inverse"]), np.asarray(plant["limits"]), self.cycle)
+
+    def rhs(self, t, x):
+        q, dq, v = x[0:3], x[3:6], x[9:12]
+        tq, r_ib = T(q), R_BI(q).T
+        omega = tq @ dq
+        cycle = self.cycle.copy()
+        cycle[C_START] = np.floor(t * self.f) / self.f
+        w = reference_wrench(np.array([t]), cycle, r_ib.T @ v, omega, self.table,
+                             lambda r: chord(r, self.table.wing.length))[0]
+        force, torque = w[0:3], w[3:6]
+        m_r = self.ip @ tq
+        c = self.ip @ Tdot(q, dq) @ dq + np.cross(omega, self.ip @ omega)
+        dx = np.empty(12)
+        dx[0:3], dx[6:9] = dq, v
+        dx[3:6] = np.linalg.solve(m_r, torque - c)                               # (5)
+        dx[9:12] = (r_ib @ force - np.array([0.0, 0.0, -self.m * self.g])) / self.m   # (63)
+        return dx
+
+
+def error(x, truth):
+    return max(np.abs(x[0:3] - truth[0:3]).max(), np.abs(x[6:9] - truth[6:9]).max())
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--horizon", type=float, default=0.5, help="s of flight (default 0.5)")
+    ap.add_argument("--repeat", type=int, default=2, help="timings per side (best is kept)")
+    args = ap.parse_args(argv)
+    vehicle, table, run, p, plant = setup()
+    horizon = args.horizon
+    truth = fwmav_solve(run, p, horizon, 1e-10)
+    ref = ReferencePlant(vehicle, table, plant, p[P_HOLD:P_HOLD + 6].copy())
+    best_ref, ref_err, evals = np.inf, None, 0
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        sol = solve_ivp(ref.rhs, (0.0, horizon), run.x0[:PLANT_SIZE], method="RK45",
+                        rtol=1e-6, atol=1e-9)
+        best_ref = min(best_ref, time.perf_counter() - t0)
+        ref_err, evals = error(sol.y[:, -1], truth), sol.nfev
+    for rtol in LADDER:
+        if error(fwmav_solve(run, p, horizon, rtol), truth) <= ref_err:
+            break
+    best = np.inf
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        x = fwmav_solve(run, p, horizon, rtol)
+        best = min(best, time.perf_counter() - t0)
+    print(f"free flapping flight, {horizon:g} s ({horizon * ref.f:.0f} wingbeats), hover "
+          f"kinematics, best of {args.repeat}:")
+    print(f"  NumPy + SciPy RK45 (rtol 1e-6)  {best_ref:8.3f} s   error {ref_err:.2e}   "
+          f"({evals} wrench evaluations)")
+    print(f"  fwmav (rtol {rtol:g})            {best:8.3f} s   error {error(x, truth):.2e}")
+    print(f"  fwmav is faster by {best_ref / best:8.0f}x at equal accuracy")
+
+
+if __name__ == "__main__":
+    main()
