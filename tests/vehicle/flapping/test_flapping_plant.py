@@ -109,3 +109,13 @@ def test_flapping_hover_on_the_beating_wings_holds_the_point():
         assert np.abs(result[f"e_{axis}"][late]).max() < 0.01       # m, from 1 cm
     for axis in ("roll", "yaw"):     # the recorded pitch is the wingbeat's phase at reversal
         assert np.abs(result[f"e_{axis}"][late]).max() < 0.01
+
+
+def test_the_paper_s_kind_of_trajectory_is_tracked_on_both_plants():
+    for plant in ("flapping", "flapping-averaged"):
+        result = simulate(load_scenario("flapping-model-based", {"plant.model": plant}))
+        assert result.status == 0
+        late = result.t > 5.0
+        for axis in ("x", "y", "z"):       # of a 0.1 m sinusoid
+            assert np.sqrt(np.mean(result[f"e_{axis}"][late] ** 2)) < 0.01
+        assert np.sqrt(np.mean(result["e_yaw"][late] ** 2)) < 0.03      # of 0.2 rad
