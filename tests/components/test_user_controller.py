@@ -177,3 +177,32 @@ def test_check_reports_the_conditions_a_user_controller_states(capsys):
     report = check(load_scenario(EXAMPLE / "lqr-hover.toml"))
     (mine,) = [c for c in report.conditions if c.form == "component"]
     assert mine.holds and mine.margin > 0
+
+
+def test_a_sweep_of_a_user_controller_on_a_dask_worker_process_equals_the_local_one(tmp_path):
+    import shutil
+
+    import pandas as pd
+    distributed = pytest.importorskip("distributed")
+    from fwmav.sweep.runner import execute
+    from fwmav.sweep.spec import spec_from_dict
+    from fwmav.sweep.store import ResultStore
+    for name in ("paper_pd.py", "paper-pd-user.toml"):
+        shutil.copy(EXAMPLE / name, tmp_path / name)
+    spec = spec_from_dict({"sweep": {"scenarios": [str(tmp_path / "paper-pd-user.toml")],
+                                     "duration": 0.3},
+                           "parameters": {"attitude.Kp": {"values": [20000.0, 30000.0]}}})
+    runs = spec.runs()
+    local = ResultStore(tmp_path / "local", spec.fingerprint(), len(runs))
+    execute(runs, local, jobs=1)
+    # a worker in a process of its own imports the user's file from its absolute path
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = ResultStore(tmp_path / "dask", spec.fingerprint(), len(runs))
+        execute(runs, remote, scheduler=cluster.scheduler_address, batch=1)
+
+    def rows(store):
+        return (store.consolidate().drop(columns=["wall_time"]).sort_values("run_id")
+                .reset_index(drop=True))
+    assert set(rows(remote)["status"]) == {0}
+    pd.testing.assert_frame_equal(rows(remote), rows(local))
