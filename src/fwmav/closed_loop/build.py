@@ -146,7 +146,8 @@ def build_run(scenario, vehicle):
              + tuple(f"{k}.{name}" for k in COMPONENTS for name in blocks[k].state_names))
     atol = np.concatenate([np.full(PLANT_SIZE, ATOL_PER_RTOL)]
                           + [np.asarray(blocks[k].state_atol, dtype=float) for k in COMPONENTS])
-    _settle_actuators(scenario, built["actuator"], p, x0)
+    if blocks["actuator"].state_size:
+        _settle_actuators(scenario, built["actuator"], p, x0)
     n_out = int(round(scenario.duration / scenario.output_step))
     t = np.linspace(0.0, n_out * scenario.output_step, n_out + 1)
     return Run(scenario, vehicle, p, x0, t, names, atol, controller_end)
@@ -154,7 +155,8 @@ def build_run(scenario, vehicle):
 
 def _settle_actuators(scenario, built, p, x0):
     """The actuators' states at t = 0 for the first command (``Actuator.settle``), if
-    their class says where they start once it is known."""
+    their class says where they start once it is known (only actuators with states: the
+    first command costs the controllers' compilation)."""
     component, table, context, values = built
     if component.settle.__func__ is Actuator.settle.__func__:
         return
