@@ -82,7 +82,7 @@ import functools
 import numpy as np
 from numba import cfunc, njit
 
-from fwmav.closed_loop.compose import checked, component_update, load_component
+from fwmav.closed_loop.compose import checked, component_update
 from fwmav.closed_loop.control import (SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS,
                                        reference)
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
@@ -100,7 +100,7 @@ disturbance_update = component_update(REFERENCES[2], "disturbance")
 plant_update = component_update(REFERENCES[3], "plant")
 actuator_update = component_update(REFERENCES[4], "actuator")
 sensor_update = component_update(REFERENCES[5], "sensor")
-sensor_track = load_component(REFERENCES[5], "sensor").track
+sensor_track = component_update(REFERENCES[5], "sensor", "track")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -250,14 +250,10 @@ def checked(references, function, *args):
                           f"3-tuples; docs/extending.md)") from None
 
 
-def load_component(reference, kind):
-    """The component class ``reference`` of ``kind`` names (for generated loops)."""
-    return load(reference, kind)
-
-
-def component_update(reference, kind):
-    """The compiled law of the component ``reference`` of ``kind`` (for generated loops)."""
-    return load(reference, kind).update
+def component_update(reference, kind, law="update"):
+    """The compiled law (``update``, or a sensor's ``track``) of the component
+    ``reference`` of ``kind`` (for generated loops)."""
+    return getattr(load(reference, kind), law)
 
 
 def loop_source(attitude, position="model-based", disturbance="none", plant="rigid-body",

@@ -20,6 +20,24 @@ from ..linalg3 import mtv, mv, rows, scale, sub
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def position_force_t(x1, x2, x1d, dx1d, ddx1d, z, mass, gravity, k3, k4, k_obs, e1_weight):
+    """The inertial force (73) asks for, before ``R_IB⁻¹``: ``(F, d_hat, α̇_t1, G_t)``."""
+    e1, e2, alpha, dalpha = tracking_errors_t(x1, x2, x1d, dx1d, ddx1d, k3)
+    d_hat = disturbance_estimate_t(z, k_obs, e2)                            # (67)
+    g_t = gravity_vector_t(mass, gravity)
+    wanted = backstepping_law(mv(e1_weight, e1), mv(k4, e2), d_hat, g_t, scale(mass, dalpha))
+    return wanted, d_hat, dalpha, g_t
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def position_observer_rate_t(k_obs, mass, applied, g_t, d_hat, dalpha):
+    """``dê_t3/dt`` of (69) for the inertial force ``applied`` = ``R_IB u_t``."""
+    one, zero = 1.0 / mass, 0.0 / mass
+    m_inv = (one, zero, zero), (zero, one, zero), (zero, zero, one)         # M_t⁻¹
+    return disturbance_observer_rate_t(k_obs, m_inv, sub(applied, g_t), d_hat, dalpha)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def position_control_t(x1, x2, x1d, dx1d, ddx1d, z, trig, mass, gravity, k3, k4, k_obs,
                        e1_weight):
     """:func:`position_control` on tuples: ``(u, dz, d_hat)``.
@@ -27,15 +45,11 @@ def position_control_t(x1, x2, x1d, dx1d, ddx1d, z, trig, mass, gravity, k3, k4,
     ``trig`` holds the sines and cosines of the Euler angles
     (:func:`~fwmav.vehicle.kinematics.euler_trig`); the gains are matrix tuples.
     """
-    e1, e2, alpha, dalpha = tracking_errors_t(x1, x2, x1d, dx1d, ddx1d, k3)
-    d_hat = disturbance_estimate_t(z, k_obs, e2)                            # (67)
-    g_t = gravity_vector_t(mass, gravity)
+    wanted, d_hat, dalpha, g_t = position_force_t(x1, x2, x1d, dx1d, ddx1d, z, mass, gravity,
+                                                  k3, k4, k_obs, e1_weight)
     r = rotation_inertial_from_body_t(trig)
-    u = mtv(r, backstepping_law(mv(e1_weight, e1), mv(k4, e2), d_hat, g_t,
-                                scale(mass, dalpha)))                       # (73), R_IB⁻¹ = R_IBᵀ
-    one, zero = 1.0 / mass, 0.0 / mass
-    m_inv = (one, zero, zero), (zero, one, zero), (zero, zero, one)         # M_t⁻¹
-    dz = disturbance_observer_rate_t(k_obs, m_inv, sub(mv(r, u), g_t), d_hat, dalpha)   # (69)
+    u = mtv(r, wanted)                                                      # (73), R_IB⁻¹ = R_IBᵀ
+    dz = position_observer_rate_t(k_obs, mass, mv(r, u), g_t, d_hat, dalpha)   # (69)
     return u, dz, d_hat
 
 

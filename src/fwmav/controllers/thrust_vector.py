@@ -28,14 +28,11 @@ import numpy as np
 from pydantic import Field
 
 from ..components import Param, PositionController, State, compiled
-from ..linalg3 import load3, mv, rows, scale, store3, sub
-from ..observers.disturbance import (disturbance_estimate_t, disturbance_observer_rate_t,
-                                     observer_start)
+from ..linalg3 import load3, mv, rows, store3
+from ..observers.disturbance import observer_start
 from ..schema import scenario as _schema
 from ..vehicle.kinematics import rotation_inertial_from_body_t
-from ..vehicle.position import gravity_vector_t
-from .backstepping import backstepping_law, tracking_errors_t
-from .position import ModelBasedPosition
+from .position import ModelBasedPosition, position_force_t, position_observer_rate_t
 
 
 class ThrustVectorTable(_schema.Position):
@@ -66,19 +63,15 @@ def thrust_vector_update(t, y, trig, ref, attitude_ref, observer, observer_rate,
                          observer_gain, e1_weight, command_filter):
     """Thrust along ``−z_B`` from (73), the commanded attitude through the command filter."""
     xd, dxd, ddxd = ref
-    e1, e2, _, dalpha = tracking_errors_t(load3(y, 6), load3(y, 9), xd, dxd, ddxd, rows(K3))
     k_obs = rows(observer_gain)
-    d_hat = disturbance_estimate_t(load3(observer), k_obs, e2)                    # (67)
-    g_t = gravity_vector_t(mass, gravity)
-    wanted = backstepping_law(mv(rows(e1_weight), e1), mv(rows(K4), e2), d_hat, g_t,
-                              scale(mass, dalpha))                                # (73)
+    wanted, d_hat, dalpha, g_t = position_force_t(
+        load3(y, 6), load3(y, 9), xd, dxd, ddxd, load3(observer), mass, gravity, rows(K3),
+        rows(K4), k_obs, rows(e1_weight))                                         # (67), (73)
     r = rotation_inertial_from_body_t(trig)
     thrust = -(wanted[0] * r[0][2] + wanted[1] * r[1][2] + wanted[2] * r[2][2])
     force = (0.0, 0.0, -thrust)
-    one, zero = 1.0 / mass, 0.0 / mass
-    m_inv = (one, zero, zero), (zero, one, zero), (zero, zero, one)
-    store3(observer_rate, disturbance_observer_rate_t(k_obs, m_inv, sub(mv(r, force), g_t),
-                                                      d_hat, dalpha))             # (69)
+    store3(observer_rate, position_observer_rate_t(k_obs, mass, mv(r, force), g_t, d_hat,
+                                                   dalpha))                       # (69)
     yaw, dyaw, ddyaw = attitude_ref[0][2], attitude_ref[1][2], attitude_ref[2][2]
     w, zeta = command_filter[0], command_filter[1]
     roll_c, pitch_c = _tilt_command(wanted, yaw, command_filter[2])
