@@ -119,25 +119,30 @@ def test_a_declared_name_that_cannot_be_an_argument_is_refused(name):
         check_update(Bad, "attitude")
 
 
-def test_a_damaged_generated_loop_is_rewritten(tmp_path, monkeypatch):
+def test_a_damaged_generated_module_is_rewritten(tmp_path, monkeypatch):
     import sys
     from fwmav.closed_loop import compose
     monkeypatch.setattr(compose, "cache_dir", lambda: tmp_path)
-    refs = ("pd", "model-based", "none")
-    name = f"fwmav_loop_{compose._digest(refs, compose.loop_source(*refs))}"
-    loaded = sys.modules.pop(name, None)          # as in a new process
-    compose.compose.cache_clear()
+    texts = compose.loop_source("pd")
+    saved = {n: m for n, m in sys.modules.items() if n.startswith("fwmav_")}
+    for name in saved:                            # as in a new process
+        del sys.modules[name]
+    compose._module.cache_clear()
     try:
-        module = compose.compose("pd")
-        path = tmp_path / f"{module.__name__}.py"
-        del sys.modules[module.__name__]
-        path.write_text(path.read_text()[:100])             # truncated
-        compose.compose.cache_clear()
-        again = compose.compose("pd")
-        assert path.read_text() == compose.loop_source("pd")
-        assert again.__name__ == module.__name__
+        compose.compose("pd")
+        written = {p.name.split("_")[1]: p for p in tmp_path.glob("fwmav_*.py")}
+        assert sorted(written) == ["controllers", "loop", "vehicle"]
+        for name in [n for n in sys.modules if n.startswith("fwmav_")]:
+            del sys.modules[name]
+        written["loop"].write_text(texts["loop"][:100])                 # truncated
+        written["controllers"].write_bytes(b"\xff\xfe not python")     # garbage
+        compose._module.cache_clear()
+        compose.compose("pd")
+        for kind, path in written.items():
+            assert path.read_text() == texts[kind]
     finally:
-        compose.compose.cache_clear()
-        sys.modules.pop(name, None)
-        if loaded is not None:
-            sys.modules[name] = loaded
+        compose._module.cache_clear()
+        for name in [n for n in sys.modules if n.startswith("fwmav_")]:
+            del sys.modules[name]
+        sys.modules.update(saved)
+

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit
 
 from ..disturbances import taylor_coefficients_into
-from ..engine.common import GUARD_BASE, SUCCESS
+from ..engine.common import GUARD_BASE, SUCCESS, copy_into
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, work_size
@@ -112,7 +112,7 @@ def _measure(k, period, x0, p, noise, delay, sense, b):
         p[P_TAYLOR_T0] = t              # periods as a polynomial about t
         taylor_coefficients_into(t, p, P_DISTURBANCE, gust_offset(p), int(p[P_GUSTS]), order,
                                  p[P_TAYLOR:P_TAYLOR + 6 * (order + 1)], b.work)
-    b.history[k % (delay + 1)] = b.x[:PLANT_SIZE]
+    copy_into(b.history[k % (delay + 1)], b.x[:PLANT_SIZE])
     measured = b.history[(k - delay) % (delay + 1)] if k >= delay else x0[:PLANT_SIZE]
     sense(t, measured, b.x, noise[k], p, b.y)
     b.dx[:] = 0.0
@@ -131,11 +131,11 @@ def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, con
     if k % per_output == 0:
         j = k // per_output
         plant(t, b.x, p, b.scratch, b.sig, b.work)
-        b.X[j] = b.x
-        b.S[j] = b.sig
+        copy_into(b.X[j], b.x)
+        copy_into(b.S[j], b.sig)
     if k == n_samples:
         return SUCCESS, n_samples * period
-    p[P_HOLD:P_HOLD + 6] = b.sig[SIG_U_CMD:SIG_U_CMD + 6]
+    copy_into(p[P_HOLD:P_HOLD + 6], b.sig[SIG_U_CMD:SIG_U_CMD + 6])
     status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, t, t + period, p, rtol,
                                                      atol, b.h[0], max_steps, b.stats,
                                                      b.step_work)

@@ -76,6 +76,15 @@ def status_message(code):
     return describe(code)
 
 
+@njit(cache=True, inline="always")
+def copy_into(dst, src):
+    """``dst[:] = src`` for 1-D arrays of equal size, element by element: numba's slice
+    assignment checks the shapes and formats its error message, which alone takes seconds
+    to compile in every process that compiles a caller."""
+    for i in range(src.size):
+        dst[i] = src[i]
+
+
 @njit(cache=True)
 def all_finite(v):
     """True if every entry of the vector `v` is finite."""
@@ -139,7 +148,7 @@ def start_run(guard, x0, t_out, p, atol):
     X = np.full((m, n), np.nan)
     x = x0.copy()
     t = t_out[0]
-    X[0] = x
+    copy_into(X[0], x)
     if not all_finite(x):
         return X, x, stats, NON_FINITE
     g = guard(t, x, p)

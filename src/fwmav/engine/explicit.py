@@ -15,7 +15,7 @@ ODEs I, Sec. II.4 (Hairer's RMS norm, safety 0.9, ratio in [0.2, 10]).
 import numpy as np
 from numba import njit, types
 
-from .common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
+from .common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS, copy_into
 from .steps import EPS, MAX_RETRIES, error_norm, step_towards
 
 ORDER = 5
@@ -81,7 +81,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     xs = work[7]
     err = work[8]
     t = t0
-    k[0] = rhs(t, x, p)
+    copy_into(k[0], rhs(t, x, p))
     stats[2] += 1
     steps = retries = 0
     reject = False
@@ -101,7 +101,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
                 for j in range(s):
                     acc += h * _A[s, j] * k[j, i]
                 xs[i] = acc
-            k[s] = rhs(t + _C[s] * h, xs, p)
+            copy_into(k[s], rhs(t + _C[s] * h, xs, p))
         stats[2] += 6
         steps += 1
         for i in range(n):
@@ -124,8 +124,8 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
         if errn <= 1.0:
             stats[0] += 1
             t = t1 if landing else t + h
-            x[:] = xs
-            k[0] = k[6]
+            copy_into(x, xs)
+            copy_into(k[0], k[6])
             h_new = h * (min(fac, 1.0) if reject else fac)
             reject = False
             h = max(h_new, h_prop) if landing else h_new

@@ -48,7 +48,7 @@ from numba import njit
 from fwmav.engine.common import (
     GUARD_BASE, NON_FINITE, RHS_SIGNATURE, SINGULAR, STEP_TOO_SMALL, SUCCESS,
     TOO_MANY_STEPS, all_finite, check_interval, fd_jacobian, jacobian_floor,
-    start_run, status_message)
+    copy_into, start_run, status_message)
 from fwmav.engine.radau_core import (
     CONVERGED, SLOW, STAGE_NON_FINITE, STAGNATED, factorise, newton,
     rounding_level)
@@ -111,7 +111,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
         return SUCCESS, t, h
     hmax = h_max if h_max > 0.0 else np.inf
     fnewt = max(10.0 * EPS / rtol, min(0.03, np.sqrt(rtol)))
-    f0[:] = rhs(t, x, p)
+    copy_into(f0, rhs(t, x, p))
     stats[2] += 1
     if not (all_finite(x) and all_finite(f0)):
         return NON_FINITE, t, h
@@ -207,7 +207,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
             if dense or landing:
                 k = record_outputs(X, t_out, k, t_new, x_new, cont, h, dense)
             t = t_new
-            x[:] = x_new
+            copy_into(x, x_new)
             stats[0] += 1
             first = False
             if reject:
@@ -221,7 +221,7 @@ def _solve(rhs, guard, x, t_out, p, rtol, atol, h, h_max, max_steps, dense,
                 return GUARD_BASE + g, t, h_new
             if k >= m:
                 return SUCCESS, t, h_new
-            f0[:] = rhs(t, x, p)
+            copy_into(f0, rhs(t, x, p))
             stats[2] += 1
             if not all_finite(f0):
                 return NON_FINITE, t, h_new

@@ -23,7 +23,7 @@ Springer 1996, Sec. IV.8 (implementation).
 import numpy as np
 from numba import njit
 
-from fwmav.engine.common import JAC_FLOOR, fd_jacobian, lu_solve
+from fwmav.engine.common import JAC_FLOOR, copy_into, fd_jacobian, lu_solve
 from fwmav.engine.radau_core import (
     _C, _C1, _C1M1, _C2, _C2M1, _E1, _E2, _E3, _TI11, _TI12, _TI13, _TI21,
     _TI22, _TI23, _TI31, _TI32, _TI33, factorise, newton_sweep)
@@ -141,7 +141,7 @@ def record_outputs(X, t_out, k, t, x, cont, h, interpolate):
     """
     while k < t_out.size and t_out[k] <= t:
         if t_out[k] == t or not interpolate:
-            X[k] = x
+            copy_into(X[k], x)
         else:
             dense_value(cont, (t_out[k] - t) / h, X[k])
         k += 1
