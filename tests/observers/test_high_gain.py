@@ -34,3 +34,32 @@ def test_observer_equals_paper_form_with_pi2_over_epsilon():
     dpi1, dxhat2 = high_gain_observer_rate(pi1, pi2 / eps, x1, eps, lam)
     np.testing.assert_allclose(dpi1, pi2 / eps)                         # (42)
     np.testing.assert_allclose(eps * dxhat2 * eps, -lam * pi2 - pi1 + x1, rtol=1e-12)  # (43)
+
+
+def _euler_steps(x, period, epsilon, lam=2.0, pi1=None, xhat2=None):
+    """The observer advanced by forward Euler, as a sampled-data loop does: the estimate
+    read at each sample (before its step), for the measurements ``x`` (n, 3)."""
+    pi1 = np.array(x[0] if pi1 is None else pi1, float)
+    xhat2 = np.zeros(3) if xhat2 is None else np.array(xhat2, float)
+    read = []
+    for xk in x:
+        read.append(xhat2.copy())
+        dpi1, dxhat2 = high_gain_observer_rate(pi1, xhat2, xk, epsilon, lam)
+        pi1, xhat2 = pi1 + period * dpi1, xhat2 + period * dxhat2
+    return np.array(read)
+
+
+def test_the_euler_step_of_the_observer_is_stable_only_for_epsilon_above_half_the_period():
+    period, x = 1 / 34, np.zeros((60, 3))      # a constant signal, the observer started off
+    for ratio, grows in ((0.45, True), (0.55, False), (1.0, False), (3.0, False)):
+        read = _euler_steps(x, period, ratio * period, pi1=[1e-3, 0, 0], xhat2=[0.1, 0, 0])
+        assert (np.abs(read[-1]).max() > np.abs(read[1]).max()) == grows, ratio
+
+
+def test_at_epsilon_equal_to_the_period_the_rate_is_the_backward_difference_of_two_samples():
+    period = 1 / 34
+    rng = np.random.default_rng(3)
+    x = np.cumsum(rng.normal(0, 0.01, (12, 3)), axis=0)
+    read = _euler_steps(x, period, period)
+    # deadbeat: from the third sample on, the rate read at t_k is (x_{k-1} - x_{k-2}) / T
+    np.testing.assert_allclose(read[3:], (x[2:-1] - x[1:-2]) / period, rtol=1e-9, atol=1e-12)
