@@ -1,9 +1,11 @@
-"""Fly a flapping scenario on the beating wings and on their wingbeat mean; overlay the two.
+"""Fly the flapping scenarios on the beating wings and on their wingbeat mean; overlay the two.
 
-    python examples/flapping/overlay.py [SCENARIO] [--out FIGURE.png]
+    python examples/flapping/overlay.py [SCENARIO ...] [--out FIGURE.png]
 
-Writes the figure of docs/flapping-results.md (position, yaw and roll against the reference, on
-both plants) and prints the rms errors over [5 s, end] of each.
+With no scenario, every shipped ``flapping-*`` scenario. Writes the figure of
+docs/flapping-results.md (position, yaw and roll against the reference, on both plants, one
+column per scenario) and prints, as the rows of a Markdown table, the rms and largest errors
+over [5 s, end] of each run.
 """
 import argparse
 
@@ -14,36 +16,63 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from fwmav import simulate  # noqa: E402
-from fwmav.scenarios.model import load_scenario  # noqa: E402
+from fwmav.scenarios.model import load_scenario, shipped_scenarios  # noqa: E402
 
 PLANTS = (("flapping", "beating wings"), ("flapping-averaged", "wingbeat mean"))
 AXES = ("x", "y", "z", "yaw", "roll")
+TABLE = ("x", "y", "z", "roll", "pitch", "yaw")
+SETTLED = 5.0       # s: the errors are measured from here to the end
+
+
+def flapping_scenarios():
+    """The shipped scenarios that fly the flapping wings."""
+    return [name for name in shipped_scenarios() if name.startswith("flapping-")]
+
+
+def errors(run, axis):
+    """The rms and the largest error of ``axis`` over [SETTLED, end]."""
+    e = np.asarray(run[f"e_{axis}"])[run.t >= SETTLED]
+    return float(np.sqrt(np.mean(e ** 2))), float(np.max(np.abs(e)))
+
+
+def table_row(name, plant, run):
+    """One Markdown row: rms and largest error of each axis."""
+    if run.status != 0:
+        return f"| {name} | {plant} | {run.message} |"
+    return f"| {name} | {plant} | " + " | ".join(
+        "{:.2g}, {:.2g}".format(*errors(run, a)) for a in TABLE) + " |"
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenario", nargs="?", default="flapping-model-based")
+    ap.add_argument("scenarios", nargs="*", help="default: every shipped flapping-* scenario")
     ap.add_argument("--out", default="flapping-overlay.png")
     args = ap.parse_args(argv)
-    runs = {plant: simulate(load_scenario(args.scenario, {"plant.model": plant}))
-            for plant, _ in PLANTS}
-    fig, axes = plt.subplots(len(AXES), 1, figsize=(8, 10), sharex=True)
-    for ax, axis in zip(axes, AXES):
-        first = runs[PLANTS[0][0]]
-        ax.plot(first.t, first[f"{axis}_ref"], "k:", lw=1, label="reference")
-        for (plant, label), style in zip(PLANTS, ("-", "--")):
-            ax.plot(runs[plant].t, runs[plant][axis], style, lw=1, label=label)
-        ax.set_ylabel(f"{axis} ({'m' if axis in 'xyz' else 'rad'})")
-    axes[0].legend(loc="upper right", fontsize=8)
-    axes[-1].set_xlabel("t (s)")
-    fig.suptitle(f"{args.scenario}: the beating wings and their wingbeat mean")
+    names = args.scenarios or flapping_scenarios()
+    runs = {(name, plant): simulate(load_scenario(name, {"plant.model": plant}))
+            for name in names for plant, _ in PLANTS}
+    fig, axes = plt.subplots(len(AXES), len(names), figsize=(4.2 * len(names) + 1, 10),
+                             sharex="col", squeeze=False)
+    for col, name in enumerate(names):
+        first = runs[name, PLANTS[0][0]]
+        for ax, axis in zip(axes[:, col], AXES):
+            ax.plot(first.t, first[f"{axis}_ref"], "k:", lw=1, label="reference")
+            for (plant, label), style in zip(PLANTS, ("-", "--")):
+                ax.plot(runs[name, plant].t, runs[name, plant][axis], style, lw=1, label=label)
+            if col == 0:
+                ax.set_ylabel(f"{axis} ({'m' if axis in 'xyz' else 'rad'})")
+        axes[0, col].set_title(name, fontsize=10)
+        axes[-1, col].set_xlabel("t (s)")
+    axes[0, 0].legend(loc="upper right", fontsize=8)
+    fig.suptitle("The paper's controllers on the beating wings and on their wingbeat mean")
     fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
-    for plant, label in PLANTS:
-        r = runs[plant]
-        late = r.t >= 5.0
-        print(f"{label:14s}", "  ".join(
-            f"{a} {np.sqrt(np.mean(r[f'e_{a}'][late] ** 2)):.2g}" for a in AXES))
+    fig.savefig(args.out, dpi=80)
+    print(f"errors over [{SETTLED:g} s, end], rms and largest (m, rad):")
+    print("| scenario | plant | " + " | ".join(TABLE) + " |")
+    print("|---|---|" + "---|" * len(TABLE))
+    for name in names:
+        for plant, _ in PLANTS:
+            print(table_row(name, plant, runs[name, plant]))
     print(f"wrote {args.out}")
 
 
