@@ -63,3 +63,13 @@ def test_at_epsilon_equal_to_the_period_the_rate_is_the_backward_difference_of_t
     read = _euler_steps(x, period, period)
     # deadbeat: from the third sample on, the rate read at t_k is (x_{k-1} - x_{k-2}) / T
     np.testing.assert_allclose(read[3:], (x[2:-1] - x[1:-2]) / period, rtol=1e-9, atol=1e-12)
+
+
+def test_a_sampled_scenario_with_epsilon_below_half_the_period_is_refused():
+    from fwmav.errors import ConfigError
+    from fwmav.simulation import simulate
+    from fwmav.scenarios.model import load_scenario
+    sc = load_scenario("flapping-nn-output-feedback",
+                       {"attitude.high_gain_observer.epsilon": 0.014})   # T/2 = 14.7 ms
+    with pytest.raises(ConfigError, match="at most half the sample period"):
+        simulate(sc, duration=sc.output_step)

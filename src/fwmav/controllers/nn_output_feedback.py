@@ -15,6 +15,7 @@ could reach it: the closed loop passes it the angles and its own states only.
 import numpy as np
 from numba import njit
 
+from ..errors import ConfigError
 from ..observers.high_gain import high_gain_observer_rate_t
 from ..vehicle.kinematics import euler_trig
 from .nn_full_state import nn_attitude_law_t
@@ -115,6 +116,16 @@ class NNOutputFeedback(AttitudeController):
         values = nn_values(table, context)
         values.update(epsilon=high_gain_epsilon(context.scenario, context.vehicle),
                       lambda1=float(table.high_gain_observer.lambda_))
+        rate = context.scenario.sample_rate
+        if rate is not None and values["epsilon"] <= 0.5 / rate:
+            # One forward-Euler step of (42)-(43) has the double eigenvalue 1 - T/ε
+            # (docs/paper-notes.md, "ε at 34 Hz"): it grows for ε <= T/2.
+            raise ConfigError(
+                f"{context.scenario.name}: the high-gain observer's epsilon "
+                f"{values['epsilon']:.3g} s is at most half the sample period "
+                f"({0.5 / rate:.3g} s at {rate:g} Hz), where its forward-Euler step grows "
+                f"without bound; set [attitude.high_gain_observer] epsilon above "
+                f"{0.5 / rate:.3g} s")
         return values
 
     @classmethod
