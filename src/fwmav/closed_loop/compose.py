@@ -121,7 +121,7 @@ def module_source(name, references):
                                                  "b", 8),
         plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"),
                                      c["plant"], "b", 8),
-        actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd[cmd_at:cmd_at + 6]"),
+        actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd"),
                                            c["actuator"], "b", 8),
         sensor=_call(("t", "x", "noise", "y"), sen, "b", 4, x="state", dx=None),
         track=("    b = int(p[P_SENSOR])\n    sensor_track"

@@ -76,9 +76,11 @@ sensor_track = component_update(REFERENCES["sensor"], "sensor", "track")
 
 
 @njit(cache=True, error_model="numpy")
-def vehicle_into(t, x, trig, cmd, cmd_at, p, dx, sig, work):
-    """The vehicle under the command ``cmd[cmd_at:cmd_at+6]``: the actuators, the plant's
-    wrench, the rigid body under it and the disturbances with the disturbance model."""
+def vehicle_into(t, x, trig, cmd, p, dx, sig, work):
+    """The vehicle under the commands ``cmd`` (6): the actuators, the plant's wrench, the
+    rigid body under it and the disturbances with the disturbance model. (Every caller
+    hands ``cmd`` as a slice, so that one compiled version serves them all: an offset
+    given as a constant would be typed by its value.)"""
     b = int(p[P_ACTUATOR])
     torque, force = {actuator}
     store3(sig, torque, SIG_U)
@@ -97,7 +99,7 @@ def vehicle_values(t, x, u_cmd, p, dx):
     actuator and disturbance-model states into ``dx``; returns the applied inputs and the
     disturbance (6 each), fresh arrays."""
     sig = np.empty(SIGNALS)
-    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd, 0, p, dx, sig, np.empty(work_size(p)))
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), u_cmd[0:6], p, dx, sig, np.empty(work_size(p)))
     return sig[SIG_U:SIG_U + 6].copy(), sig[SIG_D:SIG_D + 6].copy()
 
 
@@ -109,12 +111,13 @@ def _sense(t, x, state, noise, p, y):
 def _rhs_held(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
-    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), p, P_HOLD, p, dx, buf, buf[SIGNALS:])
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), p[P_HOLD:P_HOLD + 6], p, dx, buf,
+                 buf[SIGNALS:])
     return dx
 
 
 def _plant(t, x, p, dx, sig, work):
-    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), sig, SIG_U_CMD, p, dx, sig, work)
+    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), sig[SIG_U_CMD:SIG_U_CMD + 6], p, dx, sig, work)
 
 
 @functools.cache
@@ -151,7 +154,7 @@ def evaluate_into(t, x, p, dx, sig, work):
     """The continuous-time loop: the controllers on the true state, then the plant."""
     trig = euler_trig(x[Q:Q + 3])
     control_into(t, x, x, p, trig, dx, sig, work)
-    vehicle_into(t, x, trig, sig, SIG_U_CMD, p, dx, sig, work)
+    vehicle_into(t, x, trig, sig[SIG_U_CMD:SIG_U_CMD + 6], p, dx, sig, work)
 
 
 def _rhs(t, x, p):
