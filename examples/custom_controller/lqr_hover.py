@@ -67,23 +67,42 @@ class Weights(Table):
     R: PositiveVector = Field(description="1/(N m)^2, weight R of the torque")
 
 
-def lqr_gains(inertia, q_integral, q_angle, q_rate, r):
-    """``(K_i, K_p, K_d)``, each 3×3, of the LQR on the hover model ``I ë = v`` with
-    integral action; the weights are diagonals (3 each)."""
-    from scipy.linalg import solve_continuous_are
-    z, i = np.zeros((3, 3)), np.eye(3)
-    a = np.block([[z, i, z], [z, z, i], [z, z, z]])
-    b = np.vstack([z, z, np.linalg.inv(inertia)])
-    q = np.diag(np.concatenate([q_integral, q_angle, q_rate]))
+ANGLES, RATES = ("roll", "pitch", "yaw"), ("roll_rate", "pitch_rate", "yaw_rate")
+
+
+def hover_attitude_model(vehicle, inertia):
+    """``(A, B)`` of the attitude at hover, states ``(q, q̇)``, inputs the torques: the
+    block of ``fwmav.control.linearize_plant`` of ``vehicle`` with the inertia ``inertia``
+    (the controller's model). Its rows do not depend on the other states (refused if they
+    do: the design model would not be the plant's)."""
+    from dataclasses import replace
+
+    import fwmav.control as fc
+    plant = fc.linearize_plant(replace(vehicle, inertia=np.asarray(inertia, float)))
+    x = [plant.state_labels.index(n) for n in ANGLES + RATES]
+    u = [plant.input_labels.index(f"u_{a}") for a in ANGLES]
+    others = np.delete(plant.A[x], x, axis=1)
+    if np.any(others != 0.0):
+        raise ConfigError("LQRHover: the attitude at hover depends on other states")
+    return plant.A[np.ix_(x, x)], plant.B[np.ix_(x, u)]
+
+
+def lqr_gains(a, b, q_integral, q_angle, q_rate, r):
+    """``(K_i, K_p, K_d)``, each 3×3: ``control.lqr`` of the model ``ẋ = A x + B v``,
+    ``x = (e, ė)``, with integral action on the angle error (``ξ̇ = e``); the weights are
+    diagonals (3 each)."""
+    import control
+    angle = np.hstack([np.eye(3), np.zeros((3, 3))])
+    q = np.diag(np.concatenate([q_angle, q_rate, q_integral]))      # (e, ė, ξ)
     rm = np.diag(r)
-    p = solve_continuous_are(a, b, q, rm)
-    k = np.linalg.solve(rm, b.T @ p)
-    poles = np.linalg.eigvals(a - b @ k)
-    residual = a.T @ p + p @ a - p @ b @ k + q
+    k, p, poles = control.lqr(a, b, q, rm, integral_action=angle)
+    aa = np.block([[a, np.zeros((6, 3))], [angle, np.zeros((3, 3))]])
+    bb = np.vstack([b, np.zeros((3, 3))])
+    residual = aa.T @ p + p @ aa - p @ bb @ np.linalg.solve(rm, bb.T @ p) + q
     if not (np.all(poles.real < 0) and np.abs(residual).max() <= 1e-6 * np.abs(q).max()):
         raise ConfigError(f"LQRHover: the Riccati solution is not accurate or not stabilising "
                           f"(closed-loop poles {np.sort_complex(poles)})")
-    return k[:, 0:3], k[:, 3:6], k[:, 6:9]
+    return k[:, 6:9], k[:, 0:3], k[:, 3:6]
 
 
 def closed_loop_poles(inertia, ki, kp, kd):
@@ -134,7 +153,8 @@ class LQRHover(AttitudeController):
     def values(cls, table, context):
         from fwmav.scenarios.controller_model import controller_inertia
         inertia = controller_inertia(context.scenario, context.vehicle)
-        ki, kp, kd = lqr_gains(inertia, vector(table.Q_integral), vector(table.Q_angle),
+        a, b = hover_attitude_model(context.vehicle, inertia)
+        ki, kp, kd = lqr_gains(a, b, vector(table.Q_integral), vector(table.Q_angle),
                                vector(table.Q_rate), vector(table.R))
         return {"inertia": inertia, "inertia_inv": np.linalg.inv(inertia),
                 "Ki": ki, "Kp": kp, "Kd": kd}
