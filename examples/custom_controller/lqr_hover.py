@@ -15,6 +15,10 @@ Design model, with the errors of (6) e = q − q_d, ė = q̇ − q̇_d and ξ = 
 
     Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q = 0,     [K_i  K_p  K_d] = R⁻¹ Bᵀ P     (9 × 9 ARE, 3 × 9 gain)
 
+designed with python-control (docs/control.md): the block of (q, q̇) and the torques of
+fwmav.control.linearize_plant of the vehicle with the controller's inertia, then
+control.lqr(A, B, Q, R, integral_action=[I 0]), which adds ξ̇ = e.
+
 The law: the LQR torque v, applied through the model so that the design model holds at
 every attitude, not only at hover (computed torque, with the feedforward of q̈_d):
 

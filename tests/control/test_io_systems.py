@@ -9,7 +9,7 @@ import pytest
 
 import fwmav.control as fc
 from fwmav.closed_loop import dynamics
-from fwmav.closed_loop.control import SIG_D, SIG_REF, SIG_U_CMD
+from fwmav.closed_loop.control import SIG_REF, SIG_U_CMD
 from fwmav.errors import ConfigError
 from fwmav.references import sinusoid
 from fwmav.scenarios.model import load_scenario
@@ -119,9 +119,13 @@ def test_bad_operating_points_and_plain_python_controllers_are_config_errors(pd_
         fc.closed_loop_system(python, vehicle)
 
 
-def test_fwmav_control_imports_python_control_only_when_a_system_is_made():
-    code = ("import sys, fwmav.control as fc; assert 'control' not in sys.modules; "
-            "from fwmav.control.iosystem import python_control; ct = python_control(); "
-            "assert ct is sys.modules['control'] and ct.__name__ == 'control'; "
-            "assert hasattr(ct, 'NonlinearIOSystem') and ct is not fc")
+def test_fwmav_control_does_not_import_python_control_until_a_system_is_made():
+    code = "import sys, fwmav.control; assert 'control' not in sys.modules, 'imported'"
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
+
+
+def test_import_control_inside_fwmav_control_is_python_control_not_fwmav_control():
+    from fwmav.control.iosystem import python_control
+    ct = python_control()
+    assert ct is sys.modules["control"] and ct is not fc
+    assert "fwmav" not in Path(ct.__file__).parts and hasattr(ct, "NonlinearIOSystem")

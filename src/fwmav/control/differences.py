@@ -19,9 +19,11 @@ central difference falls as ``h²`` and its rounding error grows as ``1/h``, and
 the two the estimates agree. Of several runs of agreeing steps, the one that reaches the
 smallest steps is used: at steps beyond where a nonlinearity saturates (a Gaussian of the
 network far from its centre) both sides of the difference give the same value and the
-estimates agree on a wrong one. Rounding error, measured at the smallest steps and
-scaled as ``1/h``, is added to the disagreement: estimates that round alike agree by
-chance. The sum is returned as the entry's error estimate. The cost is ``2 · 14`` evaluations per column, a few milliseconds for the
+estimates agree on a wrong one. Within that run the step is chosen by the disagreement plus
+the rounding error, measured at the smallest steps and scaled as ``1/h``: estimates that
+round alike agree by chance. That sum is returned as the entry's error estimate.
+
+The cost is ``2 · 14`` evaluations per column, a few milliseconds for the
 largest paper loop (75 states): every evaluation is the compiled loop.
 """
 import numpy as np
@@ -47,10 +49,10 @@ def jacobian(function, z0, scale=1.0, steps=STEPS):
     Returns
     -------
     J : ndarray (m, n)
-        The Jacobian; entry ``(i, j)`` from the step at which it agrees best with the
-        estimates at the neighbouring steps.
+        The Jacobian; entry ``(i, j)`` from the step chosen for it (module docstring).
     error : ndarray (m, n)
-        That disagreement: an estimate of the error of each entry.
+        That disagreement plus the rounding error at that step: an estimate of the error
+        of each entry.
     """
     z0 = np.asarray(z0, dtype=float)
     n = z0.size
@@ -65,7 +67,6 @@ def jacobian(function, z0, scale=1.0, steps=STEPS):
     values = values.reshape(2, n_steps, n, -1)
     with np.errstate(invalid="ignore", over="ignore"):
         d = (values[0] - values[1]) / (2.0 * h[:, :, None])      # (steps, n, m)
-    with np.errstate(invalid="ignore", over="ignore"):
         gaps = np.abs(np.diff(d, axis=0))                         # (steps - 1, n, m)
     gaps[~np.isfinite(gaps)] = np.inf                             # a step that overflowed
     disagreement = np.maximum(gaps[:-1], gaps[1:])                # steps 1 … steps - 2
@@ -73,26 +74,31 @@ def jacobian(function, z0, scale=1.0, steps=STEPS):
     # is added to the disagreement (estimates that agree because they round alike, at
     # steps far below the best, do not win).
     inner = h[1:-1, :, None]
-    rounding = np.max((disagreement * inner)[-3:], axis=0) / inner
-    disagreement = disagreement + np.where(np.isfinite(rounding), rounding, 0.0)
-    best = _choose(d[1:-1], disagreement)                         # (n, m)
+    with np.errstate(invalid="ignore"):
+        rounding = np.min((disagreement * inner)[-3:], axis=0) / inner
+    score = disagreement + np.where(np.isfinite(rounding), rounding, 0.0)
+    best = _choose(d[1:-1], disagreement, score)                  # (n, m)
     pick = lambda a: np.take_along_axis(a, best[None], axis=0)[0]  # noqa: E731
-    return pick(d[1:-1]).T, pick(disagreement).T
+    return pick(d[1:-1]).T, pick(score).T
 
 
-def _choose(d, disagreement, cluster=1e-3):
-    """Per entry, the index of the step to use: the best-agreeing step of the run of
+def _choose(d, disagreement, score, cluster=1e-3):
+    """Per entry, the index of the step to use: the step of least ``score`` in the run of
     agreeing steps (disagreement below ``cluster`` times the largest estimate) that reaches
     the smallest steps. A run at large steps can be spurious: where a nonlinearity
     saturates (a Gaussian of the network far from its centre), both sides give the same
     value and the estimates agree on a wrong one, zero; the estimates of the small steps,
-    below where the function bends, then agree on another."""
+    below where the function bends, then agree on another. Steps whose two sides are
+    exactly equal (saturated, or a step lost in rounding against a large term) belong to
+    no run."""
     k = np.arange(d.shape[0])[:, None, None]
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):
         relative = disagreement / np.max(np.abs(np.where(np.isfinite(d), d, 0.0)), axis=0)
-    agree = (relative <= cluster) | (disagreement == 0.0)
+    # a step whose two sides are equal tells nothing, unless no step tells anything
+    informative = (d != 0.0) | np.all(d == 0.0, axis=0)
+    agree = ((relative <= cluster) | (disagreement == 0.0)) & informative
     last = np.where(agree, k, -1).max(axis=0)                     # smallest agreeing step
     start = np.where(~agree & (k < last), k, -1).max(axis=0) + 1  # where its run begins
-    window = np.where((k >= start) & (k <= last), disagreement, np.inf)
+    window = np.where((k >= start) & (k <= last), score, np.inf)
     chosen = np.argmin(window, axis=0)
-    return np.where(last >= 0, chosen, np.argmin(disagreement, axis=0))
+    return np.where(last >= 0, chosen, np.argmin(score, axis=0))

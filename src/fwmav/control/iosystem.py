@@ -2,29 +2,30 @@
 
 python-control is imported here, when a system is made, never by ``import fwmav``. The
 systems evaluate the compiled loop of the scenario's components (:mod:`.points`); their
-``linearize`` uses fwmav's Jacobian (:mod:`.jacobian`) instead of python-control's
+``linearize`` uses fwmav's Jacobian (:mod:`.differences`) instead of python-control's
 forward difference with a fixed step of 1e-6, which these loops' scales defeat.
 """
 import functools
 
 import numpy as np
 
+from ..errors import ConfigError
 from .differences import jacobian
 
 
 def python_control():
-    """The ``control`` package (python-control), or an ImportError saying how to get it."""
+    """The ``control`` package (python-control), or a ConfigError saying how to get it."""
     try:
         import control      # the top-level python-control, not this package (absolute)
     except ImportError:
-        raise ImportError("fwmav.control needs python-control: pip install 'fwmav[control]' "
-                          "(or pip install 'control>=0.10')") from None
+        raise ConfigError("fwmav.control needs python-control: pip install 'fwmav[control]'"
+                          ) from None
     return control
 
 
 def jacobians(fn, t, x, u, scale=1.0):
     """``(A, B, C, D)`` of the loop function ``fn`` at ``(t, x, u)`` and the error
-    estimate of each (:func:`.jacobian.jacobian`; ``scale``: size of the variables, SI)."""
+    estimate of each (:func:`.differences.jacobian`; ``scale``: size of the variables, SI)."""
     nx = fn.x0.size
     z0 = np.concatenate([np.asarray(x, float), np.asarray(u, float)])
 

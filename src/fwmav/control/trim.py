@@ -1,7 +1,7 @@
 """Operating points: where the loop's rates vanish, found by Newton's method.
 
 Newton's method on ``ẋ(z) = 0`` over the free variables ``z`` (states, inputs), with the
-Jacobian of :mod:`.jacobian`: the vehicle is affine in its commands and the paper's loops
+Jacobian of :mod:`.differences`: the vehicle is affine in its commands and the paper's loops
 are linear near hover, so it converges in one or two iterations. It is affine-invariant,
 which matters here, where one row of ``ẋ`` is ``1/ε² ≈ 1e18`` times another;
 ``control.find_operating_point`` (``scipy.optimize.root``) differences with steps of
