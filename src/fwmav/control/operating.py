@@ -16,7 +16,8 @@ import numpy as np
 
 from ..closed_loop.layout import PLANT_SIZE
 from ..errors import ConfigError
-from . import points, trim as _trim
+from ..vehicle.kinematics import rotation_body_from_inertial
+from . import newton, points
 from .iosystem import python_control, state_space, system
 
 #: The scenario whose vehicle side (rigid body, ideal actuators, no disturbance model)
@@ -89,8 +90,10 @@ def _plant_solution(vehicle, attitude, position, scenario):
     x0 = fn.x0.copy()
     free_states = np.arange(x0.size) >= PLANT_SIZE      # actuator, plant states: settle
     free_inputs = np.isin(fn.input_names, points.COMMAND_INPUTS)
-    u0 = np.zeros(len(fn.input_names))
-    return fn, _trim.solve(fn, 0.0, x0, u0, free_states, free_inputs)
+    u0 = np.zeros(len(fn.input_names))          # from the force that holds the weight
+    weight = np.array([0.0, 0.0, -fn.run.vehicle.mass * fn.run.vehicle.gravity])
+    u0[3:6] = rotation_body_from_inertial(x0[:3]) @ weight
+    return fn, newton.solve(fn, 0.0, x0, u0, free_states, free_inputs)
 
 
 def trim_plant(vehicle, attitude=(0.0, 0.0, 0.0), position=(0.0, 0.0, 0.0), scenario=None):
@@ -121,7 +124,7 @@ def _closed_loop_solution(scenario, vehicle, at, outputs):
     scenario, vehicle = _resolve(scenario, vehicle)
     fn = points.closed_loop_function(points.frozen_scenario(scenario, at), vehicle, outputs)
     n, m = fn.x0.size, len(fn.input_names)
-    return fn, _trim.solve(fn, 0.0, fn.x0, np.zeros(m), np.ones(n, bool), np.zeros(m, bool))
+    return fn, newton.solve(fn, 0.0, fn.x0, np.zeros(m), np.ones(n, bool), np.zeros(m, bool))
 
 
 def trim(scenario, vehicle=None, at="hover", outputs=points.CLOSED_LOOP_OUTPUTS):

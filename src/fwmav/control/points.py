@@ -23,7 +23,7 @@ from numba import njit
 
 from ..closed_loop.control import SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS
 from ..closed_loop.dynamics import work_size
-from ..closed_loop.layout import DQ, DQT, P_DISTURBANCE, P_REFERENCE, PLANT_SIZE, Q, QT
+from ..closed_loop.layout import P_DISTURBANCE, P_REFERENCE, PLANT_SIZE, Q, QT
 from ..components.base import is_compiled
 from ..components.registry import load
 from ..engine.result import AXES
@@ -32,12 +32,12 @@ from ..interrupt import compiled_code
 from ..references import sinusoid
 from ..scenarios.realism import DisturbanceExtras
 
-RATES = ("roll_rate", "pitch_rate", "yaw_rate", "vx", "vy", "vz")
 #: Where each axis of roll … z sits in the plant state: the angles and the position.
 POSE = (Q, Q + 1, Q + 2, QT, QT + 1, QT + 2)
 _OFFSET_ROW = 18            # the offsets are row 3 of the (4, 6) sinusoid tables
 
-#: Inputs: name -> (index in p whose value it is added to, or index in sig it is written to).
+#: The inputs: disturbances and reference steps are added to entries of p, commands are
+#: written into the signals before the vehicle is evaluated (:func:`_inputs`).
 DISTURBANCE_INPUTS = tuple(f"d_{a}" for a in AXES)
 REFERENCE_INPUTS = tuple(f"{a}_ref" for a in AXES)
 COMMAND_INPUTS = tuple(f"u_{a}" for a in AXES)
@@ -181,7 +181,8 @@ def _outputs(names, run, allowed):
             np.array(y_sign, dtype=float))
 
 
-def _inputs(names, run):
+def _inputs(names):
+    """``(u_p, u_sig)`` of the input ``names`` (see :func:`evaluate_points`)."""
     u_p, u_sig = [], []
     for name in names:
         if name in DISTURBANCE_INPUTS:
@@ -203,8 +204,8 @@ CLOSED_LOOP_INPUTS = DISTURBANCE_INPUTS + REFERENCE_INPUTS
 def closed_loop_function(scenario, vehicle, outputs=CLOSED_LOOP_OUTPUTS):
     """:class:`LoopFunction` of the continuous-time closed loop of ``scenario`` on ``vehicle``.
 
-    States: every state of the run, by its recorded name (``roll`` … ``vz``, then
-    ``position.observer[0]``, ``attitude.weights[17]``, …). Inputs: the disturbance
+    States: every state of the run but the sensors', by its recorded name (``roll`` …
+    ``vz``, then ``position.observer[0]``, ``attitude.weights[17]``, …). Inputs: the disturbance
     ``d_roll`` … ``d_z`` and the reference ``roll_ref`` … ``z_ref``, each added to the
     scenario's. Outputs: ``outputs``, names of the time series (states, ``e_*``, ``u_*``,
     ``u_applied_*``, ``d_*``, ``d_hat_*``, ``*_ref``).
@@ -213,11 +214,20 @@ def closed_loop_function(scenario, vehicle, outputs=CLOSED_LOOP_OUTPUTS):
     _require_compiled(scenario)
     run = build_run(scenario, vehicle)
     allowed = tuple(f"{a}_ref" for a in AXES) + tuple(f"e_{a}" for a in AXES) + tuple(_SIGNALS)
-    u_p, u_sig = _inputs(CLOSED_LOOP_INPUTS, run)
-    return LoopFunction(run, "closed-loop", run.state_names, CLOSED_LOOP_INPUTS,
-                        tuple(outputs), run.x0.copy(), run.loop.evaluate(), run.x0.copy(),
-                        np.arange(run.x0.size, dtype=np.int64), u_p, u_sig,
+    u_p, u_sig = _inputs(CLOSED_LOOP_INPUTS)
+    index = _states(run, ("sensor.",))
+    return LoopFunction(run, "closed-loop", tuple(run.state_names[i] for i in index),
+                        CLOSED_LOOP_INPUTS, tuple(outputs), run.x0[index].copy(),
+                        run.loop.evaluate(), run.x0.copy(), index, u_p, u_sig,
                         _outputs(outputs, run, allowed))
+
+
+def _states(run, without):
+    """Indices of the run's states but those whose names start with ``without``. The
+    sensors' states (an averaging sensor's integrals) are never among a system's: the
+    continuous-time loop gives the controllers the true state, so they feed nothing back."""
+    return np.array([i for i, n in enumerate(run.state_names)
+                     if i < PLANT_SIZE or not n.startswith(without)], dtype=np.int64)
 
 
 def vehicle_function(scenario, vehicle, outputs=None):
@@ -231,28 +241,16 @@ def vehicle_function(scenario, vehicle, outputs=None):
     """
     from ..closed_loop.build import build_run
     run = build_run(scenario, vehicle)
-    controllers = ("position.", "attitude.")
-    index = np.array([i for i, n in enumerate(run.state_names)
-                      if i < PLANT_SIZE or not n.startswith(controllers)], dtype=np.int64)
+    index = _states(run, ("position.", "attitude.", "sensor."))
     names = tuple(run.state_names[i] for i in index)
     inputs = COMMAND_INPUTS + DISTURBANCE_INPUTS
-    u_p, u_sig = _inputs(inputs, run)
+    u_p, u_sig = _inputs(inputs)
     outputs = names if outputs is None else tuple(outputs)
     return LoopFunction(run, "vehicle", names, inputs, outputs, run.x0[index].copy(),
                         run.loop.plant(), run.x0.copy(), index, u_p, u_sig,
                         _outputs(outputs, run, _VEHICLE_SIGNALS))
 
 
-def hover_state(vehicle_fn, attitude=(0.0, 0.0, 0.0), position=(0.0, 0.0, 0.0)):
-    """The rigid body at rest at ``attitude`` (rad) and ``position`` (m), the other states
-    of ``vehicle_fn`` at the run's initial values: a starting point for trimming."""
-    x = vehicle_fn.x0.copy()
-    x[:PLANT_SIZE] = 0.0
-    x[Q:Q + 3], x[QT:QT + 3] = attitude, position
-    x[DQ:DQ + 3] = x[DQT:DQT + 3] = 0.0
-    return x
-
-
 __all__ = ["LoopFunction", "closed_loop_function", "vehicle_function", "frozen_scenario",
-           "hover_state", "evaluate_points", "RATES", "CLOSED_LOOP_INPUTS",
-           "CLOSED_LOOP_OUTPUTS", "COMMAND_INPUTS", "DISTURBANCE_INPUTS", "REFERENCE_INPUTS"]
+           "evaluate_points", "CLOSED_LOOP_INPUTS", "CLOSED_LOOP_OUTPUTS", "COMMAND_INPUTS",
+           "DISTURBANCE_INPUTS", "REFERENCE_INPUTS"]

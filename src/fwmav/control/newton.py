@@ -17,9 +17,13 @@ import numpy as np
 from ..errors import ConfigError
 from .differences import jacobian
 
-#: A rate counts as zero below this fraction of the size of its terms.
+#: A rate counts as zero below this fraction of the size of its terms, plus FLOOR (SI
+#: units: rounding leaves about 1e-15 m/s² where a force holds the weight against g).
 RTOL = 1e-12
+FLOOR = 1e-12
 MAX_ITERATIONS = 20
+#: Times after the point's (s) at which its rates are checked to stay zero.
+LATER = (0.0123, 0.377)
 
 
 @dataclass(frozen=True)
@@ -40,8 +44,9 @@ def solve(fn, t, x0, u0, free_states, free_inputs, rtol=RTOL, max_iterations=MAX
     ``free_inputs`` (boolean masks), the others held.
 
     Converged when every rate is below ``rtol`` times the size of its terms
-    (``Σ_j |∂ẋ_i/∂z_j| max(|z_j|, 1)``, SI units). :class:`ConfigError` if that is not
-    reached in ``max_iterations`` (no such point, or not near the start).
+    (``Σ_j |∂ẋ_i/∂z_j| max(|z_j|, 1)``, SI units) plus :data:`FLOOR`.
+    :class:`ConfigError` if that is not reached in ``max_iterations`` (no such point, or
+    not near the start).
     """
     nx = fn.x0.size
     z = np.concatenate([np.asarray(x0, float), np.asarray(u0, float)])
@@ -57,10 +62,10 @@ def solve(fn, t, x0, u0, free_states, free_inputs, rtol=RTOL, max_iterations=MAX
         J = jacobian(lambda zz: rates(_embed(z, free, zz)), z[free])[0]
         size = np.maximum(np.abs(z[free]), 1.0)
         terms = np.abs(J) @ size
-        if np.all(np.abs(f) <= rtol * terms):
+        if np.all(np.abs(f) <= rtol * terms + FLOOR):
             break
         if iteration == max_iterations:
-            worst = int(np.argmax(np.abs(f) / np.where(terms > 0, terms, 1.0)))
+            worst = int(np.argmax(np.abs(f) / (rtol * terms + FLOOR)))
             raise ConfigError(f"no operating point found near the start: after "
                               f"{max_iterations} Newton iterations the rate of "
                               f"{fn.state_names[worst]!r} is {f[worst]:.3g}")
@@ -68,6 +73,15 @@ def solve(fn, t, x0, u0, free_states, free_inputs, rtol=RTOL, max_iterations=MAX
         step = np.linalg.lstsq(rows[:, None] * J * size[None, :], -rows * f, rcond=None)[0]
         z[free] += size * step
     dx, y = fn(t, z[:nx], z[nx:])
+    tolerance = rtol * terms + FLOOR if np.any(f) else FLOOR
+    for later in LATER:         # held, the loop must not depend on time any more
+        moved = fn(t + later, z[:nx], z[nx:])[0]
+        if np.any(np.abs(moved) > np.maximum(tolerance, np.abs(dx))):
+            worst = int(np.argmax(np.abs(moved) - tolerance))
+            raise ConfigError(f"the loop held at the point still depends on time (a plant of "
+                              f"time, such as beating wings, has no equilibrium): the rate of "
+                              f"{fn.state_names[worst]!r} is {moved[worst]:.3g} at "
+                              f"t = {t + later:g} s")
     return Solution(float(t), z[:nx].copy(), z[nx:].copy(), y, dx, iteration)
 
 
