@@ -129,3 +129,17 @@ def test_import_control_inside_fwmav_control_is_python_control_not_fwmav_control
     ct = python_control()
     assert ct is sys.modules["control"] and ct is not fc
     assert "fwmav" not in Path(ct.__file__).parts and hasattr(ct, "NonlinearIOSystem")
+
+
+def test_python_control_simulates_the_closed_loop_system_as_fwmav_simulate_does(pd_unit):
+    import control
+    from fwmav import simulate
+    scenario, vehicle, run, sys = pd_unit
+    fine = load_scenario("paper-pd", {"scenario.output_step": 0.001})
+    result = simulate(fine, vehicle, duration=0.05, rtol=1e-10)
+    response = control.input_output_response(
+        sys, result.t, np.zeros((12, result.t.size)), run.x0, solve_ivp_method="LSODA",
+        solve_ivp_kwargs=dict(rtol=1e-10, atol=1e-12))
+    for i, name in enumerate(sys.output_labels):
+        scale = np.abs(result[name]).max()
+        assert np.abs(response.outputs[i] - result[name]).max() <= 1e-8 * scale, name
