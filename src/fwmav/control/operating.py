@@ -41,9 +41,8 @@ def _vehicle_loop(vehicle, scenario, attitude, position):
     held = points.frozen_scenario(scenario, "hover")
     pose = np.concatenate([np.broadcast_to(np.asarray(attitude, float), (3,)),
                            np.broadcast_to(np.asarray(position, float), (3,))])
-    held = replace(held, initial=np.concatenate([pose[:3], np.zeros(3), pose[3:],
-                                                        np.zeros(3)]))
-    return points.vehicle_function(held, vehicle)
+    at_rest = np.concatenate([pose[:3], np.zeros(3), pose[3:], np.zeros(3)])
+    return points.vehicle_function(replace(held, initial=at_rest), vehicle)
 
 
 def plant_system(vehicle, scenario=None, name=None):
@@ -108,9 +107,9 @@ def linearize_plant(vehicle, attitude=(0.0, 0.0, 0.0), scenario=None):
     """The vehicle linearised at rest at ``attitude`` (default: level hover), under the
     trim commands: a ``control.StateSpace`` with the names of :func:`plant_system`.
 
-    At hover its input matrix is ``I_p⁻¹`` on the rate rows and ``R_IB/m`` (``= I/m``) on
-    the velocity rows, for the commands and for the disturbance torques; the inertial
-    disturbance forces enter as ``I/m``.
+    At hover its input matrix is ``I_p⁻¹`` on the rate rows (commanded and disturbance
+    torques) and ``R_IB/m = I/m`` on the velocity rows (body forces); the inertial
+    disturbance forces enter there as ``I/m``.
     """
     fn, solution = _plant_solution(vehicle, attitude, (0.0, 0.0, 0.0), scenario)
     return state_space(fn, 0.0, solution.states, solution.inputs,
