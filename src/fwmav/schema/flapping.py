@@ -88,7 +88,8 @@ class Kinematics(Table):
 class Actuator(Table):
     """``[vehicle.flapping.actuator]``: the motor and spring that drive each wing's stroke, and
     the stops of its passive rotation (the dynamic kinematics, :mod:`fwmav.vehicle.flapping.
-    dynamics`). Without it the kinematics can only be prescribed."""
+    dynamics`; ``fwmav tethered --drive motor``). Without it the kinematics can only be
+    prescribed."""
     resistance: Positive = Field(description="ohm, the motor's winding resistance")
     torque_constant: Positive = Field(description="N m/A, K_t (also V s/rad of back EMF)")
     gear_ratio: Positive = Field(description="N, motor turns per wing stroke turn")

@@ -201,12 +201,22 @@ class DynamicResult:
         Its mean over the last wingbeat.
     amplitude : ndarray (2,)
         Peak-to-peak stroke of the left and right wing in the last wingbeat, rad.
+    means : ndarray (record, 6)
+        The mean wrench of each of the last ``record`` wingbeats (the last row is ``mean``).
+    amplitudes, biases, rotations : ndarray (record, 2)
+        In each of those wingbeats, left and right: the peak-to-peak stroke (the last row is
+        ``amplitude``), the middle of the stroke (max φ + min φ)/2 and the peak rotation
+        max |ψ|, rad.
     """
     t: np.ndarray
     state: np.ndarray
     wrench: np.ndarray
     mean: np.ndarray
     amplitude: np.ndarray
+    means: np.ndarray
+    amplitudes: np.ndarray
+    biases: np.ndarray
+    rotations: np.ndarray
 
 
 @njit(cache=True, error_model="numpy")
@@ -215,32 +225,45 @@ def integrate(x, drive, g, act, t0, step, steps, record, states):
     steps of ``step`` s on a fixed body, in place; the last ``record`` states (the one before
     each of the last steps) go into the rows of ``states``."""
     zero = np.zeros(3)
-    k1, k2, k3, k4, y = np.empty(8), np.empty(8), np.empty(8), np.empty(8), np.empty(8)
-    for n in range(steps):
+    k, y = np.empty((4, 8)), np.empty(8)
+    nodes = (0.0, 0.5, 0.5, 1.0)
+    for n in range(steps):     # one call site of wings_rhs: a quarter of the code to compile
         t = t0 + n * step
         if n >= steps - record:
-            states[n - (steps - record)] = x
-        wings_rhs(t, x, drive, zero, zero, g, act, k1)
+            for i in range(8):
+                states[n - (steps - record), i] = x[i]
         for i in range(8):
-            y[i] = x[i] + 0.5 * step * k1[i]
-        wings_rhs(t + 0.5 * step, y, drive, zero, zero, g, act, k2)
+            y[i] = x[i]
+        for stage in range(4):
+            wings_rhs(t + nodes[stage] * step, y, drive, zero, zero, g, act, k[stage])
+            if stage < 3:
+                for i in range(8):
+                    y[i] = x[i] + nodes[stage + 1] * step * k[stage, i]
         for i in range(8):
-            y[i] = x[i] + 0.5 * step * k2[i]
-        wings_rhs(t + 0.5 * step, y, drive, zero, zero, g, act, k3)
-        for i in range(8):
-            y[i] = x[i] + step * k3[i]
-        wings_rhs(t + step, y, drive, zero, zero, g, act, k4)
-        for i in range(8):
-            x[i] += step / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+            x[i] += step / 6.0 * (k[0, i] + 2.0 * (k[1, i] + k[2, i]) + k[3, i])
     return x
 
 
+@njit(cache=True, error_model="numpy")
+def dynamic_wrench_series(t0, step, states, drive, g, act, out):
+    """:func:`wings_wrench` at ``t0 + i step`` of each state (row i of ``states``), into the
+    rows of ``out``."""
+    zero = np.zeros(3)
+    for i in range(states.shape[0]):
+        wings_wrench(t0 + i * step, states[i], drive, zero, zero, g, act, out[i])
+    return out
+
+
 def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycle=0.0,
-                     frequency=None, cycles=40, steps=4000):
+                     frequency=None, cycles=40, steps=4000, record=1):
     """Drive the wings of ``vehicle`` with the voltage of :func:`pack_drive` on a fixed body,
     from rest, for ``cycles`` wingbeats of ``steps`` Runge–Kutta steps each (the rotation
     stops ring at about 0.7 kHz; at 4000 steps per wingbeat, doubling them changes the mean
-    thrust by 1e-5 of itself). The last wingbeat is returned at every step."""
+    thrust by 1e-5 of itself). The last ``record`` wingbeats (at most ``cycles``) are
+    summarised (mean wrench, stroke, rotation), the last one returned at every step; each
+    mean is the average over the wingbeat's steps (the trapezoidal rule once periodic)."""
+    if not 1 <= record <= cycles:
+        raise ConfigError(f"record = {record}: must lie in [1, cycles = {cycles}]")
     table = flapping_table(vehicle)
     act = pack_actuator(vehicle)
     g = pack_geometry(table)
@@ -249,11 +272,18 @@ def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycl
     drive = pack_drive(0.0, f, voltage, differential=differential, bias=bias,
                        split_cycle=split_cycle)
     step = 1.0 / (f * steps)
-    state = np.empty((steps, 8))
-    integrate(np.zeros(8), drive, g, act, 0.0, step, cycles * steps, steps, state)
-    t = (cycles - 1) / f + np.arange(steps) * step
-    zero = np.zeros(3)
-    wrench = np.array([wings_wrench(ti, xi, drive, zero, zero, g, act, np.empty(6))
-                       for ti, xi in zip(t, state)])
-    amplitude = np.array([np.ptp(state[:, 0]), np.ptp(state[:, 4])])
-    return DynamicResult(t, state, wrench, wrench.mean(0), amplitude)
+    x = np.zeros(8)
+    integrate(x, drive, g, act, 0.0, step, (cycles - record) * steps, 0, np.empty((0, 8)))
+    state, wrench = np.empty((steps, 8)), np.empty((steps, 6))
+    means, angles = np.empty((record, 6)), np.empty((record, 3, 2))
+    for k in range(cycles - record, cycles):
+        t0 = k / f
+        integrate(x, drive, g, act, t0, step, steps, steps, state)
+        dynamic_wrench_series(t0, step, state, drive, g, act, wrench)
+        row = k - (cycles - record)
+        means[row] = wrench.mean(0)
+        phi, psi = state[:, [0, 4]], state[:, [2, 6]]
+        angles[row] = np.ptp(phi, axis=0), 0.5 * (phi.max(0) + phi.min(0)), np.abs(psi).max(0)
+    t = t0 + np.arange(steps) * step
+    return DynamicResult(t, state, wrench, means[-1], angles[-1, 0], means, angles[:, 0],
+                         angles[:, 1], angles[:, 2])
