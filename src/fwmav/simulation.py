@@ -189,11 +189,7 @@ def simulate_sampled(run, rtol, callback=None):
     n_samples = (run.t.size - 1) * per_output
     delay = int(round(sc.sensors.delay * sc.sample_rate))
     atol = absolute_tolerance(run, rtol)
-    p = run.p.copy()
-    p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
-        smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24],
-                         p[gust_offset(p):blocks_start(p[P_GUSTS])]),
-        1.0 / sc.sample_rate, TAYLOR_MAX_ORDER)
+    p = sampled_parameters(run)
     loop, noise = run.loop, measurement_noise(sc, n_samples + 1)
     python = python_controllers(sc, p)
     with compiled_code():
@@ -206,6 +202,18 @@ def simulate_sampled(run, rtol, callback=None):
     if callback is not None:
         callback(t_stop)
     return record(run, states, status, t_stop, stats, signals)
+
+
+def sampled_parameters(run):
+    """A copy of the run's parameters for a sampled-data run: with the span and order of
+    the Taylor polynomial of its smooth disturbance at its sample rate
+    (:func:`fwmav.disturbances.taylor_span`)."""
+    p = run.p.copy()
+    p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
+        smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24],
+                         p[gust_offset(p):blocks_start(p[P_GUSTS])]),
+        1.0 / run.scenario.sample_rate, TAYLOR_MAX_ORDER)
+    return p
 
 
 def absolute_tolerance(run, rtol):

@@ -24,8 +24,8 @@ from ..engine.common import GUARD_BASE, SUCCESS
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, work_size
-from .layout import (P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER,
-                     P_TAYLOR_T0, PLANT_SIZE, gust_offset)
+from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
+                     P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, gust_offset)
 
 
 #: The arrays a sampled-data run carries from sample to sample: the state, the measurement
@@ -206,10 +206,41 @@ def python_outputs(bound, t, y, p):
     """Call each plain-Python controller ``(update, kwargs, axis, at)`` on the measurement
     ``y`` and write its outputs into ``p[P_EXTERNAL + at:]`` (where the loop reads them)."""
     from ..references import sinusoid_axes
-    from .layout import P_EXTERNAL, P_REFERENCE
+    from .layout import P_REFERENCE
     q = y[0:3]
     trig = (np.sin(q[0]), np.cos(q[0]), np.sin(q[1]), np.cos(q[1]), np.sin(q[2]), np.cos(q[2]))
     for update, kwargs, axis, at in bound:
         out, d_hat = update(t, y, trig, sinusoid_axes(t, p, P_REFERENCE, axis), **kwargs)
         p[P_EXTERNAL + at:P_EXTERNAL + at + 3] = out
         p[P_EXTERNAL + at + 3:P_EXTERNAL + at + 6] = d_hat
+
+
+# ---- a loop driven from outside, one sample per call (fwmav.envs) -----------------------
+# The buffers are _buffers(x0, p, n_samples, n_samples, delay): the recorder keeps sample 0.
+
+@njit(cache=True, error_model="numpy")
+def start_driven(period, x0, p, noise, delay, sense, b):
+    """Sample 0 of a loop whose plain-Python controllers are driven from outside: the
+    measurement into ``b.y``. Returns ``t_0 = 0``."""
+    return _measure(0, period, x0, p, noise, delay, sense, b)
+
+
+@njit(cache=True, error_model="numpy")
+def advance_driven(k, command, period, n_samples, x0, p, noise, delay, control, sense, plant,
+                   rhs_held, guard, controller_end, rtol, atol, max_steps, b):
+    """End sample ``k < n_samples`` with ``command`` (6: torques, then forces) as the outputs
+    of the loop's plain-Python controllers (written into ``p[P_EXTERNAL:]``, where the loop
+    reads them), hold it over the period while the plant is integrated (:func:`_advance`),
+    then start sample ``k + 1``: the measurement into ``b.y``.
+
+    Returns ``(status, t)``: ``SUCCESS`` and ``t_{k+1}``, or why and when the run stopped.
+    """
+    for i in range(3):
+        p[P_EXTERNAL + i] = command[i]
+        p[P_EXTERNAL + 6 + i] = command[3 + i]
+    status, t_stop = _control_advance(k, k * period, period, n_samples, n_samples, control,
+                                      plant, rhs_held, guard, p, controller_end, rtol, atol,
+                                      max_steps, b)
+    if status == SUCCESS:
+        _measure(k + 1, period, x0, p, noise, delay, sense, b)
+    return status, t_stop

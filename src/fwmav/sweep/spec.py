@@ -106,7 +106,13 @@ def _grid(parameters):
 
 
 def _random(parameters, samples, seed):
-    rng = np.random.default_rng(seed)
+    return draw(parameters, np.random.default_rng(seed), samples)
+
+
+def draw(parameters, rng, samples=1):
+    """``samples`` points ``{name: value}`` drawn from ``parameters`` (as
+    :meth:`SweepSpec.runs` reads them, :func:`parameter_tables`) with the generator
+    ``rng``: one block of draws per parameter, in their order."""
     draws = {}
     for name, p in parameters.items():     # one block of draws per parameter, in file order
         size = (samples, p["size"]) if p["size"] > 1 else (samples,)
@@ -123,6 +129,20 @@ def _random(parameters, samples, seed):
             v = np.asarray(args, dtype=object)[rng.integers(0, len(args), size)]
         draws[name] = v
     return [{n: _python(draws[n][i]) for n in parameters} for i in range(samples)]
+
+
+def parameter_tables(tables, source="parameters"):
+    """``{field: distribution}`` validated as the ``[parameters."<field>"]`` tables of a
+    sweep file (:class:`fwmav.schema.sweep.Parameter`), in the form :func:`draw` reads."""
+    from ..schema.sweep import Parameter
+    if not isinstance(tables, dict):
+        raise ConfigError(f"{source} must map field names to distributions, e.g. "
+                          f"{{'vehicle.mass': {{'normal': [0.0124, 0.0005]}}}}; got "
+                          f"{type(tables).__name__}")
+    out = {}
+    for name, table in tables.items():
+        out[str(name)] = _parameter(validate(Parameter, table, f'{source} [parameters."{name}"]'))
+    return out
 
 
 def _parameter(table):

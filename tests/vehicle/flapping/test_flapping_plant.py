@@ -67,7 +67,7 @@ def test_the_allocation_makes_the_commanded_thrust_and_torques_at_hover(plant):
 
 def test_kinematic_commands_stay_within_the_limits(plant):
     vehicle, values = plant
-    stroke, split = values["limits"]
+    stroke, split, _ = values["limits"]
     for u in (np.array([1.0, -1.0, 1.0, 0, 0, -10.0]), np.array([-1.0, 1.0, -1.0, 0, 0, 5.0])):
         amplitude, differential, bias, s = allocate(u, values["hover"], values["inverse"],
                                                     np.asarray(values["limits"], float))

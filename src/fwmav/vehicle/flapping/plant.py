@@ -11,6 +11,10 @@ kinematics and flies them (docs/flapping-model.md, docs/paper-notes.md "Flapping
    wingbeat-mean wrench when the run is built: ``k = k_h + B⁻¹ (y − y_h)``. The forces
    ``u_x``, ``u_y`` cannot be made and are ignored: a position controller for this plant
    tilts the thrust instead (:mod:`fwmav.controllers.thrust_vector`).
+   With ``[plant] commands = "kinematics"`` there is no allocation: the first four applied
+   inputs are the kinematic commands themselves, ``u = (Φ, ΔΦ, φ0, s, ·, ·)`` (rad, rad,
+   rad, 1; the last two unused), for a controller that commands the wings directly (a
+   learning agent's policy, :mod:`fwmav.envs`).
 2. **Limits.** The split cycle is held within ``±split_cycle_limit``, the bias within half
    the stroke limit, and each wing's stroke ``|φ0| + Φ_w/2`` within the stroke limit (the
    amplitude gives way first, the attitude commands last).
@@ -23,6 +27,8 @@ kinematics and flies them (docs/flapping-model.md, docs/paper-notes.md "Flapping
    rate (:func:`~.tethered.cycle_mean`), the averaged model the paper's kind of design
    assumes.
 """
+from typing import Literal
+
 import numpy as np
 from pydantic import Field
 
@@ -42,6 +48,11 @@ class FlappingTable(Table):
     split_cycle_limit: float = Field(0.15, gt=0, lt=0.5,
                                      description="largest |split cycle| the allocation "
                                                  "commands (Flappy: 0.15)")
+    commands: Literal["wrench", "kinematics"] = Field(
+        "wrench", description="what the applied inputs are: wrench, the torques and forces "
+                              "the allocation turns into kinematics; kinematics, the "
+                              "amplitude, differential, bias and split cycle (Φ, ΔΦ, φ0, s) "
+                              "in the first four inputs")
     panels: int = Field(8, ge=1, le=256,
                         description="flapping-averaged: Gauss-Legendre panels (4 nodes) per "
                                     "piece of the wingbeat for its mean")
@@ -61,6 +72,14 @@ def allocate(u, hover, inverse, limits):
     d0, d1, d2, d3 = -u[5] - hover[4], u[0] - hover[5], u[1] - hover[6], u[2] - hover[7]
     k0, k1 = _row(hover, inverse, 0, d0, d1, d2, d3), _row(hover, inverse, 1, d0, d1, d2, d3)
     k2, k3 = _row(hover, inverse, 2, d0, d1, d2, d3), _row(hover, inverse, 3, d0, d1, d2, d3)
+    return within_limits(k0, k1, k2, k3, limits)
+
+
+@compiled
+def within_limits(k0, k1, k2, k3, limits):
+    """The kinematic commands ``(Φ, ΔΦ, φ0, s)`` held within the limits ``(stroke limit,
+    split-cycle limit)``: the split cycle and the bias clipped, then each wing's stroke
+    ``|φ0| + Φ_w/2`` within the stroke limit, the amplitude giving way first."""
     stroke = limits[0]
     split = min(max(k3, -limits[1]), limits[1])
     bias = min(max(k2, -0.5 * stroke), 0.5 * stroke)
@@ -72,8 +91,12 @@ def allocate(u, hover, inverse, limits):
 
 @compiled
 def _wingbeat(t, u, rotation, hover, inverse, limits, cycle):
-    """The wingbeat in progress at ``t`` for the applied inputs ``u``, into ``cycle``."""
-    amplitude, differential, bias, split = allocate(u, hover, inverse, limits)
+    """The wingbeat in progress at ``t`` for the applied inputs ``u``, into ``cycle``: the
+    allocation's kinematics, or ``u[0:4]`` themselves if ``limits[2]`` (kinematics)."""
+    if limits[2] > 0.0:
+        amplitude, differential, bias, split = within_limits(u[0], u[1], u[2], u[3], limits)
+    else:
+        amplitude, differential, bias, split = allocate(u, hover, inverse, limits)
     f = rotation[3]
     cycle[C_START] = np.floor(t * f) / f
     cycle[C_FREQUENCY] = f
@@ -126,7 +149,8 @@ class FlappingWings(Plant):
         "rotation": Param(5, "ψm (rad), C, δ (rad), f (Hz), quadrature panels"),
         "hover": Param(8, "hover commands (Φ_h, 0, 0, 0) and outputs y_h = (T, Mx, My, Mz)"),
         "inverse": Param((4, 4), "B⁻¹: kinematic commands per (T, Mx, My, Mz)"),
-        "limits": Param(2, "stroke limit (rad), split-cycle limit"),
+        "limits": Param(3, "stroke limit (rad), split-cycle limit, 1 if the inputs are the "
+                           "kinematic commands (else 0)"),
     }
     scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
                "wrench": Param(6, "the wings' wrench")}
@@ -154,7 +178,8 @@ class FlappingWings(Plant):
                              table.panels],
                 "hover": np.concatenate([[alloc.hover_amplitude, 0.0, 0.0, 0.0], y_h]),
                 "inverse": np.linalg.inv(alloc.sensitivity),
-                "limits": [wings.stroke_limit, table.split_cycle_limit]}
+                "limits": [wings.stroke_limit, table.split_cycle_limit,
+                           1.0 if table.commands == "kinematics" else 0.0]}
 
 
 class AveragedFlapping(FlappingWings):

@@ -1,0 +1,42 @@
+"""gymnasium environments on fwmav's closed loops (needs the ``gym`` extra).
+
+Importing this module registers
+
+- ``fwmav/Hover-v0``: hold the origin from a random offset;
+- ``fwmav/Track-v0``: follow the references (78)-(79);
+
+each on the averaged rigid body or on the flapping plant (``plant="rigid"`` or
+``"flapping"``)::
+
+    import gymnasium
+    import fwmav.envs
+    env = gymnasium.make("fwmav/Hover-v0", plant="flapping")
+
+or, without the import, ``gymnasium.make("fwmav.envs:fwmav/Hover-v0")`` (gymnasium imports
+the module named before the colon). Spaces, rewards, terminations and randomisation:
+docs/envs.md; the classes: :class:`~.env.FwmavEnv`, :class:`~.tasks.Reward`,
+:class:`~.baseline.ModelBasedPolicy`.
+"""
+try:
+    import gymnasium
+except ImportError as exc:          # pragma: no cover - the base install has no gymnasium
+    raise ImportError("fwmav.envs needs gymnasium: pip install 'fwmav[gym]'") from exc
+
+from .env import FwmavEnv, make_env
+from .tasks import Reward
+
+#: The registered ids and the task of each.
+IDS = {"fwmav/Hover-v0": "hover", "fwmav/Track-v0": "track"}
+
+
+def register():
+    """Register :data:`IDS` with gymnasium (again if they were removed)."""
+    for env_id, task in IDS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point="fwmav.envs.env:FwmavEnv",
+                               kwargs={"task": task})
+
+
+register()
+
+__all__ = ["FwmavEnv", "IDS", "Reward", "make_env", "register"]
