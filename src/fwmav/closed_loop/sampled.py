@@ -219,28 +219,26 @@ def python_outputs(bound, t, y, p):
 # The buffers are _buffers(x0, p, n_samples, n_samples, delay): the recorder keeps sample 0.
 
 @njit(cache=True, error_model="numpy")
-def start_driven(period, x0, p, noise, delay, sense, b):
-    """Sample 0 of a loop whose plain-Python controllers are driven from outside: the
-    measurement into ``b.y``. Returns ``t_0 = 0``."""
-    return _measure(0, period, x0, p, noise, delay, sense, b)
+def drive(k, command, period, n_samples, x0, p, noise, delay, control, sense, plant, rhs_held,
+          guard, controller_end, rtol, atol, max_steps, b):
+    """One sample of a loop whose plain-Python controllers are driven from outside.
 
+    ``k = -1`` starts the run: the measurement of sample 0 into ``b.y``. ``0 <= k <
+    n_samples`` ends sample ``k`` with ``command`` (6: torques, then forces) as the outputs
+    of those controllers (written into ``p[P_EXTERNAL:]``, where the loop reads them), holds
+    it over the period while the plant is integrated (:func:`_advance`), then starts sample
+    ``k + 1``: its measurement into ``b.y``.
 
-@njit(cache=True, error_model="numpy")
-def advance_driven(k, command, period, n_samples, x0, p, noise, delay, control, sense, plant,
-                   rhs_held, guard, controller_end, rtol, atol, max_steps, b):
-    """End sample ``k < n_samples`` with ``command`` (6: torques, then forces) as the outputs
-    of the loop's plain-Python controllers (written into ``p[P_EXTERNAL:]``, where the loop
-    reads them), hold it over the period while the plant is integrated (:func:`_advance`),
-    then start sample ``k + 1``: the measurement into ``b.y``.
-
-    Returns ``(status, t)``: ``SUCCESS`` and ``t_{k+1}``, or why and when the run stopped.
+    Returns ``(status, t)``: ``SUCCESS`` and the time of the new sample, or why and when the
+    run stopped.
     """
-    for i in range(3):
-        p[P_EXTERNAL + i] = command[i]
-        p[P_EXTERNAL + 6 + i] = command[3 + i]
-    status, t_stop = _control_advance(k, k * period, period, n_samples, n_samples, control,
-                                      plant, rhs_held, guard, p, controller_end, rtol, atol,
-                                      max_steps, b)
-    if status == SUCCESS:
-        _measure(k + 1, period, x0, p, noise, delay, sense, b)
-    return status, t_stop
+    if k >= 0:
+        for i in range(3):
+            p[P_EXTERNAL + i] = command[i]
+            p[P_EXTERNAL + 6 + i] = command[3 + i]
+        status, t_stop = _control_advance(k, k * period, period, n_samples, n_samples, control,
+                                          plant, rhs_held, guard, p, controller_end, rtol, atol,
+                                          max_steps, b)
+        if status != SUCCESS:
+            return status, t_stop
+    return SUCCESS, _measure(k + 1, period, x0, p, noise, delay, sense, b)

@@ -12,13 +12,15 @@ typing its arguments again (:func:`fwmav.closed_loop.sampled._entry`).
 
 This module needs no gymnasium; :mod:`fwmav.envs.env` wraps it.
 """
+import functools
+
 import numpy as np
-from numba import njit
+from numba import cfunc, njit
 
 from ..closed_loop import dynamics
 from ..closed_loop.control import reference
 from ..closed_loop.layout import PLANT_SIZE
-from ..closed_loop.sampled import _buffers, _entry, advance_driven, start_driven
+from ..closed_loop.sampled import _buffers, _entry, drive
 from ..engine.common import SUCCESS
 from ..interrupt import compiled_code
 
@@ -31,6 +33,17 @@ OBSERVATION_NAMES = (
 OBSERVATION_SIZE = len(OBSERVATION_NAMES)
 #: Integrator steps allowed per sample period.
 MAX_STEPS = 100_000
+
+
+@functools.cache
+def not_recorded():
+    """In the place of the loop's plant for the recorder (``plant()``, which the sampled-data
+    driver evaluates at the recorded samples): an episode records nothing, and a loop's
+    plant compiled once more for it would only cost time. It writes nothing (``sig`` holds
+    the command the driver holds next)."""
+    def evaluate(t, x, p, dx, sig, work):
+        pass
+    return cfunc(dynamics.EVALUATE_SIGNATURE, cache=True, error_model="numpy")(evaluate)
 
 
 @njit(cache=True, error_model="numpy")
@@ -54,19 +67,12 @@ def _observe(t, p, y, x, obs, err):
 
 
 @njit(cache=True, error_model="numpy")
-def reset_episode(period, x0, p, noise, delay, sense, b, obs, err):
-    """Sample 0: the observation and the true errors. Returns ``(|e_q|², |e_p|²)``."""
-    t = start_driven(period, x0, p, noise, delay, sense, b)
-    return _observe(t, p, b.y, b.x, obs, err)
-
-
-@njit(cache=True, error_model="numpy")
 def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noise, delay,
                  control, sense, plant, rhs_held, guard, controller_end, rtol, atol,
                  max_steps, b, obs, err):
     """Step ``k``: the command ``hover + scale ⊙ clip(action, −1, 1)`` (the first
     ``action.size`` of the six, the others at hover) held over the period, then the
-    observation and true errors at ``t_{k+1}``.
+    observation and true errors at ``t_{k+1}``; ``k = -1``: the observation at ``t_0``.
 
     Returns ``(status, t, |e_q|², |e_p|², mean of the clipped action squared)``.
     """
@@ -78,9 +84,8 @@ def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noi
             command[i] += scale[i] * a
             effort += a * a
     effort /= action.size
-    status, t = advance_driven(k, command, period, n_samples, x0, p, noise, delay, control,
-                               sense, plant, rhs_held, guard, controller_end, rtol, atol,
-                               max_steps, b)
+    status, t = drive(k, command, period, n_samples, x0, p, noise, delay, control, sense,
+                      plant, rhs_held, guard, controller_end, rtol, atol, max_steps, b)
     if status != SUCCESS:
         return status, t, np.nan, np.nan, effort
     eq, ep = _observe(t, p, b.y, b.x, obs, err)
@@ -112,7 +117,7 @@ class Episode:
         self.delay = int(round(sc.sensors.delay * sc.sample_rate))
         self.p, self.noise, self.x0 = p, noise, run.x0
         loop = run.loop
-        self.functions = (loop.control(), loop.sense(), loop.plant(), loop.held_rhs(),
+        self.functions = (loop.control(), loop.sense(), not_recorded(), loop.held_rhs(),
                           dynamics.guard)
         self.controller_end = run.controller_end
         self.rtol, self.atol = float(rtol), absolute_tolerance(run, rtol)
@@ -140,17 +145,18 @@ class Episode:
         return entry(*args)
 
     def start(self):
-        """Sample 0; returns ``(|e_q|², |e_p|²)`` (observation in ``obs``, errors in ``err``)."""
-        control, sense, plant, rhs_held, guard = self.functions
-        return self._call(reset_episode, (self.period, self.x0, self.p, self.noise, self.delay,
-                                          sense, self.b, self.obs, self.err))
+        """Sample 0; see :func:`step_episode` (observation in ``obs``, errors in ``err``)."""
+        return self._step(-1, np.zeros(1))
 
     def step(self, action):
         """One period under ``action`` (float64, C-contiguous); see :func:`step_episode`."""
-        control, sense, plant, rhs_held, guard = self.functions
-        out = self._call(step_episode, (
-            self.k, action, self.hover, self.scale, self.command, self.period, self.n_samples,
-            self.x0, self.p, self.noise, self.delay, control, sense, plant, rhs_held, guard,
-            self.controller_end, self.rtol, self.atol, MAX_STEPS, self.b, self.obs, self.err))
+        out = self._step(self.k, action)
         self.k += 1
         return out
+
+    def _step(self, k, action):
+        control, sense, plant, rhs_held, guard = self.functions
+        return self._call(step_episode, (
+            k, action, self.hover, self.scale, self.command, self.period, self.n_samples,
+            self.x0, self.p, self.noise, self.delay, control, sense, plant, rhs_held, guard,
+            self.controller_end, self.rtol, self.atol, MAX_STEPS, self.b, self.obs, self.err))

@@ -119,3 +119,28 @@ def test_the_paper_s_kind_of_trajectory_is_tracked_on_both_plants():
         for axis in ("x", "y", "z"):       # of a 0.1 m sinusoid
             assert np.sqrt(np.mean(result[f"e_{axis}"][late] ** 2)) < 0.01
         assert np.sqrt(np.mean(result["e_yaw"][late] ** 2)) < 0.03      # of 0.2 rad
+
+
+def test_with_kinematic_commands_the_wings_fly_the_inputs_as_the_allocation_would(plant):
+    vehicle, values = plant
+    args = _args(values)
+    kinematic = np.asarray(values["limits"], float).copy()
+    kinematic[2] = 1.0                                    # [plant] commands = "kinematics"
+    x = np.zeros(12)
+    x[3:6], x[9:12] = [0.5, -0.3, 0.2], [0.1, 0.0, -0.2]
+    trig = euler_trig(x[0:3])
+    for u in (np.array([2e-4, -1e-4, 5e-5, 0, 0, -0.13]),
+              np.array([1.0, -1.0, 1.0, 0, 0, -10.0])):
+        k = allocate(u, values["hover"], values["inverse"], args[4])
+        for t in (0.003, 0.017):
+            by_allocation = flapping_wrench(t, x, trig, u, *args)
+            direct = flapping_wrench(t, x, trig, np.array([*k, 0.0, 0.0]), *args[:4], kinematic,
+                                     *args[5:])
+            np.testing.assert_array_equal(np.ravel(direct), np.ravel(by_allocation))
+    # beyond the limits the direct commands are held within them as well
+    far = flapping_wrench(0.01, x, trig, np.array([9.0, 9.0, 9.0, 9.0, 0, 0]), *args[:4],
+                          kinematic, *args[5:])
+    assert np.all(np.isfinite(np.ravel(far)))
+    cycle, stroke = args[5], values["limits"][0]
+    for base in (C_LEFT, C_RIGHT):
+        assert abs(cycle[base + W_BIAS]) + 0.5 * cycle[base + W_AMPLITUDE] <= stroke + 1e-12

@@ -1,0 +1,135 @@
+"""Environment steps per second on one core, against the same loop run compiled.
+
+A step of :class:`fwmav.envs.FwmavEnv` is one sample of a scenario's sampled-data loop,
+entered from Python: the action in, the period integrated, the observation, reward and
+``info`` out. The baseline, timed in the same run, is the same loop driven by the compiled
+driver :func:`fwmav.closed_loop.sampled.run_sampled` over as many samples, with the same
+noise, holding the same command; the ratio is what stepping from Python costs. Cases:
+
+1. ``rigid, at rest``: hover on the realistic rigid body (1 kHz, noise, delay, actuator lag)
+   from the origin, no disturbance, the hover action: the cheapest period, where the
+   overhead shows most. The env's last state must equal the driver's.
+2. ``rigid, baseline policy``: the realistic hover from a random offset under the
+   scenario's disturbances, the paper's model-based controller as a Python policy
+   (:class:`fwmav.envs.baseline.ModelBasedPolicy`), against ``realistic-model-based``
+   itself (its controllers compiled into the loop) over the same horizon.
+3. ``flapping, at rest``: the flapping wings, one wingbeat a step, the hover kinematics.
+
+CPU time of this process (one core), best of ``--repeat``; resets are outside the timed
+steps and timed on their own. Usage::
+
+    python benchmarks/bench_envs.py [--seconds 2] [--repeat 5]
+"""
+import argparse
+import time
+
+import gymnasium
+import numpy as np
+
+from fwmav.closed_loop import dynamics
+from fwmav.closed_loop.layout import P_EXTERNAL
+from fwmav.closed_loop.sampled import run_sampled
+from fwmav.envs import FwmavEnv  # (and registers the ids)
+from fwmav.envs.baseline import ModelBasedPolicy
+from fwmav.envs.episode import MAX_STEPS
+from fwmav.interrupt import compiled_code
+from fwmav.scenarios.model import load_scenario
+from fwmav.simulation import absolute_tolerance, build_run, measurement_noise, sampled_parameters
+
+AT_REST = {"disturbance.attitude.amplitude": 0.0, "disturbance.position.amplitude": 0.0,
+           "disturbance.attitude.step.size": 0.0, "disturbance.attitude.gust.std": 0.0,
+           "disturbance.position.gust.std": 0.0}
+ORIGIN = {"initial.attitude": {"values": [[0.0, 0.0, 0.0]]},
+          "initial.position": {"values": [[0.0, 0.0, 0.0]]}}
+
+
+def env_steps(env, policy, repeat, seed=0):
+    """Best CPU time per step (s) over ``repeat`` episodes, and per reset."""
+    best, resets = np.inf, np.inf
+    for r in range(repeat):
+        t0 = time.process_time()
+        obs, _ = env.reset(seed=seed)
+        resets = min(resets, time.process_time() - t0)
+        if hasattr(policy, "reset"):
+            policy.reset()
+        steps, done = 0, False
+        t0 = time.process_time()
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy(obs))
+            steps, done = steps + 1, terminated or truncated
+        best = min(best, (time.process_time() - t0) / steps)
+    return best, resets, steps, info
+
+
+def driver(run, p, noise, n, rtol):
+    """``run_sampled`` over ``n`` samples of ``run``'s loop; returns (CPU s per sample, last
+    state)."""
+    loop, sc = run.loop, run.scenario
+    delay = int(round(sc.sensors.delay * sc.sample_rate))
+    args = (loop.control(), loop.sense(), loop.plant(), loop.held_rhs(),
+            dynamics.guard, run.x0, None, 1.0 / sc.sample_rate, n, n,
+            noise, delay, run.controller_end, rtol, absolute_tolerance(run, rtol), MAX_STEPS)
+    with compiled_code():
+        run_sampled(*args[:6], p.copy(), *args[7:])          # compiled before it is timed
+        t0 = time.process_time()
+        X, _, status, _, _ = run_sampled(*args[:6], p.copy(), *args[7:])
+        spent = time.process_time() - t0
+    assert status == 0, status
+    return spent / n, X[-1]
+
+
+def at_rest(plant, seconds, repeat):
+    """Case 1 or 3: the env holding hover against the driver holding the same command."""
+    kwargs = dict(overrides=AT_REST if plant == "rigid" else None, randomize=ORIGIN,
+                  duration=seconds)
+    env = FwmavEnv("hover", plant, **kwargs)
+    zero = np.zeros(len(env.action_names), dtype=np.float32)
+    per_step, per_reset, steps, info = env_steps(env, lambda obs: zero, repeat)
+    wrapped = gymnasium.make("fwmav/Hover-v0", plant=plant, **kwargs)
+    per_wrapped = env_steps(wrapped, lambda obs: zero, repeat)[0]
+    env.reset(seed=0)
+    episode = env.unwrapped._episode
+    p = episode.p.copy()
+    p[P_EXTERNAL:P_EXTERNAL + 3] = env.actions.hover[0:3]
+    p[P_EXTERNAL + 6:P_EXTERNAL + 9] = env.actions.hover[3:6]
+    run = env.source.draw(np.random.default_rng(0))[2]
+    per_sample, last = driver(run, p, episode.noise, steps, env.rtol)
+    assert np.array_equal(last[:12], info["state"]), "the env and the driver differ"
+    return per_step, per_wrapped, per_reset, per_sample, steps
+
+
+def with_policy(seconds, repeat):
+    """Case 2: the baseline policy through the env against the scenario's compiled loop."""
+    env = FwmavEnv("hover", duration=seconds)
+    per_step, per_reset, steps, info = env_steps(env, ModelBasedPolicy(env), repeat, seed=1)
+    assert info["outcome"] == "ok", info
+    scenario = load_scenario("realistic-model-based", env.source.overrides)
+    run = build_run(scenario, env.vehicle)
+    noise = measurement_noise(scenario, steps + 1)
+    per_sample, _ = driver(run, sampled_parameters(run), noise, steps, env.rtol)
+    return per_step, per_reset, per_sample, steps
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=2.0, help="simulated s per episode")
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    rows = []
+    step, wrapped, reset, sample, n = at_rest("rigid", args.seconds, args.repeat)
+    rows.append(("rigid, at rest (raw env)", n, step, sample, reset))
+    rows.append(("rigid, at rest (gymnasium.make)", n, wrapped, sample, reset))
+    step, reset, sample, n = with_policy(args.seconds, args.repeat)
+    rows.append(("rigid, baseline policy", n, step, sample, reset))
+    step, wrapped, reset, sample, n = at_rest("flapping", args.seconds, max(1, args.repeat // 2))
+    rows.append(("flapping, at rest (raw env)", n, step, sample, reset))
+    print(f"CPU time per step, best of {args.repeat}; {args.seconds:g} s episodes")
+    print(f"{'case':34}{'steps':>7}{'env steps/s':>13}{'driver samples/s':>18}"
+          f"{'ratio':>8}{'reset ms':>10}")
+    for name, n, step, sample, reset in rows:
+        print(f"{name:34}{n:7d}{1 / step:13.0f}{1 / sample:18.0f}{step / sample:8.2f}"
+              f"{reset * 1e3:10.2f}")
+
+
+if __name__ == "__main__":
+    main()
