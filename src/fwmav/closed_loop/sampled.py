@@ -80,14 +80,18 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
         then ``status, t_stop, stats``.
     """
     b = _buffers(x0, p, n_samples, per_output, delay)
-    for k in range(n_samples + 1):
-        t = _measure(k, period, x0, p, noise, delay, sense, b)
-        control(t, b.y, b.x, p, b.dx, b.sig, b.work)
-        status, t_stop = _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard,
-                                  p, controller_end, rtol, atol, max_steps, b)
-        if status != SUCCESS or k == n_samples:
+    compiled = np.empty(0)          # no outputs of plain-Python controllers to write
+    for k in range(-1, n_samples):
+        status, t_stop = drive(k, compiled, period, n_samples, per_output, x0, p, noise, delay,
+                               control, sense, plant, rhs_held, guard, controller_end, rtol,
+                               atol, max_steps, b)
+        if status != SUCCESS:
             return b.X, b.S, status, t_stop, b.stats
-    return b.X, b.S, SUCCESS, n_samples * period, b.stats
+    # the last sample: its controllers, for the recorded signals
+    status, t_stop = _control_advance(n_samples, t_stop, period, n_samples, per_output, control,
+                                      plant, rhs_held, guard, p, controller_end, rtol, atol,
+                                      max_steps, b)
+    return b.X, b.S, status, t_stop, b.stats
 
 
 @njit(cache=True, error_model="numpy")
@@ -215,28 +219,29 @@ def python_outputs(bound, t, y, p):
         p[P_EXTERNAL + at + 3:P_EXTERNAL + at + 6] = d_hat
 
 
-# ---- a loop driven from outside, one sample per call (fwmav.envs) -----------------------
-# The buffers are _buffers(x0, p, n_samples, n_samples, delay): the recorder keeps sample 0.
+# ---- one sample: what run_sampled repeats, and fwmav.envs calls from Python -------------
 
 @njit(cache=True, error_model="numpy")
-def drive(k, command, period, n_samples, x0, p, noise, delay, control, sense, plant, rhs_held,
-          guard, controller_end, rtol, atol, max_steps, b):
-    """One sample of a loop whose plain-Python controllers are driven from outside.
+def drive(k, command, period, n_samples, per_output, x0, p, noise, delay, control, sense,
+          plant, rhs_held, guard, controller_end, rtol, atol, max_steps, b):
+    """One sample of the loop: ``k = -1`` starts the run, the measurement of sample 0 into
+    ``b.y``; ``0 <= k < n_samples`` ends sample ``k`` — the controllers, the record if due,
+    the command held over the period while the plant is integrated (:func:`_control_advance`)
+    — and starts sample ``k + 1``: its measurement into ``b.y``.
 
-    ``k = -1`` starts the run: the measurement of sample 0 into ``b.y``. ``0 <= k <
-    n_samples`` ends sample ``k`` with ``command`` (6: torques, then forces) as the outputs
-    of those controllers (written into ``p[P_EXTERNAL:]``, where the loop reads them), holds
-    it over the period while the plant is integrated (:func:`_advance`), then starts sample
-    ``k + 1``: its measurement into ``b.y``.
+    ``command`` (6: torques, then forces), if not empty, is first written into
+    ``p[P_EXTERNAL:]`` as the outputs of the loop's plain-Python controllers, where the loop
+    reads them: a loop driven from outside (:mod:`fwmav.envs`).
 
     Returns ``(status, t)``: ``SUCCESS`` and the time of the new sample, or why and when the
     run stopped.
     """
     if k >= 0:
-        for i in range(3):
-            p[P_EXTERNAL + i] = command[i]
-            p[P_EXTERNAL + 6 + i] = command[3 + i]
-        status, t_stop = _control_advance(k, k * period, period, n_samples, n_samples, control,
+        if command.size == 6:
+            for i in range(3):
+                p[P_EXTERNAL + i] = command[i]
+                p[P_EXTERNAL + 6 + i] = command[3 + i]
+        status, t_stop = _control_advance(k, k * period, period, n_samples, per_output, control,
                                           plant, rhs_held, guard, p, controller_end, rtol, atol,
                                           max_steps, b)
         if status != SUCCESS:

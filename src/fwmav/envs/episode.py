@@ -84,8 +84,8 @@ def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noi
             command[i] += scale[i] * a
             effort += a * a
     effort /= action.size
-    status, t = drive(k, command, period, n_samples, x0, p, noise, delay, control, sense,
-                      plant, rhs_held, guard, controller_end, rtol, atol, max_steps, b)
+    status, t = drive(k, command, period, n_samples, n_samples, x0, p, noise, delay, control,
+                      sense, plant, rhs_held, guard, controller_end, rtol, atol, max_steps, b)
     if status != SUCCESS:
         return status, t, np.nan, np.nan, effort
     eq, ep = _observe(t, p, b.y, b.x, obs, err)
