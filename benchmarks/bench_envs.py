@@ -61,9 +61,9 @@ def env_steps(env, policy, repeat, seed=0):
     return best, resets, steps, info
 
 
-def driver(run, p, noise, n, rtol):
-    """``run_sampled`` over ``n`` samples of ``run``'s loop; returns (CPU s per sample, last
-    state)."""
+def driver(run, p, noise, n, rtol, repeat):
+    """``run_sampled`` over ``n`` samples of ``run``'s loop; returns (best CPU s per sample,
+    last state)."""
     loop, sc = run.loop, run.scenario
     delay = int(round(sc.sensors.delay * sc.sample_rate))
     args = (loop.control(), loop.sense(), loop.plant(), loop.held_rhs(),
@@ -71,9 +71,12 @@ def driver(run, p, noise, n, rtol):
             noise, delay, run.controller_end, rtol, absolute_tolerance(run, rtol), MAX_STEPS)
     with compiled_code():
         run_sampled(*args[:6], p.copy(), *args[7:])          # compiled before it is timed
-        t0 = time.process_time()
-        X, _, status, _, _ = run_sampled(*args[:6], p.copy(), *args[7:])
-        spent = time.process_time() - t0
+        spent = np.inf
+        for _ in range(repeat):
+            q = p.copy()
+            t0 = time.process_time()
+            X, _, status, _, _ = run_sampled(*args[:6], q, *args[7:])
+            spent = min(spent, time.process_time() - t0)
     assert status == 0, status
     return spent / n, X[-1]
 
@@ -93,7 +96,7 @@ def at_rest(plant, seconds, repeat):
     p[P_EXTERNAL:P_EXTERNAL + 3] = env.actions.hover[0:3]
     p[P_EXTERNAL + 6:P_EXTERNAL + 9] = env.actions.hover[3:6]
     run = env.source.draw(np.random.default_rng(0))[2]
-    per_sample, last = driver(run, p, episode.noise, steps, env.rtol)
+    per_sample, last = driver(run, p, episode.noise, steps, env.rtol, repeat)
     assert np.array_equal(last[:12], info["state"]), "the env and the driver differ"
     return per_step, per_wrapped, per_reset, per_sample, steps
 
@@ -106,7 +109,7 @@ def with_policy(seconds, repeat):
     scenario = load_scenario("realistic-model-based", env.source.overrides)
     run = build_run(scenario, env.vehicle)
     noise = measurement_noise(scenario, steps + 1)
-    per_sample, _ = driver(run, sampled_parameters(run), noise, steps, env.rtol)
+    per_sample, _ = driver(run, sampled_parameters(run), noise, steps, env.rtol, repeat)
     return per_step, per_reset, per_sample, steps
 
 

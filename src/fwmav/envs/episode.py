@@ -12,8 +12,6 @@ typing its arguments again (:func:`fwmav.closed_loop.sampled._entry`).
 
 This module needs no gymnasium; :mod:`fwmav.envs.env` wraps it.
 """
-import functools
-
 import numpy as np
 from numba import cfunc, njit
 
@@ -35,15 +33,15 @@ OBSERVATION_SIZE = len(OBSERVATION_NAMES)
 MAX_STEPS = 100_000
 
 
-@functools.cache
-def not_recorded():
-    """In the place of the loop's plant for the recorder (``plant()``, which the sampled-data
-    driver evaluates at the recorded samples): an episode records nothing, and a loop's
-    plant compiled once more for it would only cost time. It writes nothing (``sig`` holds
-    the command the driver holds next)."""
-    def evaluate(t, x, p, dx, sig, work):
-        pass
-    return cfunc(dynamics.EVALUATE_SIGNATURE, cache=True, error_model="numpy")(evaluate)
+def _not_recorded(t, x, p, dx, sig, work):
+    pass
+
+
+#: In the place of the loop's plant for the recorder (``plant()``, which the sampled-data
+#: driver evaluates at the recorded samples): an episode records nothing, and the loop's plant
+#: compiled once more for it would only cost time. It writes nothing (``sig`` holds the
+#: command the driver holds next).
+NOT_RECORDED = cfunc(dynamics.EVALUATE_SIGNATURE, cache=True, error_model="numpy")(_not_recorded)
 
 
 @njit(cache=True, error_model="numpy")
@@ -117,7 +115,7 @@ class Episode:
         self.delay = int(round(sc.sensors.delay * sc.sample_rate))
         self.p, self.noise, self.x0 = p, noise, run.x0
         loop = run.loop
-        self.functions = (loop.control(), loop.sense(), not_recorded(), loop.held_rhs(),
+        self.functions = (loop.control(), loop.sense(), NOT_RECORDED, loop.held_rhs(),
                           dynamics.guard)
         self.controller_end = run.controller_end
         self.rtol, self.atol = float(rtol), absolute_tolerance(run, rtol)
