@@ -13,6 +13,10 @@ draws — compute the command and the rates of its own states
   discretisation an embedded implementation of the paper's observers would run.
 
 The output-feedback controller still receives the (measured) angles only.
+
+One sample is :func:`drive`: :func:`run_sampled` repeats it in compiled code, and a loop
+driven from outside (the gymnasium environments, :mod:`fwmav.envs`) calls it from Python,
+once per step, with the command of its plain-Python controllers.
 """
 from collections import namedtuple
 

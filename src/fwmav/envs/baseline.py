@@ -50,7 +50,7 @@ class ModelBasedPolicy:
         run = build_run(scenario, env.vehicle)
         self._run, self._x, self._p = run, run.x0.copy(), run.p.copy()
         self._dx = np.zeros(run.x0.size)
-        self._control = run.loop.control_values
+        self._control, self._entry = run.loop.control_values, None
         self._allocation = None
         if env.plant == "flapping":
             from ..closed_loop.build import component_context
@@ -66,8 +66,14 @@ class ModelBasedPolicy:
         if self._run is None:
             self._start(obs)
         y = np.array(obs[0:PLANT_SIZE], dtype=float)
-        with compiled_code():
-            u, _ = self._control(self._k * self.env.period, y, self._x, self._p, self._dx)
+        args = (self._k * self.env.period, y, self._x, self._p, self._dx)
+        if self._entry is None:     # then its compiled entry point, without typing again
+            from ..closed_loop.sampled import _entry
+            with compiled_code():
+                u, _ = self._control(*args)
+            self._entry = _entry(self._control, args)
+        else:
+            u, _ = self._entry(*args)
         end = self._run.controller_end
         self._x[PLANT_SIZE:end] += self.env.period * self._dx[PLANT_SIZE:end]
         self._k += 1

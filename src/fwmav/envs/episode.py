@@ -10,7 +10,7 @@ command, the period, the next measurement made the observation, and the true tra
 errors the reward needs. It is called through its compiled entry point, without numba
 typing its arguments again (:func:`fwmav.closed_loop.sampled._entry`).
 
-This module needs no gymnasium; :mod:`fwmav.envs.env` wraps it.
+Nothing here uses gymnasium; :mod:`fwmav.envs.env` wraps it.
 """
 import numpy as np
 from numba import cfunc, njit
@@ -66,11 +66,14 @@ def _observe(t, p, y, x, obs, err):
 
 @njit(cache=True, error_model="numpy")
 def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noise, delay,
-                 control, sense, plant, rhs_held, guard, controller_end, rtol, atol,
+                 controls, senses, plants, rhs_helds, guard, controller_end, rtol, atol,
                  max_steps, b, obs, err):
     """Step ``k``: the command ``hover + scale ⊙ clip(action, −1, 1)`` (the first
     ``action.size`` of the six, the others at hover) held over the period, then the
     observation and true errors at ``t_{k+1}``; ``k = -1``: the observation at ``t_0``.
+
+    The loop's compiled functions come in typed lists of one (:func:`held`): numba unboxes
+    such a list in about 1 µs, a compiled function passed itself in about 10.
 
     Returns ``(status, t, |e_q|², |e_p|², mean of the clipped action squared)``.
     """
@@ -82,12 +85,22 @@ def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noi
             command[i] += scale[i] * a
             effort += a * a
     effort /= action.size
-    status, t = drive(k, command, period, n_samples, n_samples, x0, p, noise, delay, control,
-                      sense, plant, rhs_held, guard, controller_end, rtol, atol, max_steps, b)
+    status, t = drive(k, command, period, n_samples, n_samples, x0, p, noise, delay,
+                      controls[0], senses[0], plants[0], rhs_helds[0], guard, controller_end,
+                      rtol, atol, max_steps, b)
     if status != SUCCESS:
         return status, t, np.nan, np.nan, effort
     eq, ep = _observe(t, p, b.y, b.x, obs, err)
     return status, t, eq, ep, effort
+
+
+def held(function, signature):
+    """A typed list holding the compiled function ``function`` of ``signature``."""
+    from numba import types
+    from numba.typed import List
+    out = List.empty_list(types.FunctionType(signature))
+    out.append(function)
+    return out
 
 
 class Episode:
@@ -115,8 +128,11 @@ class Episode:
         self.delay = int(round(sc.sensors.delay * sc.sample_rate))
         self.p, self.noise, self.x0 = p, noise, run.x0
         loop = run.loop
-        self.functions = (loop.control(), loop.sense(), NOT_RECORDED, loop.held_rhs(),
-                          dynamics.guard)
+        from ..engine.common import RHS_SIGNATURE
+        self.functions = (held(loop.control(), dynamics.CONTROL_SIGNATURE),
+                          held(loop.sense(), dynamics.SENSE_SIGNATURE),
+                          held(NOT_RECORDED, dynamics.EVALUATE_SIGNATURE),
+                          held(loop.held_rhs(), RHS_SIGNATURE), dynamics.guard)
         self.controller_end = run.controller_end
         self.rtol, self.atol = float(rtol), absolute_tolerance(run, rtol)
         self.hover, self.scale = hover, scale

@@ -40,9 +40,9 @@ class EpisodeSource:
                               f"{{'control.sample_rate': ...}})")
         flapping = base.plant_model in FLAPPING_PLANTS
         if flapping != (plant == "flapping"):
+            wanted = " or ".join(FLAPPING_PLANTS) if plant == "flapping" else "not a flapping one"
             raise ConfigError(f"{self.path}: plant={plant!r} needs a scenario whose [plant] "
-                              f"model is {' or '.join(FLAPPING_PLANTS) if plant == 'flapping' else 'not a flapping one'}"
-                              f", got {base.plant_model!r}")
+                              f"model is {wanted}, got {base.plant_model!r}")
         self.flapping = flapping
         self.vehicle_data = self.vehicle_path = None
         if isinstance(vehicle, Vehicle):
