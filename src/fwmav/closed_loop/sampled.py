@@ -13,6 +13,10 @@ draws — compute the command and the rates of its own states
   discretisation an embedded implementation of the paper's observers would run.
 
 The output-feedback controller still receives the (measured) angles only.
+
+One sample is :func:`drive`: :func:`run_sampled` repeats it in compiled code, and a loop
+driven from outside (the gymnasium environments, :mod:`fwmav.envs`) calls it from Python,
+once per step, with the command of its plain-Python controllers.
 """
 from collections import namedtuple
 
@@ -24,8 +28,8 @@ from ..engine.common import GUARD_BASE, SUCCESS, copy_into
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, work_size
-from .layout import (P_DISTURBANCE, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER,
-                     P_TAYLOR_T0, PLANT_SIZE, gust_offset)
+from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
+                     P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, gust_offset)
 
 
 #: The arrays a sampled-data run carries from sample to sample: the state, the measurement
@@ -80,14 +84,18 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
         then ``status, t_stop, stats``.
     """
     b = _buffers(x0, p, n_samples, per_output, delay)
-    for k in range(n_samples + 1):
-        t = _measure(k, period, x0, p, noise, delay, sense, b)
-        control(t, b.y, b.x, p, b.dx, b.sig, b.work)
-        status, t_stop = _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard,
-                                  p, controller_end, rtol, atol, max_steps, b)
-        if status != SUCCESS or k == n_samples:
+    compiled = np.empty(0)          # no outputs of plain-Python controllers to write
+    for k in range(-1, n_samples):
+        status, t_stop = drive(k, compiled, period, n_samples, per_output, x0, p, noise, delay,
+                               control, sense, plant, rhs_held, guard, controller_end, rtol,
+                               atol, max_steps, b)
+        if status != SUCCESS:
             return b.X, b.S, status, t_stop, b.stats
-    return b.X, b.S, SUCCESS, n_samples * period, b.stats
+    # the last sample: its controllers, for the recorded signals
+    status, t_stop = _control_advance(n_samples, t_stop, period, n_samples, per_output, control,
+                                      plant, rhs_held, guard, p, controller_end, rtol, atol,
+                                      max_steps, b)
+    return b.X, b.S, status, t_stop, b.stats
 
 
 @njit(cache=True, error_model="numpy")
@@ -206,10 +214,40 @@ def python_outputs(bound, t, y, p):
     """Call each plain-Python controller ``(update, kwargs, axis, at)`` on the measurement
     ``y`` and write its outputs into ``p[P_EXTERNAL + at:]`` (where the loop reads them)."""
     from ..references import sinusoid_axes
-    from .layout import P_EXTERNAL, P_REFERENCE
+    from .layout import P_REFERENCE
     q = y[0:3]
     trig = (np.sin(q[0]), np.cos(q[0]), np.sin(q[1]), np.cos(q[1]), np.sin(q[2]), np.cos(q[2]))
     for update, kwargs, axis, at in bound:
         out, d_hat = update(t, y, trig, sinusoid_axes(t, p, P_REFERENCE, axis), **kwargs)
         p[P_EXTERNAL + at:P_EXTERNAL + at + 3] = out
         p[P_EXTERNAL + at + 3:P_EXTERNAL + at + 6] = d_hat
+
+
+# ---- one sample: what run_sampled repeats, and fwmav.envs calls from Python -------------
+
+@njit(cache=True, error_model="numpy")
+def drive(k, command, period, n_samples, per_output, x0, p, noise, delay, control, sense,
+          plant, rhs_held, guard, controller_end, rtol, atol, max_steps, b):
+    """One sample of the loop: ``k = -1`` starts the run, the measurement of sample 0 into
+    ``b.y``; ``0 <= k < n_samples`` ends sample ``k`` — the controllers, the record if due,
+    the command held over the period while the plant is integrated (:func:`_control_advance`)
+    — and starts sample ``k + 1``: its measurement into ``b.y``.
+
+    ``command`` (6: torques, then forces), if not empty, is first written into
+    ``p[P_EXTERNAL:]`` as the outputs of the loop's plain-Python controllers, where the loop
+    reads them: a loop driven from outside (:mod:`fwmav.envs`).
+
+    Returns ``(status, t)``: ``SUCCESS`` and the time of the new sample, or why and when the
+    run stopped.
+    """
+    if k >= 0:
+        if command.size == 6:
+            for i in range(3):
+                p[P_EXTERNAL + i] = command[i]
+                p[P_EXTERNAL + 6 + i] = command[3 + i]
+        status, t_stop = _control_advance(k, k * period, period, n_samples, per_output, control,
+                                          plant, rhs_held, guard, p, controller_end, rtol, atol,
+                                          max_steps, b)
+        if status != SUCCESS:
+            return status, t_stop
+    return SUCCESS, _measure(k + 1, period, x0, p, noise, delay, sense, b)
