@@ -139,8 +139,9 @@ def _run_scenario(name, parameters, vehicle, rtol, duration):
     return simulate(load_scenario(name, parameters), vehicle, rtol=rtol, duration=duration)
 
 
-def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
-    """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios."""
+def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs, meanwhile=None):
+    """Simulate several scenarios on ``jobs`` processes; progress counts finished scenarios.
+    ``meanwhile()`` is called while the workers compile."""
     from concurrent.futures import as_completed
     from ..precompile import precompile_on, precompile_parts
     from ..sweep.workers import new_pool, stop
@@ -151,7 +152,7 @@ def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs):
         with _bar(total=len(names), desc="scenarios", unit="scenario") as bar:
             # A cold start compiles the parts of the simulation path on different processes
             # at once; the scenarios then load them from numba's cache.
-            precompile_on(pool, precompile_parts(scenarios))
+            precompile_on(pool, precompile_parts(scenarios), meanwhile)
             # The NN scenarios are the slowest: start from the end of the list.
             futures = {pool.submit(_run_scenario, n, parameters, vehicle, rtol, duration): n
                        for n in reversed(names)}
@@ -176,10 +177,10 @@ def cmd_reproduce(args):
     names = SCENARIO_SETS[args.set]
     scenarios, vehicle, parameters = _prepare(names, args)
     out = _out(args, "reproduce", _slug(f"{args.set}-{vehicle.name}"))
-    for scenario in scenarios:
-        _warn_if_unstable(scenario, vehicle)
     t0 = time.perf_counter()
-    results = _simulate_all(scenarios, parameters, vehicle, args.rtol, args.duration, args.jobs)
+    # the stability conditions are checked while the workers compile
+    results = _simulate_all(scenarios, parameters, vehicle, args.rtol, args.duration, args.jobs,
+                            lambda: [_warn_if_unstable(s, vehicle) for s in scenarios])
     window = default_window(results[0].t[-1])
     with run_directory(out, _manifest("reproduce", scenarios, vehicle, parameters,
                                       args.rtol, window)) as tmp:
