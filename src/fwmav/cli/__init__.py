@@ -59,14 +59,20 @@ def _positive_finite(text):
     return value
 
 
-def _positive_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1: {text!r}")
-    return value
+def whole_number(minimum):
+    """An argparse type: a whole number of at least ``minimum``."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}: {text!r}")
+        return value
+    return parse
+
+
+_positive_int = whole_number(1)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -145,7 +151,7 @@ def build_parser():
     p.add_argument("--batch", type=int, default=2,
                    help="runs per task, at least 1 (default: 2)")
     p.set_defaults(func=cmd_sweep)
-    add_tethered(sub, _positive_int)
+    add_tethered(sub, whole_number)
     p = sub.add_parser("list", help="list shipped scenarios and vehicles")
     p.set_defaults(func=cmd_list)
     return parser

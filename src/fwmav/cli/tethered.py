@@ -78,17 +78,9 @@ def _sharpness(text):
     return value
 
 
-def _count(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be at least 0: {text!r}")
-    return value
 
 
-def add_parser(sub, positive_int):
+def add_parser(sub, whole_number):
     """Register ``tethered`` on the sub-parsers ``sub`` of the ``fwmav`` parser."""
     p = sub.add_parser("tethered", help="flap a vehicle's wings on a fixed body; write the "
                                         "wingbeat-mean and instantaneous wrench")
@@ -122,7 +114,7 @@ def add_parser(sub, positive_int):
                         "up (default 0)")
     m.add_argument("--voltage-differential", type=_number, metavar="V",
                    help="left minus right V_a: > 0 rolls right (default 0)")
-    m.add_argument("--settle", type=_count, metavar="N",
+    m.add_argument("--settle", type=whole_number(0), metavar="N",
                    help="wingbeats from rest run first and not written (default 20: from 7 "
                         "V up at the hummingbird's 34 Hz the written means are then periodic "
                         "to 1e-12; at lower voltages the passive rotation or the mean stroke "
@@ -134,7 +126,7 @@ def add_parser(sub, positive_int):
                         "(default 0)")
     p.add_argument("--frequency", type=_positive, default=None, metavar="HZ",
                    help="wingbeat frequency (default: the vehicle's)")
-    p.add_argument("--cycles", type=positive_int, default=10, metavar="N",
+    p.add_argument("--cycles", type=whole_number(1), default=10, metavar="N",
                    help="wingbeats written (default 10; with --drive motor, after the "
                         "--settle ones)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory, replaced "
