@@ -195,11 +195,10 @@ def _damaged(path, text):
 
 @functools.cache
 def _module(name, items):
+    # items: the components the module names (all for the loop, its kinds for a part)
     references = dict(items)
     text = module_source(name, references)
-    refs = (references if name == "loop"
-            else {k: references[k] for k in templates.PART_KINDS[name]})
-    module = f"fwmav_{name}_{_digest(refs, text)}"
+    module = f"fwmav_{name}_{_digest(references, text)}"
     if module in sys.modules:
         return sys.modules[module]
     path = cache_dir() / f"{module}.py"
