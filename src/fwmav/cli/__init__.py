@@ -14,6 +14,7 @@ and ``out/reproduce/SET-VEHICLE`` (:mod:`fwmav.output`: written aside and swappe
 place whole, with a manifest ``run.json``).
 """
 import argparse
+import gc
 import math
 import os
 import sys
@@ -163,7 +164,12 @@ def main(argv=None):
     """Run the command line ``argv`` (default: the process's own); return the exit code.
 
     Run as the process's command (``argv=None``), a Ctrl-C after the command has ended is
-    ignored while the process reports and exits (:func:`fwmav.interrupt.handled`).
+    ignored while the process reports and exits (:func:`fwmav.interrupt.handled`), and the
+    objects alive at the end are frozen (:func:`gc.freeze`): the interpreter's final garbage
+    collections would otherwise walk the several hundred thousand objects of numba's typing
+    and compiled-code registries, 0.15-0.2 s of every command (``benchmarks/bench_startup.py``).
+    Nothing is lost by it: every file a command writes is closed (and renamed into place)
+    before it returns, and reference-counted objects are still freed.
     """
     from ..interrupt import handled
     try:
@@ -179,6 +185,9 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("fwmav: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    finally:
+        if argv is None:
+            gc.freeze()
 
 
 if __name__ == "__main__":
