@@ -17,12 +17,19 @@ In one run, on one machine:
 3. fwmav (its adaptive Dormand–Prince, the integrator of its sampled-data runs) is timed at the
    loosest rtol of a ladder whose error is no larger than the reference's (equal accuracy).
 
-Prints both times and the ratio. Usage::
+Prints both times and the ratio. Then, unless ``--no-processes``, it times whole processes with
+numba's cache warm: ``fwmav simulate SCENARIO --duration 10`` for each flapping scenario (10 s of
+controlled flight, 340 wingbeats, against a budget of 2 s), beside the process that only
+imports numba and calls one cached function (:data:`bench_startup.FLOOR`, the least any process
+using compiled code pays), and prints each one's median and its ratio to that floor. Usage::
 
-    python benchmarks/bench_flapping.py [--horizon 0.5] [--repeat 2]
+    python benchmarks/bench_flapping.py [--horizon 0.5] [--repeat 2] [--processes 5]
 """
 import argparse
+import os
+import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -30,6 +37,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_startup import FLOOR, wall  # noqa: E402
 from reference_numpy import R_BI, T, Tdot  # noqa: E402
 
 from fwmav.closed_loop.layout import P_HOLD, P_PLANT, PLANT_SIZE  # noqa: E402
@@ -42,6 +50,9 @@ from fwmav.vehicle.flapping.plant import FlappingWings, _wingbeat  # noqa: E402
 from fwmav.vehicle.flapping.reference import reference_wrench, wing_moments  # noqa: E402
 from fwmav.vehicle.model import load_vehicle  # noqa: E402
 
+SCENARIOS = ("flapping-hover", "flapping-model-based", "flapping-nn-full-state",
+             "flapping-nn-output-feedback")
+BUDGET = 2.0
 LADDER = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8)
 
 
@@ -108,10 +119,34 @@ def error(x, truth):
     return max(np.abs(x[0:3] - truth[0:3]).max(), np.abs(x[6:9] - truth[6:9]).max())
 
 
+def whole_processes(repeat):
+    """Median wall time of ``fwmav simulate SCENARIO --duration 10`` per scenario and of the
+    numba floor process, interleaved, numba's cache warm (each is run once first)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONWARNINGS"] = "ignore"
+    with tempfile.TemporaryDirectory() as tmp:
+        floor = os.path.join(tmp, "numba_floor.py")
+        with open(floor, "w") as f:
+            f.write(FLOOR)
+        commands = {name: [sys.executable, "-m", "fwmav.cli", "simulate", name, "--duration",
+                           "10", "--out", os.path.join(tmp, name)] for name in SCENARIOS}
+        commands["numba floor"] = [sys.executable, floor]
+        for cmd in commands.values():
+            wall(cmd, env)
+        times = {name: [] for name in commands}
+        for _ in range(repeat):
+            for name, cmd in commands.items():
+                times[name].append(wall(cmd, env))
+    return {name: statistics.median(v) for name, v in times.items()}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--horizon", type=float, default=0.5, help="s of flight (default 0.5)")
     ap.add_argument("--repeat", type=int, default=2, help="timings per side (best is kept)")
+    ap.add_argument("--processes", type=int, default=5,
+                    help="whole-process timings per scenario, median kept (default 5)")
+    ap.add_argument("--no-processes", action="store_true", help="skip the whole processes")
     args = ap.parse_args(argv)
     vehicle, table, run, p, plant = setup()
     horizon = args.horizon
@@ -138,6 +173,16 @@ def main(argv=None):
           f"({evals} wrench evaluations)")
     print(f"  fwmav (rtol {rtol:g})            {best:8.3f} s   error {error(x, truth):.2e}")
     print(f"  fwmav is faster by {best_ref / best:8.0f}x at equal accuracy")
+    if args.no_processes:
+        return
+    medians = whole_processes(args.processes)
+    floor = medians.pop("numba floor")
+    print(f"whole processes, `fwmav simulate SCENARIO --duration 10` (340 wingbeats), numba's "
+          f"cache warm, median of {args.processes} (budget {BUDGET:g} s):")
+    for name, value in medians.items():
+        print(f"  {name:28s} {value:6.2f} s   {value / floor:4.2f}x numba's floor   "
+              f"{'within' if value <= BUDGET else 'OVER'} the budget")
+    print(f"  numba's floor (import, one cached function) {floor:.2f} s")
 
 
 if __name__ == "__main__":
