@@ -132,3 +132,18 @@ def test_bad_arguments_are_refused_with_a_clear_message():
         FwmavEnv("hover", duration=0.0105)
     with pytest.raises(ConfigError, match="did you mean 'vehicle.mass'"):
         FwmavEnv("hover", randomize={"vehicle.mas": {"uniform": [0.01, 0.02]}})
+
+
+def test_a_malformed_or_non_finite_action_is_refused_and_the_episode_goes_on():
+    env = FwmavEnv("hover", duration=SHORT)
+    env.reset(seed=0)
+    for bad, message in ((np.zeros(2), "expected shape \\(6,\\)"), (0.5, "got shape \\(\\)"),
+                         (np.array(["a"] * 6), "expected numbers"),
+                         (np.array([0, 0, np.nan, 0, 0, 0]), "non-finite"),
+                         (np.array([0, 0, 0, np.inf, 0, 0]), "non-finite")):
+        with pytest.raises(ConfigError, match=message):
+            env.step(bad)
+    # nothing was run: the next good step is the episode's first
+    _, reward, terminated, truncated, info = env.step(np.zeros(6))
+    assert np.isfinite(reward) and not terminated and not truncated
+    assert info["t"] == pytest.approx(1e-3)

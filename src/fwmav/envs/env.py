@@ -122,7 +122,13 @@ class FwmavEnv(gymnasium.Env):
         if self._done:
             raise gymnasium.error.ResetNeeded("the episode has ended (or not begun): call "
                                               "reset() before step()")
-        self._action[:] = action
+        if np.shape(action) != self._action.shape:
+            raise ConfigError(f"action: expected shape {self._action.shape} (numbers in "
+                              f"[-1, 1]), got shape {np.shape(action)}")
+        try:
+            self._action[:] = action
+        except (TypeError, ValueError):
+            raise ConfigError(f"action: expected numbers, got {action!r:.80}") from None
         ep = self._episode
         status, t, eq2, ep2, effort = ep.step(self._action)
         info = {"t": t, "state": ep.state.copy(), "error": ep.err.copy()}

@@ -20,7 +20,12 @@ from ..closed_loop.control import reference
 from ..closed_loop.layout import PLANT_SIZE
 from ..closed_loop.sampled import _buffers, _entry, drive
 from ..engine.common import SUCCESS
+from ..errors import ConfigError
 from ..interrupt import compiled_code
+from ..status import Outcome
+
+#: What :func:`step_episode` returns for an action with a non-finite entry (nothing is run).
+INVALID_ACTION = int(Outcome.INVALID_INPUT)
 
 #: The observation: the measured plant state, then the references (78)-(79) at the sample.
 OBSERVATION_NAMES = (
@@ -75,8 +80,12 @@ def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noi
     The loop's compiled functions come in typed lists of one (:func:`held`): numba unboxes
     such a list in about 1 µs, a compiled function passed itself in about 10.
 
-    Returns ``(status, t, |e_q|², |e_p|², mean of the clipped action squared)``.
+    Returns ``(status, t, |e_q|², |e_p|², mean of the clipped action squared)``; an action
+    with a non-finite entry runs nothing and returns :data:`INVALID_ACTION`.
     """
+    for i in range(action.size):
+        if not np.isfinite(action[i]):
+            return INVALID_ACTION, np.nan, np.nan, np.nan, np.nan
     effort = 0.0
     for i in range(command.size):
         command[i] = hover[i]
@@ -165,6 +174,9 @@ class Episode:
     def step(self, action):
         """One period under ``action`` (float64, C-contiguous); see :func:`step_episode`."""
         out = self._step(self.k, action)
+        if out[0] == INVALID_ACTION:
+            raise ConfigError(f"action {np.round(action, 6).tolist()} has a non-finite entry: "
+                              f"each must be a number (it is clipped to [-1, 1])")
         self.k += 1
         return out
 
