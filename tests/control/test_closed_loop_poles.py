@@ -12,6 +12,7 @@ import pytest
 from numpy.polynomial import polynomial as poly
 
 import fwmav.control as fc
+from fwmav.errors import ConfigError
 from fwmav.controllers.rbf_network import rbf_basis
 from fwmav.scenarios.controller_model import high_gain_epsilon, nominal_inertia
 from fwmav.scenarios.model import load_scenario
@@ -172,3 +173,11 @@ def test_lqr_example_loop_linearised_at_hover_has_its_design_poles():
     attitude, position = blocks(sys)
     assert len(attitude) == 9
     assert_same_poles(sys.poles(), list(design) + position_poles(scenario, vehicle))
+
+
+def test_the_beating_wings_are_refused_before_a_search_and_pointed_to_their_average():
+    with pytest.raises(ConfigError, match="flapping plant has no operating point.*"
+                                          "flapping-averaged"):
+        fc.linearize("flapping-hover", at="hover")
+    with pytest.raises(ConfigError, match="phase of the wingbeat"):
+        fc.trim("flapping-model-based")

@@ -15,6 +15,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..closed_loop.layout import PLANT_SIZE
+from ..components.registry import component_name, load
 from ..errors import ConfigError
 from ..vehicle.kinematics import rotation_body_from_inertial
 from . import newton, points
@@ -121,6 +122,12 @@ def _closed_loop_solution(scenario, vehicle, at, outputs):
         raise ConfigError("a closed loop has operating points only held at a point: "
                           "at='hover' or a time on the reference (s)")
     scenario, vehicle = _resolve(scenario, vehicle)
+    plant = load(scenario.plant_model, "plant")
+    if getattr(plant, "needs_wingbeat_sampling", False):
+        raise ConfigError(f"the {component_name(scenario.plant_model, 'plant')} plant has no "
+                          f"operating point: its wrench follows the phase of the wingbeat. "
+                          f"Trim and linearise its averaged counterpart: plant.model = "
+                          f"\"flapping-averaged\"")
     fn = points.closed_loop_function(points.frozen_scenario(scenario, at), vehicle, outputs)
     n, m = fn.x0.size, len(fn.input_names)
     return fn, newton.solve(fn, 0.0, fn.x0, np.zeros(m), np.ones(n, bool), np.zeros(m, bool))
