@@ -144,3 +144,12 @@ def test_a_missing_required_option_ends_with_exit_2(tmp_path, capsys):
     assert run(["tethered", "flapping-hummingbird", "--amplitude", "120", "--out",
                 str(tmp_path)]) == 2
     assert "required" in capsys.readouterr().err
+
+
+def test_a_drive_that_makes_the_wings_diverge_ends_with_exit_1_and_writes_nothing(tmp_path,
+                                                                                 capsys):
+    out = tmp_path / "run"
+    assert main([*MOTOR[:-1], "1e6", "--settle", "0", "--cycles", "1", "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "non-finite" in err[0] and "nothing written" in err[0], err
+    assert not out.exists()

@@ -1,8 +1,9 @@
 """The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep``, ``tethered``
 and ``list``.
 
-Exit codes: 0 success; 1 a run failed or diverged (``simulate``, ``reproduce``), a
-stability condition is violated (``check``), or an output could not be written; 2 bad
+Exit codes: 0 success; 1 a run failed or diverged (``simulate``, ``reproduce``,
+``tethered``), a stability condition is violated (``check``), or an output could not be
+written; 2 bad
 input (unknown scenario or vehicle, malformed TOML, a non-positive-definite inertia,
 a bad option value, an output directory that fwmav did not write, ...), reported as
 one line ``fwmav: error: ...`` before anything is computed or created; 130

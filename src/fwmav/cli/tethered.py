@@ -32,6 +32,7 @@ import time
 from dataclasses import dataclass
 
 from ..errors import ConfigError
+from .commands import EXIT_RUN_FAILED
 
 FILES = ("wrench.csv", "wrench-last-cycle.csv", "wrench-last-cycle.png")
 MOTOR_FILES = ("wings.csv", "wings-last-cycle.csv")
@@ -307,6 +308,13 @@ def cmd_tethered(args):
     else:
         parameters, record = _prescribed(args, vehicle, rad, frequency)
         files = FILES
+    if not all(map(math.isfinite, (*record.means.ravel(), *record.wrench.ravel()))):
+        print(f"fwmav: error: {vehicle.name} tethered: the wings' motion became non-finite "
+              f"(the integration diverged; at {args.voltage:g} V the drive is far beyond "
+              f"what the model was made for); nothing written" if args.drive == "motor" else
+              f"fwmav: error: {vehicle.name} tethered: the wrench became non-finite; "
+              f"nothing written", file=sys.stderr)
+        return EXIT_RUN_FAILED
     manifest = {"command": "tethered", "vehicle": vehicle.name, "drive": args.drive,
                 "parameters": {**parameters, "frequency_hz": frequency,
                                "cycles": args.cycles},
