@@ -48,6 +48,7 @@ def test_tethered_writes_the_wingbeat_means_the_last_wingbeat_and_its_figure(tmp
     (["--split-cycle", "0.5"], "--split-cycle: must lie in (-0.5, 0.5)"),
     (["--bias", "nan"], "--bias: must be finite"),
     (["--cycles", "0"], "--cycles: must be at least 1"),
+    (["--cycles", "100000000"], "--cycles: must be at most 10000"),
     (["--amplitude", "200"], "beyond the vehicle's stroke limit"),
     (["--bias", "40"], "beyond the vehicle's stroke limit"),
     (["--pitch-amplitude", "60"], "beyond the rotation stops"),
@@ -128,6 +129,7 @@ def test_the_motor_drive_writes_the_settled_wingbeats_and_the_motion_of_each_win
     (MOTOR[:4], "required with --drive motor: --voltage"),
     ([*MOTOR, "--voltage-differential", "-20"], "leaves one wing with no drive"),
     ([*MOTOR, "--settle", "-1"], "--settle: must be at least 0"),
+    ([*MOTOR, "--settle", "10001"], "--settle: must be at most 10000"),
     ([*MOTOR, "--voltage", "0"], "--voltage: must be positive"),
     ([*ARGS, "--drive", "piezo"], "invalid choice: 'piezo'"),
 ])

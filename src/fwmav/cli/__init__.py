@@ -61,8 +61,8 @@ def _positive_finite(text):
     return value
 
 
-def whole_number(minimum):
-    """An argparse type: a whole number of at least ``minimum``."""
+def whole_number(minimum, maximum=None):
+    """An argparse type: a whole number of at least ``minimum`` (and at most ``maximum``)."""
     def parse(text):
         try:
             value = int(text)
@@ -70,6 +70,8 @@ def whole_number(minimum):
             raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"must be at least {minimum}: {text!r}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"must be at most {maximum}: {text!r}")
         return value
     return parse
 

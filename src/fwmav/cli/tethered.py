@@ -40,6 +40,9 @@ COLUMNS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 WING_COLUMNS = ("amplitude_left", "amplitude_right", "bias_left", "bias_right",
                 "rotation_left", "rotation_right")
 ANGLE_COLUMNS = ("stroke_left", "rotation_left", "stroke_right", "rotation_right")
+#: --cycles and --settle at most: 5 min of wingbeats at 34 Hz, about a minute of the motor's
+#: integration (the prescribed drive's wingbeats are all alike on a fixed body).
+MAX_CYCLES = 10_000
 MOTOR_STEPS = 4000          # Runge-Kutta steps a wingbeat (dynamics.tethered_dynamic)
 #: The options of one drive only, with their defaults (None: required by that drive).
 DRIVE_OPTIONS = {
@@ -115,21 +118,21 @@ def add_parser(sub, whole_number):
                         "up (default 0)")
     m.add_argument("--voltage-differential", type=_number, metavar="V",
                    help="left minus right V_a: > 0 rolls right (default 0)")
-    m.add_argument("--settle", type=whole_number(0), metavar="N",
+    m.add_argument("--settle", type=whole_number(0, MAX_CYCLES), metavar="N",
                    help="wingbeats from rest run first and not written (default 20: from 7 "
                         "V up at the hummingbird's 34 Hz the written means are then periodic "
                         "to 1e-12; at lower voltages the passive rotation or the mean stroke "
                         "may never settle, which the rows and the printed spread show); 0 "
-                        "writes the start from rest")
+                        f"writes the start from rest; at most {MAX_CYCLES}")
     p.add_argument("--split-cycle", type=_split, default=0.0, metavar="S",
                    help="the right wing takes 0.5 + S of the wingbeat front to back, the left "
                         "0.5 - S (with --drive motor: its voltage's cycle): > 0 yaws right "
                         "(default 0)")
     p.add_argument("--frequency", type=_positive, default=None, metavar="HZ",
                    help="wingbeat frequency (default: the vehicle's)")
-    p.add_argument("--cycles", type=whole_number(1), default=10, metavar="N",
-                   help="wingbeats written (default 10; with --drive motor, after the "
-                        "--settle ones)")
+    p.add_argument("--cycles", type=whole_number(1, MAX_CYCLES), default=10, metavar="N",
+                   help=f"wingbeats written (default 10, at most {MAX_CYCLES}; with --drive "
+                        f"motor, after the --settle ones)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory, replaced "
                                                               "whole")
     p.set_defaults(func=cmd_tethered)
