@@ -73,6 +73,15 @@ def test_a_misspelt_param_is_refused_with_the_nearest_field(overrides, message):
         load_scenario("paper-pd", overrides)
 
 
+@pytest.mark.parametrize("name, near", [
+    ("attitude.epsilon", "attitude.high_gain_observer.epsilon"),     # was 'attitude.K2'
+    ("attitude.gamma", "attitude.network.gamma"),
+])
+def test_a_param_in_the_wrong_table_is_pointed_to_the_field_of_that_name(name, near):
+    with pytest.raises(ConfigError, match=f"did you mean '{near}'"):
+        load_scenario("paper-nn-output-feedback", {name: 1.0})
+
+
 def test_a_key_in_the_wrong_case_is_pointed_to_its_declared_name(tmp_path):
     path = tmp_path / "s.toml"
     text = (DATA_DIR / "paper-model-based.toml").read_text().replace("\nK1 = ", "\nk1 = ", 1)

@@ -50,8 +50,17 @@ def vehicle_tables():
 
 
 def nearest_field(name, known):
-    """``; did you mean 'x'?`` for the dotted name nearest to ``name`` (by its whole text, or
-    else by its last part: ``duraton`` -> ``scenario.duration``), or ``""``."""
+    """``; did you mean 'x'?`` for the dotted name nearest to ``name``, or ``""``: a field
+    whose last part is ``name``'s (``attitude.epsilon`` ->
+    ``attitude.high_gain_observer.epsilon``; of several, one in the same first table), else
+    the nearest by its whole text, else by its last part (``duraton`` ->
+    ``scenario.duration``)."""
+    head, _, tail = name.rpartition(".")
+    same = [k for k in sorted(known) if k.rsplit(".", 1)[-1] == tail and k != name]
+    if same:
+        first = head.partition(".")[0]
+        near = next((k for k in same if k.partition(".")[0] == first), same[0])
+        return f"; did you mean {near!r}?"
     near = closest(name, sorted(known))
     if near is None:
         last = {}
