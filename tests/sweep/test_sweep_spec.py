@@ -93,3 +93,23 @@ def test_a_sweep_too_large_to_list_or_with_a_bad_tolerance_is_refused_at_load_ti
     path.write_text('[sweep]\nscenarios = ["paper-pd"]\n' + body)
     with pytest.raises(ConfigError, match=message):
         load_spec(path)
+
+
+def test_without_a_vehicle_each_scenario_runs_on_its_own(tmp_path):
+    spec = spec_from_dict({"sweep": {"scenarios": ["paper-pd", "flapping-hover"]}})
+    assert [r.vehicle for r in spec.runs()] == ["hummingbird-robot", "flapping-hummingbird"]
+    named = spec_from_dict({"sweep": {"scenarios": ["paper-pd", "flapping-hover"],
+                                      "vehicle": "unit"}})
+    assert [r.vehicle for r in named.runs()] == ["unit", "unit"]
+
+
+def test_a_scenario_that_cannot_fly_its_vehicle_is_refused_before_any_run(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text('[sweep]\nscenarios = ["flapping-hover"]\nvehicle = "hummingbird-robot"\n')
+    with pytest.raises(ConfigError, match="flapping-hover on hummingbird-robot: .*no "
+                                          "\\[vehicle.flapping\\] table"):
+        load_spec(path)
+    path.write_text('[sweep]\nscenarios = ["paper-pd"]\nduration = 0.001\n')
+    with pytest.raises(ConfigError, match="paper-pd on hummingbird-robot: duration 0.001 s is "
+                                          "shorter than the output step"):
+        load_spec(path)

@@ -19,7 +19,8 @@ class SweepMeta(Table):
                          one_message("a name or a non-empty list of names"),
                          Shape("string or list of strings")] = Field(
         description="scenario names or paths to scenario files")
-    vehicle: str = Field("hummingbird-robot", description="vehicle name or path")
+    vehicle: Optional[str] = Field(None, description="vehicle name or path; none: each "
+                                                     "scenario's own ([scenario] vehicle)")
     mode: Literal["grid", "random"] = Field(
         "grid", description="grid: every combination of the parameters' values; random: "
                             "samples draws")

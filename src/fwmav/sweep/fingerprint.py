@@ -100,7 +100,7 @@ def sweep_inputs(spec):
         where = load_scenario(s).attitude_controller.rpartition(":")[0]
         if where.endswith(".py"):
             named.append((f"controller {where}", where))
-    named.append((f"vehicle {spec.vehicle}", resolve_data_file(spec.vehicle, VEHICLES,
-                                                               "vehicle")))
+    for vehicle in dict.fromkeys(spec.vehicles):
+        named.append((f"vehicle {vehicle}", resolve_data_file(vehicle, VEHICLES, "vehicle")))
     return SweepInputs(spec.fingerprint(),
                        tuple((what, str(path), file_digest(path)) for what, path in named))

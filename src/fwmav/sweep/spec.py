@@ -4,7 +4,7 @@
 
     [sweep]
     scenarios = ["realistic-model-based", "realistic-nn-full-state"]
-    vehicle = "hummingbird-robot"     # default
+    vehicle = "hummingbird-robot"     # optional: default each scenario's own
     mode = "random"                   # or "grid"
     samples = 200                     # random: runs per scenario
     seed = 0                          # random: seed of the sample
@@ -63,22 +63,24 @@ class Run:
 class SweepSpec:
     source: str
     scenarios: tuple
-    vehicle: str
+    vehicle: str | None
     mode: str
     samples: int
     seed: int
     duration: float | None
     rtol: float | None
     parameters: dict
+    #: The vehicle of each scenario: ``vehicle``, or the scenario's own if that is None.
+    vehicles: tuple = ()
 
     def runs(self):
         """The runs, numbered from 0, scenario by scenario."""
         points = _grid(self.parameters) if self.mode == "grid" else \
             _random(self.parameters, self.samples, self.seed)
         out = []
-        for scenario in self.scenarios:
+        for scenario, vehicle in zip(self.scenarios, self.vehicles):
             for point in points:
-                out.append(Run(len(out), scenario, self.vehicle, point, self.duration, self.rtol))
+                out.append(Run(len(out), scenario, vehicle, point, self.duration, self.rtol))
         return out
 
     def fingerprint(self):
@@ -184,12 +186,17 @@ def spec_from_dict(data, source="sweep"):
     scenarios = [meta.scenarios] if isinstance(meta.scenarios, str) else meta.scenarios
     parameters = {name: _parameter(p) for name, p in file.parameters.items()}
     _check_size(meta, parameters, scenarios, source)
+    if meta.vehicle is None:
+        from ..scenarios.model import load_scenario
+        vehicles = tuple(load_scenario(s).vehicle for s in scenarios)
+    else:
+        vehicles = (meta.vehicle,) * len(scenarios)
     return SweepSpec(
         source=str(source), scenarios=tuple(scenarios), vehicle=meta.vehicle, mode=meta.mode,
         samples=meta.samples, seed=meta.seed,
         duration=None if meta.duration is None else float(meta.duration),
         rtol=None if meta.rtol is None else float(meta.rtol),
-        parameters=parameters)
+        parameters=parameters, vehicles=vehicles)
 
 
 def _examples(p):
@@ -225,11 +232,27 @@ def check_fields(spec):
                     raise ConfigError(f"{where} {what}: {name} {problem}")
 
 
+def check_pairs(spec):
+    """Refuse a scenario that cannot run on its vehicle, or with the sweep's duration or
+    tolerance (:func:`fwmav.simulation.check_run`), before any run is made."""
+    from ..scenarios.model import load_scenario
+    from ..simulation import check_run
+    from ..vehicle.model import load_vehicle
+    for scenario, vehicle in dict.fromkeys(zip(spec.scenarios, spec.vehicles)):
+        try:
+            check_run(load_scenario(scenario), load_vehicle(vehicle), rtol=spec.rtol,
+                      duration=spec.duration)
+        except ConfigError as exc:
+            raise ConfigError(f"{spec.source}: {scenario} on {vehicle}: {exc}") from None
+
+
 def load_spec(path):
-    """Read and validate a sweep file, its parameter names included."""
+    """Read and validate a sweep file: its parameter names, and each scenario on its
+    vehicle."""
     if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
         raise ConfigError(f"a sweep specification is a path to a TOML file, got {path!r}")
     path = Path(path)
     spec = spec_from_dict(read_toml(path), source=str(path))
     check_fields(spec)
+    check_pairs(spec)
     return spec
