@@ -12,11 +12,11 @@ from dataclasses import replace
 import numpy as np
 
 from .closed_loop import dynamics
-from .closed_loop.build import (STATE_LIMIT, Run, build_run, python_controllers,  # noqa: F401
-                                state_count)
-from .closed_loop.layout import (DQ, DQT, P_DISTURBANCE, P_GUSTS, P_TAYLOR_EVERY,
-                                 P_TAYLOR_ORDER, PLANT_SIZE, Q, QT, TAYLOR_MAX_ORDER,
-                                 blocks_start, gust_offset)
+from .closed_loop.build import (STATE_LIMIT, Run, build_run, component_context,  # noqa: F401
+                                python_controllers, state_count)
+from .closed_loop.layout import (DQ, DQT, P_DISTURBANCE, P_GUSTS, P_HOLD_EVERY,
+                                 P_TAYLOR_EVERY, P_TAYLOR_ORDER, PLANT_SIZE, Q, QT,
+                                 TAYLOR_MAX_ORDER, blocks_start, gust_offset)
 from .components.base import is_compiled
 from .components.registry import load
 from .disturbances import smooth_omega_max, taylor_span
@@ -205,10 +205,15 @@ def simulate_sampled(run, rtol, callback=None):
 
 
 def sampled_parameters(run):
-    """A copy of the run's parameters for a sampled-data run: with the span and order of
-    the Taylor polynomial of its smooth disturbance at its sample rate
+    """A copy of the run's parameters for a sampled-data run: with the samples over which
+    its plant holds a command (``Plant.hold_samples``), and the span and order of the
+    Taylor polynomial of its smooth disturbance at its sample rate
     (:func:`fwmav.disturbances.taylor_span`)."""
     p = run.p.copy()
+    scenario = run.scenario
+    plant = load(scenario.plant_model, "plant")
+    p[P_HOLD_EVERY] = plant.hold_samples(scenario.plant_table,
+                                         component_context(scenario, run.vehicle, "plant"))
     p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
         smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24],
                          p[gust_offset(p):blocks_start(p[P_GUSTS])]),

@@ -62,6 +62,8 @@ LOOP_PARAMETERS = (
     ("TAYLOR_T0", 1, "its expansion time (s), a sample instant of a sampled-data run"),
     ("TAYLOR", 6 * (TAYLOR_MAX_ORDER + 1), "its coefficients, row m = D^(m)(t0) / m!"),
     ("TAYLOR_EVERY", 1, "samples between two expansions of the polynomial"),
+    ("HOLD_EVERY", 1, "samples between two changes of the held command (sampled-data runs; "
+                      "a plant's Plant.hold_samples)"),
     ("ATTITUDE", 1, "index of the attitude controller's block"),
     ("POSITION", 1, "index of the position controller's block"),
     ("DISTURBANCE_MODEL", 1, "index of the disturbance model's block"),
@@ -78,7 +80,7 @@ _OFFSET, P_FIXED_SIZE = offsets(LOOP_PARAMETERS)
 # the offsets as module constants, which numba reads as compile-time constants
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
  P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR,
- P_TAYLOR_EVERY, P_ATTITUDE, P_POSITION, P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR,
+ P_TAYLOR_EVERY, P_HOLD_EVERY, P_ATTITUDE, P_POSITION, P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR,
  P_WORK, P_EXTERNAL) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
@@ -111,7 +113,7 @@ def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, refere
         REFERENCE=np.asarray(reference, dtype=float).reshape(4, 6),
         DISTURBANCE=np.asarray(disturbance, dtype=float).reshape(4, 6),
         STEP_TIME=np.broadcast_to(step_time, (6,)), STEP_SIZE=np.broadcast_to(step_size, (6,)),
-        GUSTS=gusts.shape[0], TAYLOR_ORDER=-1, TAYLOR_EVERY=1,
+        GUSTS=gusts.shape[0], TAYLOR_ORDER=-1, TAYLOR_EVERY=1, HOLD_EVERY=1,
         WORK=max(b.scratch_size for b in blocks.values()))
     parts = []
     for kind in COMPONENTS:

@@ -28,8 +28,8 @@ from ..engine.common import GUARD_BASE, SUCCESS, copy_into
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, work_size
-from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_TAYLOR, P_TAYLOR_EVERY,
-                     P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, gust_offset)
+from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P_TAYLOR,
+                     P_TAYLOR_EVERY, P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, gust_offset)
 
 
 #: The arrays a sampled-data run carries from sample to sample: the state, the measurement
@@ -59,7 +59,9 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
     x0 : ndarray (n,)
         Initial closed-loop state.
     p : ndarray
-        Parameters; its hold entries ``p[P_HOLD:P_HOLD+6]`` are overwritten, and so is
+        Parameters; its hold entries ``p[P_HOLD:P_HOLD+6]`` are overwritten at every
+        ``p[P_HOLD_EVERY]``-th sample (1: every sample; the controllers run at every one),
+        and so is
         the Taylor polynomial of the disturbance if ``p[P_TAYLOR_ORDER] >= 0`` (it is
         then re-expanded about every ``p[P_TAYLOR_EVERY]``-th sample instant, see
         :func:`fwmav.disturbances.taylor_span`).
@@ -130,20 +132,30 @@ def _measure(k, period, x0, p, noise, delay, sense, b):
 @njit(cache=True, error_model="numpy", inline="always")
 def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, controller_end,
              rtol, atol, max_steps, b):
-    """End sample ``k`` once the controllers have written ``b.sig`` and ``b.dx``: record
-    it if due, hold the command over the period while the plant is integrated, advance
-    the controllers' states by forward Euler, and check the guard.
+    """End sample ``k`` once the controllers have written ``b.sig`` and ``b.dx``: take its
+    command into the hold if due (every ``p[P_HOLD_EVERY]``-th sample), record it if due
+    (the applied inputs of the held command), hold the command over the period while the
+    plant is integrated, advance the controllers' states by forward Euler, and check the
+    guard.
 
     Returns ``(status, t_stop)``: ``SUCCESS`` to go on.
     """
+    every = int(p[P_HOLD_EVERY])
+    if k % every == 0:          # the plant takes a new command (every sample, or a wingbeat's)
+        copy_into(p[P_HOLD:P_HOLD + 6], b.sig[SIG_U_CMD:SIG_U_CMD + 6])
     if k % per_output == 0:
         j = k // per_output
-        plant(t, b.x, p, b.scratch, b.sig, b.work)
+        if every == 1:
+            plant(t, b.x, p, b.scratch, b.sig, b.work)
+        else:                   # the applied inputs are those of the held command
+            commanded = b.sig[SIG_U_CMD:SIG_U_CMD + 6].copy()
+            copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], p[P_HOLD:P_HOLD + 6])
+            plant(t, b.x, p, b.scratch, b.sig, b.work)
+            copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], commanded)
         copy_into(b.X[j], b.x)
         copy_into(b.S[j], b.sig)
     if k == n_samples:
         return SUCCESS, n_samples * period
-    copy_into(p[P_HOLD:P_HOLD + 6], b.sig[SIG_U_CMD:SIG_U_CMD + 6])
     status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, t, t + period, p, rtol,
                                                      atol, b.h[0], max_steps, b.stats,
                                                      b.step_work)

@@ -72,9 +72,18 @@ class Plant(Component):
     torques and forces. The paper's plant (``rigid-body``) applies ``u`` itself; a
     flapping-wing plant makes the wrench with its wings. Its states are integrated with
     the body's; its parameters typically come from the vehicle (``Context.vehicle``).
+
+    ``hold_samples(table, context)`` (optional) gives, for a sampled-data run, the samples
+    over which the plant holds one command: the command of every ``n``-th sample is applied
+    until the next one, while the controllers still run at every sample. Default 1.
     """
     kind = "plant"
     equation = ""
+
+    @classmethod
+    def hold_samples(cls, table, context):
+        """Samples over which a sampled-data run holds one command for this plant (1)."""
+        return 1
 
 
 class Actuator(Component):

@@ -81,11 +81,11 @@ def test_kinematic_commands_stay_within_the_limits(plant):
         assert abs(cycle[base + W_BIAS]) + 0.5 * cycle[base + W_AMPLITUDE] <= stroke + 1e-12
 
 
-def test_the_wings_change_only_at_stroke_reversal_so_the_loop_samples_once_a_wingbeat():
-    with pytest.raises(ConfigError, match="sample_rate = 34"):
+def test_the_wings_change_only_at_stroke_reversal_so_the_loop_samples_a_whole_multiple():
+    with pytest.raises(ConfigError, match="sample_rate to a whole multiple of 34 Hz"):
         simulate(load_scenario("flapping-hover", {"plant.model": "flapping",
-                                                  "control.sample_rate": 68.0,
-                                                  "scenario.output_step": 1 / 34}))
+                                                  "control.sample_rate": 50.0,
+                                                  "scenario.output_step": 0.02}))
     with pytest.raises(ConfigError, match="no \\[vehicle.flapping\\] table"):
         simulate("flapping-hover", "hummingbird-robot", duration=3 / 34)
     assert AveragedFlapping.needs_wingbeat_sampling is False
@@ -144,3 +144,20 @@ def test_with_kinematic_commands_the_wings_fly_the_inputs_as_the_allocation_woul
     cycle, stroke = args[5], values["limits"][0]
     for base in (C_LEFT, C_RIGHT):
         assert abs(cycle[base + W_BIAS]) + 0.5 * cycle[base + W_AMPLITUDE] <= stroke + 1e-12
+
+
+@pytest.mark.parametrize("model", ["flapping", "flapping-averaged"])
+def test_at_four_samples_a_wingbeat_the_command_of_each_reversal_holds_for_the_wingbeat(model):
+    n = 4
+    result = simulate(load_scenario("flapping-hover", {
+        "plant.model": model, "control.sample_rate": n * F,
+        "scenario.output_step": 1 / (n * F)}), duration=12 / F)
+    assert result.succeeded
+    axes = ("roll", "pitch", "yaw", "z")
+    applied = np.column_stack([result[f"u_applied_{a}"] for a in axes])[:-1]
+    commanded = np.column_stack([result[f"u_{a}"] for a in axes])[:-1]
+    beats = applied.reshape(12, n, len(axes))           # the samples of each wingbeat
+    assert np.array_equal(beats, np.repeat(beats[:, :1], n, axis=1))
+    assert np.array_equal(beats[:, 0], commanded.reshape(12, n, len(axes))[:, 0])
+    assert np.all(np.ptp(commanded.reshape(12, n, len(axes)), axis=1).max(0) > 0)
+    assert np.all(np.ptp(beats[:, 0], axis=0) > 0)       # and changes from one to the next

@@ -19,8 +19,10 @@ kinematics and flies them (docs/flapping-model.md, docs/paper-notes.md "Flapping
    the stroke limit, and each wing's stroke ``|φ0| + Φ_w/2`` within the stroke limit (the
    amplitude gives way first, the attitude commands last).
 3. **Wingbeats.** The commands hold for the wingbeat in progress, which starts at the
-   front stroke reversal ``t = n/f``. A sampled-data loop at the wingbeat frequency (the
-   scenario's ``[control] sample_rate = f``) changes them only there.
+   front stroke reversal ``t = n/f``. A sampled-data loop at a whole multiple ``N f`` of
+   the wingbeat frequency (the scenario's ``[control] sample_rate``) changes them only
+   there: the plant holds the command of the sample at each reversal for ``N`` samples
+   (:meth:`FlappingWings.hold_samples`), while the controllers run at every sample.
 4. **Wrench.** ``flapping``: the instantaneous blade-element wrench of both wings with the
    body's velocity and rate in the blade velocity (:func:`~.wrench.body_wrench`);
    ``flapping-averaged``: its mean over the wingbeat at the body's present velocity and
@@ -155,22 +157,35 @@ class FlappingWings(Plant):
     scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
                "wrench": Param(6, "the wings' wrench")}
     update = flapping_wrench
-    #: The wingbeat must not change between reversals: the loop samples once per wingbeat.
+    #: The wingbeat must not change between reversals: the loop samples at a whole multiple
+    #: of the wingbeat frequency, and the plant takes a command once a wingbeat.
     needs_wingbeat_sampling = True
+
+    @classmethod
+    def hold_samples(cls, table, context):
+        """``N`` of a sample rate ``N f``: the samples of one wingbeat (1 for the averaged
+        plant at a rate that is not such a multiple)."""
+        from .layout import flapping_table
+        f = flapping_table(context.vehicle).wingbeat_frequency
+        rate = context.scenario.sample_rate
+        n = 0 if rate is None else round(rate / f)
+        if n >= 1 and abs(rate - n * f) <= 1e-9 * rate:
+            return n
+        if cls.needs_wingbeat_sampling:
+            raise ConfigError(f"the {cls.name} plant changes its wingbeat at stroke reversal "
+                              f"only: set [control] sample_rate to a whole multiple of {f:g} "
+                              f"Hz (the wingbeat frequency of {context.vehicle.name}); got "
+                              f"{'none' if rate is None else f'{rate:g}'}")
+        return 1
 
     @classmethod
     def values(cls, table, context):
         from .allocation import identify
         from .layout import flapping_table, pack_geometry
-        vehicle, scenario = context.vehicle, context.scenario
+        vehicle = context.vehicle
         wings = flapping_table(vehicle)
         f = wings.wingbeat_frequency
-        rate = scenario.sample_rate
-        if cls.needs_wingbeat_sampling and (rate is None or abs(rate - f) > 1e-9 * f):
-            raise ConfigError(f"the {cls.name} plant changes its wingbeat at stroke reversal "
-                              f"only: set [control] sample_rate = {f:g} (the wingbeat "
-                              f"frequency of {vehicle.name}); got "
-                              f"{'none' if rate is None else f'{rate:g}'}")
+        cls.hold_samples(table, context)            # refuses a rate the wings cannot follow
         alloc = identify(vehicle)
         y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
         return {"geometry": pack_geometry(vehicle),
@@ -183,7 +198,9 @@ class FlappingWings(Plant):
 
 
 class AveragedFlapping(FlappingWings):
-    """The averaged counterpart: the wingbeat-mean wrench of the same allocation."""
+    """The averaged counterpart: the wingbeat-mean wrench of the same allocation, a command
+    held for a wingbeat as on the wings where the sample rate allows (a whole multiple of
+    the wingbeat frequency), else for a sample."""
     name = "flapping-averaged"
     update = averaged_wrench
     needs_wingbeat_sampling = False
