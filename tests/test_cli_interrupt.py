@@ -62,6 +62,16 @@ def test_ctrl_c_in_the_compiled_integrator_exits_130(tmp_path):
     assert took < 10
 
 
+def test_ctrl_c_while_the_tethered_motor_settles_exits_130_within_a_second(tmp_path):
+    # 5000 wingbeats take about 30 s; they used to be one compiled call, which the
+    # interrupt waited for.
+    code, err, took = _interrupt(["tethered", "flapping-hummingbird", "--drive", "motor",
+                                  "--voltage", "10", "--settle", "5000", "--out", "o"], 3.0,
+                                 tmp_path / "work")
+    _assert_interrupted(code, err, tmp_path / "work")
+    assert took < 1.5
+
+
 def test_ctrl_c_in_reproduce_stops_the_workers_and_exits_130(tmp_path):
     # The workers compute; the main process waits (its CPU time says nothing).
     code, err, took = _interrupt(["reproduce"], 3.0, tmp_path / "work", cpu=False)

@@ -60,6 +60,8 @@ DRIVE_OFFSET, DRIVE_SIZE = offsets(DRIVE)
  A_STOP_C) = ACTUATOR_OFFSET.values()
 D_START, D_FREQUENCY, D_LEFT, D_RIGHT = DRIVE_OFFSET.values()
 FRICTION_RATE = 0.5
+#: Wingbeats integrated by one compiled call while the tethered drive settles (about 0.06 s).
+SETTLE_CHUNK = 10
 STOP_DEPTH = 0.01
 
 
@@ -273,7 +275,9 @@ def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycl
                        split_cycle=split_cycle)
     step = 1.0 / (f * steps)
     x = np.zeros(8)
-    integrate(x, drive, g, act, 0.0, step, (cycles - record) * steps, 0, np.empty((0, 8)))
+    for k in range(0, cycles - record, SETTLE_CHUNK):   # a Ctrl-C is taken between chunks
+        n = min(SETTLE_CHUNK, cycles - record - k)
+        integrate(x, drive, g, act, k / f, step, n * steps, 0, np.empty((0, 8)))
     state, wrench = np.empty((steps, 8)), np.empty((steps, 6))
     means, angles = np.empty((record, 6)), np.empty((record, 3, 2))
     for k in range(cycles - record, cycles):
