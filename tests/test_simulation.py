@@ -199,6 +199,7 @@ def test_what_a_run_allocates_is_bounded_before_it_starts(monkeypatch):
     ("paper-nn-full-state", {"attitude.network.nodes": 100000}),          # the Jacobian
     ("paper-model-based", {"disturbance.attitude.gust.std": 1.0,
                            "disturbance.attitude.gust.components": 10 ** 12}),
+    ("realistic-pd", {"sensors.delay": 1e6}),                             # the delay's states
 ])
 def test_what_does_not_grow_with_the_horizon_is_bounded_too(scenario, overrides, monkeypatch):
     from fwmav import simulation

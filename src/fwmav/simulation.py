@@ -68,17 +68,20 @@ def run_bytes(scenario, n):
     before it starts.
 
     Per output sample: the state, the recorded signals (and their intermediates), and
-    for a sampled-data run the per-sample sensor noise and the recorded inputs.
+    for a sampled-data run the per-sample sensor noise and the recorded inputs; for a
+    delayed measurement, the plant states of the delay.
     """
     samples = scenario.duration / scenario.output_step + 1.0
     values = 1 + 2 * n + 2 * len(SIGNAL_NAMES) + 30
+    delayed = 0.0
     if scenario.sample_rate is not None:
         values += PLANT_SIZE * scenario.output_step * scenario.sample_rate + 24
+        delayed = PLANT_SIZE * (scenario.sensors.delay * scenario.sample_rate + 1.0)
     # Independent of the horizon: the integrator's Jacobian and its real and complex LU
     # factors (about 10 n^2), the gust table and the Taylor work of the disturbance.
     extra = scenario.disturbance_extras
     gusts = extra.gust_components if np.any(extra.gust_std > 0) else 0
-    return 8.0 * (samples * values + 10.0 * n * n + 64.0 * gusts)
+    return 8.0 * (samples * values + 10.0 * n * n + 64.0 * gusts + delayed)
 
 
 def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
@@ -131,8 +134,10 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
             f"{scenario.output_step:g} s, would need about {need / 1024 ** 3:.3g} GiB, more "
             f"than the {MAX_RUN_BYTES / 1024 ** 3:g} GiB a run may take: give a shorter "
             f"duration (--duration), a larger output step "
-            f"(--param scenario.output_step=...), fewer network nodes or fewer gust "
-            f"components")
+            f"(--param scenario.output_step=...), "
+            + ("a lower sample rate or a shorter sensor delay, "
+               if scenario.sample_rate is not None else "")
+            + "fewer network nodes or fewer gust components")
     return scenario, vehicle, rtol
 
 
