@@ -141,6 +141,10 @@ def build_run(scenario, vehicle):
 
     x0 = np.zeros(n)
     x0[:PLANT_SIZE] = scenario.initial
+    plant, table, context, values = built["plant"]
+    shaken = plant.body_start(table, context, values)
+    if shaken is not None:
+        x0[:PLANT_SIZE] += shaken
     x0[PLANT_SIZE:] = np.concatenate([blocks[k].initial for k in COMPONENTS])
     names = (PLANT_STATES
              + tuple(f"{k}.{name}" for k in COMPONENTS for name in blocks[k].state_names))

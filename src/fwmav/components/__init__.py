@@ -76,6 +76,15 @@ class Plant(Component):
     kind = "plant"
     equation = ""
 
+    @classmethod
+    def body_start(cls, table, context, values):
+        """The body's departure at t = 0 from the scenario's ``[initial]`` state (12: angles,
+        rates, position, velocity), added to it; None (the default): none. For a plant whose
+        own periodic motion shakes the body within each cycle (beating wings), so that the
+        body starts on that motion about the initial state, which stays the state the
+        sensors' first (averaged) measurement reads."""
+        return None
+
 
 class Actuator(Component):
     """The actuators: the commanded inputs in, the applied inputs out.

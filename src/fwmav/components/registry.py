@@ -36,7 +36,8 @@ BUILT_IN = {
     "disturbance": {"none": "fwmav.disturbances:NoDisturbance"},
     "plant": {"rigid-body": "fwmav.vehicle.rigid_body:RigidBody",
               "flapping": "fwmav.vehicle.flapping.plant:FlappingWings",
-              "flapping-averaged": "fwmav.vehicle.flapping.plant:AveragedFlapping"},
+              "flapping-averaged": "fwmav.vehicle.flapping.plant:AveragedFlapping",
+              "flapping-motor": "fwmav.vehicle.flapping.motor:MotorWings"},
     "actuator": {"first-order": "fwmav.vehicle.actuators:FirstOrder"},
     "sensor": {"white-noise": "fwmav.vehicle.sensors:WhiteNoise"},
 }

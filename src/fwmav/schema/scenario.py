@@ -159,7 +159,8 @@ class RigidBodyPlant(Table):
     ``model = "file.py:Class"`` names another (docs/extending.md), the other keys its own."""
     model: Literal["rigid-body"] = Field("rigid-body", description="the plant: rigid-body, "
                                                                  "flapping, "
-                                                                 "flapping-averaged, or a "
+                                                                 "flapping-averaged, "
+                                                                 "flapping-motor, or a "
                                                                  "reference 'file.py:Class'")
 
 

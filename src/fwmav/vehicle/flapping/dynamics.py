@@ -162,9 +162,10 @@ def energy(x, g, act):
 
 
 @njit(cache=True, error_model="numpy")
-def wings_wrench(t, x, drive, nu, omega, g, act, out):
-    """The wrench (6,) of the dynamically driven wings on the body (aerodynamic and inertial,
-    :mod:`.inertia`), body frame, about the centre of mass; writes ``out``."""
+def wings_motion(t, x, drive, nu, omega, g, act, dx, out):
+    """dx/dt of the wings' state ``x`` (8,) into ``dx`` (as :func:`wings_rhs`) and their
+    wrench (6,) on the body into ``out`` (as :func:`wings_wrench`), from one evaluation of
+    (D2) per wing: what a free-flying plant needs at each instant. Returns ``out``."""
     from_inertia = g[G_INERTIAL] != 0.0
     for k in range(6):
         out[k] = 0.0
@@ -173,6 +174,7 @@ def wings_wrench(t, x, drive, nu, omega, g, act, out):
         phi, dphi, psi, dpsi = x[i], x[i + 1], x[i + 2], x[i + 3]
         ddphi, ddpsi, force, torque = wing_accelerations(
             side, phi, dphi, psi, dpsi, drive_voltage(t, drive, base), nu, omega, g, act)
+        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = dphi, ddphi, dpsi, ddpsi
         if from_inertia:
             hinge = (g[G_HINGE], side * g[G_HINGE + 1] + (side - 1.0) * g[G_COM_Y],
                      g[G_HINGE + 2])
@@ -183,6 +185,13 @@ def wings_wrench(t, x, drive, nu, omega, g, act, out):
             out[k] += force[k]
             out[3 + k] += torque[k]
     return out
+
+
+@njit(cache=True, error_model="numpy")
+def wings_wrench(t, x, drive, nu, omega, g, act, out):
+    """The wrench (6,) of the dynamically driven wings on the body (aerodynamic and inertial,
+    :mod:`.inertia`), body frame, about the centre of mass; writes ``out``."""
+    return wings_motion(t, x, drive, nu, omega, g, act, np.empty(8), out)
 
 
 @dataclass(frozen=True)
@@ -207,6 +216,8 @@ class DynamicResult:
         In each of those wingbeats, left and right: the peak-to-peak stroke (the last row is
         ``amplitude``), the middle of the stroke (max φ + min φ)/2 and the peak rotation
         max |ψ|, rad.
+    final : ndarray (8,)
+        The state at the end of the last wingbeat (the start of the next one).
     """
     t: np.ndarray
     state: np.ndarray
@@ -217,6 +228,7 @@ class DynamicResult:
     amplitudes: np.ndarray
     biases: np.ndarray
     rotations: np.ndarray
+    final: np.ndarray
 
 
 @njit(cache=True, error_model="numpy")
@@ -255,9 +267,9 @@ def dynamic_wrench_series(t0, step, states, drive, g, act, out):
 
 
 def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycle=0.0,
-                     frequency=None, cycles=40, steps=4000, record=1):
+                     frequency=None, cycles=40, steps=4000, record=1, start=None):
     """Drive the wings of ``vehicle`` with the voltage of :func:`pack_drive` on a fixed body,
-    from rest, for ``cycles`` wingbeats of ``steps`` Runge–Kutta steps each (the rotation
+    from rest (or from the state ``start``, (8,), at t = 0), for ``cycles`` wingbeats of ``steps`` Runge–Kutta steps each (the rotation
     stops ring at about 0.7 kHz; at 4000 steps per wingbeat, doubling them changes the mean
     thrust by 1e-5 of itself). The last ``record`` wingbeats (at most ``cycles``) are
     summarised (mean wrench, stroke, rotation), the last one returned at every step; each
@@ -272,7 +284,9 @@ def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycl
     drive = pack_drive(0.0, f, voltage, differential=differential, bias=bias,
                        split_cycle=split_cycle)
     step = 1.0 / (f * steps)
-    x = np.zeros(8)
+    x = np.zeros(8) if start is None else np.array(start, dtype=float)
+    if x.shape != (8,):
+        raise ConfigError(f"start has shape {x.shape}: must be (8,), (φ, φ̇, ψ, ψ̇) per wing")
     integrate(x, drive, g, act, 0.0, step, (cycles - record) * steps, 0, np.empty((0, 8)))
     state, wrench = np.empty((steps, 8)), np.empty((steps, 6))
     means, angles = np.empty((record, 6)), np.empty((record, 3, 2))
@@ -286,4 +300,4 @@ def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycl
         angles[row] = np.ptp(phi, axis=0), 0.5 * (phi.max(0) + phi.min(0)), np.abs(psi).max(0)
     t = t0 + np.arange(steps) * step
     return DynamicResult(t, state, wrench, means[-1], angles[-1, 0], means, angles[:, 0],
-                         angles[:, 1], angles[:, 2])
+                         angles[:, 1], angles[:, 2], x.copy())

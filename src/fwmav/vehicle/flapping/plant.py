@@ -140,6 +140,17 @@ def averaged_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, c
     return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
 
 
+def require_wingbeat_sampling(name, vehicle, scenario, f):
+    """ConfigError unless ``scenario`` samples at the wingbeat frequency ``f`` of ``vehicle``
+    (the plant ``name`` changes its wingbeat at stroke reversal only)."""
+    rate = scenario.sample_rate
+    if rate is None or abs(rate - f) > 1e-9 * f:
+        raise ConfigError(f"the {name} plant changes its wingbeat at stroke reversal "
+                          f"only: set [control] sample_rate = {f:g} (the wingbeat "
+                          f"frequency of {vehicle.name}); got "
+                          f"{'none' if rate is None else f'{rate:g}'}")
+
+
 class FlappingWings(Plant):
     """Two flapping wings: allocation, prescribed kinematics, blade-element wrench."""
     name = "flapping"
@@ -165,12 +176,8 @@ class FlappingWings(Plant):
         vehicle, scenario = context.vehicle, context.scenario
         wings = flapping_table(vehicle)
         f = wings.wingbeat_frequency
-        rate = scenario.sample_rate
-        if cls.needs_wingbeat_sampling and (rate is None or abs(rate - f) > 1e-9 * f):
-            raise ConfigError(f"the {cls.name} plant changes its wingbeat at stroke reversal "
-                              f"only: set [control] sample_rate = {f:g} (the wingbeat "
-                              f"frequency of {vehicle.name}); got "
-                              f"{'none' if rate is None else f'{rate:g}'}")
+        if cls.needs_wingbeat_sampling:
+            require_wingbeat_sampling(cls.name, vehicle, scenario, f)
         alloc = identify(vehicle)
         y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
         return {"geometry": pack_geometry(vehicle),

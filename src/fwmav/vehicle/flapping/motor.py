@@ -1,0 +1,165 @@
+"""The motor-driven wings as the plant of a closed loop: allocation in volts, the wings'
+dynamics integrated with the body's, their wrench (docs/flapping-model.md, "Dynamic
+kinematics in free flight").
+
+The prescribed plant (:mod:`.plant`) makes the wings follow the commanded kinematics. Here
+each wing's stroke is driven by its motor through the stroke spring and its rotation turns
+passively between its stops, (D1)–(D2) of :mod:`.dynamics`; the wings' state
+(φ, φ̇, ψ, ψ̇ of the left then the right wing) is a declared state of the plant, integrated
+with the rigid body's between samples. In the closed loop:
+
+1. **Allocation in volts.** The thrust ``T = −u_z`` and the torques ``(u_roll, u_pitch,
+   u_yaw)`` become the four drive commands (voltage amplitude V_a, differential ΔV = left −
+   right, bias V0, split cycle s) through the inverse of the hover sensitivity ``B`` that
+   :func:`~.motor_allocation.identify_motor` finds from the dynamic wings' own tethered
+   wingbeat means when the run is built: ``v = v_h + B⁻¹ (y − y_h)``. With ``[plant]
+   commands = "kinematics"`` the first four applied inputs are the drive commands themselves,
+   ``u = (V_a, ΔV, V0, s, ·, ·)`` (V, V, V, 1).
+2. **Limits.** The split cycle within ``±split_cycle_limit``, and each motor's voltage
+   ``|V0| + V_a,w`` within ``voltage_limit`` (the bias within half of it; the amplitude gives
+   way first): the limits of the prescribed plant's stroke with V_a for half a stroke.
+3. **Wingbeats.** The drive of each wing, V = V0 + V_a,w cos θ (θ the stroke phase (K1) with
+   its fraction 0.5 ∓ s), holds for the wingbeat in progress, which starts at ``t = n/f``; a
+   sampled-data loop at the wingbeat frequency changes it only there.
+4. **Wings and wrench.** (D2) with the body's velocity and rate in the blade velocities
+   gives the wings' accelerations; their aerodynamic wrench and the reaction of their motion
+   (:func:`~.dynamics.wings_motion`) act on the rigid body.
+
+The vehicle starts in its periodic hover motion: the wings in the state at the start of a
+wingbeat of the tethered drive at the hover voltage (found with the allocation), and the body
+on the periodic motion that wingbeat's wrench shakes it with, about the scenario's initial
+state (:meth:`MotorWings.body_start`). Started at rest instead, the body would carry the wings'
+momentum at that instant (the spars sweep through mid-stroke: about 18 rad/s of pitch and
+0.4 m/s fore and aft on flapping-hummingbird) as a drift.
+"""
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ...components import Param, Plant, State, compiled
+from ...schema import Table
+from .dynamics import ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE, \
+    wings_motion
+from .layout import G_ADDED_MASS, GEOMETRY_SIZE
+from .plant import _body_motion, _row, require_wingbeat_sampling, within_limits
+
+
+class MotorTable(Table):
+    """``[plant]`` of the motor-driven wings (besides ``model``)."""
+    voltage_limit: float = Field(18.0, gt=0,
+                                 description="V, the largest voltage a motor is driven with, "
+                                             "|V0| + V_a of each wing (Flappy's controller: "
+                                             "18 V amplitude)")
+    split_cycle_limit: float = Field(0.15, gt=0, lt=0.5,
+                                     description="largest |split cycle| of the voltage the "
+                                                 "allocation commands")
+    commands: Literal["wrench", "kinematics"] = Field(
+        "wrench", description="what the applied inputs are: wrench, the torques and forces "
+                              "the allocation turns into drive voltages; kinematics, the "
+                              "voltage amplitude, differential, bias and split cycle "
+                              "(V_a, ΔV, V0, s) in the first four inputs")
+
+
+@compiled
+def within_voltage_limits(k0, k1, k2, k3, limits):
+    """The drive commands ``(V_a, ΔV, V0, s)`` within ``limits = (voltage limit, split-cycle
+    limit)``: :func:`~.plant.within_limits` with the amplitude and differential doubled (a
+    stroke's reach is half its peak to peak, a motor's voltage |V0| + V_a,w)."""
+    a, d, b, s = within_limits(2.0 * k0, 2.0 * k1, k2, k3, limits)
+    return 0.5 * a, 0.5 * d, b, s
+
+
+@compiled
+def allocate_voltage(u, hover, inverse, limits):
+    """Drive commands ``v_h + B⁻¹ (y − y_h)`` for the applied inputs ``u`` (torques, forces),
+    ``y = (−u_z, u_roll, u_pitch, u_yaw)``, within the limits."""
+    d0, d1, d2, d3 = -u[5] - hover[4], u[0] - hover[5], u[1] - hover[6], u[2] - hover[7]
+    k0, k1 = _row(hover, inverse, 0, d0, d1, d2, d3), _row(hover, inverse, 1, d0, d1, d2, d3)
+    k2, k3 = _row(hover, inverse, 2, d0, d1, d2, d3), _row(hover, inverse, 3, d0, d1, d2, d3)
+    return within_voltage_limits(k0, k1, k2, k3, limits)
+
+
+@compiled
+def wingbeat_drive(t, u, hover, inverse, limits, frequency, drive):
+    """The drive of the wingbeat in progress at ``t`` for the applied inputs ``u``, into
+    ``drive`` (:data:`~.dynamics.DRIVE`): the allocation's, or ``u[0:4]`` themselves if
+    ``limits[2]`` (kinematics)."""
+    if limits[2] > 0.0:
+        voltage, differential, bias, split = within_voltage_limits(u[0], u[1], u[2], u[3],
+                                                                   limits)
+    else:
+        voltage, differential, bias, split = allocate_voltage(u, hover, inverse, limits)
+    drive[D_START] = math.floor(t * frequency) / frequency
+    drive[D_FREQUENCY] = frequency
+    drive[D_LEFT], drive[D_LEFT + 1], drive[D_LEFT + 2] = (voltage + 0.5 * differential, bias,
+                                                           0.5 - split)
+    drive[D_RIGHT], drive[D_RIGHT + 1], drive[D_RIGHT + 2] = (voltage - 0.5 * differential,
+                                                              bias, 0.5 + split)
+
+
+@compiled
+def motor_wrench(t, x, trig, u, wings, wings_rate, geometry, actuator, hover, inverse, limits,
+                 frequency, drive, wrench):
+    """The wings' accelerations (D2) under the drive that ``u`` commands, with the body's
+    velocity and rate in the blade velocities, and their wrench on the body."""
+    wingbeat_drive(t, u, hover, inverse, limits, frequency, drive)
+    nu, omega = _body_motion(x, trig)
+    wings_motion(t, wings, drive, nu, omega, geometry, actuator, wings_rate, wrench)
+    return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
+
+
+class MotorWings(Plant):
+    """Two motor-driven wings: allocation in volts, (D1)–(D2), blade-element wrench."""
+    name = "flapping-motor"
+    Table = MotorTable
+    states = {"wings": State(8, "φ, φ̇, ψ, ψ̇ of the left then the right wing",
+                             "rad, rad/s")}
+    parameters = {
+        "geometry": Param(GEOMETRY_SIZE, "the wing geometry (layout.GEOMETRY), no added mass"),
+        "actuator": Param(ACTUATOR_SIZE, "the motor, spring and stops (dynamics.ACTUATOR)"),
+        "hover": Param(8, "hover commands (V_h, 0, 0, 0) and outputs y_h = (T, Mx, My, Mz)"),
+        "inverse": Param((4, 4), "B⁻¹: drive commands per (T, Mx, My, Mz)"),
+        "limits": Param(3, "voltage limit (V), split-cycle limit, 1 if the inputs are the "
+                           "drive commands (else 0)"),
+        "frequency": Param((), "f, the wingbeat frequency", "Hz"),
+    }
+    scratch = {"drive": Param(DRIVE_SIZE, "the drive of the wingbeat in progress"),
+               "wrench": Param(6, "the wings' wrench")}
+    update = motor_wrench
+    #: The drive must not change between reversals: the loop samples once per wingbeat.
+    needs_wingbeat_sampling = True
+
+    @classmethod
+    def values(cls, table, context):
+        from .dynamics import pack_actuator
+        from .layout import flapping_table, pack_geometry
+        from .motor_allocation import identify_motor
+        vehicle = context.vehicle
+        wings = flapping_table(vehicle)
+        f = wings.wingbeat_frequency
+        require_wingbeat_sampling(cls.name, vehicle, context.scenario, f)
+        alloc = identify_motor(vehicle, table.voltage_limit)
+        geometry = pack_geometry(vehicle)
+        geometry[G_ADDED_MASS] = 0.0                  # (D2) has no added mass
+        y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
+        return {"geometry": geometry, "actuator": pack_actuator(vehicle),
+                "hover": np.concatenate([[alloc.hover_voltage, 0.0, 0.0, 0.0], y_h]),
+                "inverse": np.linalg.inv(alloc.sensitivity),
+                "limits": [table.voltage_limit, table.split_cycle_limit,
+                           1.0 if table.commands == "kinematics" else 0.0],
+                "frequency": f}
+
+    @classmethod
+    def initial(cls, table, context, values):
+        """The wings in their periodic hover motion at the start of a wingbeat."""
+        from .motor_allocation import identify_motor
+        return {"wings": identify_motor(context.vehicle, table.voltage_limit).hover_state}
+
+    @classmethod
+    def body_start(cls, table, context, values):
+        """The body on the periodic motion the hover wingbeat shakes it with, at the
+        wingbeat's start (:func:`~.motor_allocation.body_oscillation`)."""
+        from .motor_allocation import identify_motor
+        return identify_motor(context.vehicle, table.voltage_limit).hover_body[0]
