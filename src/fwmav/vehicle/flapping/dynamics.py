@@ -24,8 +24,9 @@ rotation the stops: at a depth d = |ψ| − ψ_s > 0, −sign(ψ) k_s d − c_s 
 The drive voltage of a wing in a wingbeat is Flappy's (Fei et al. 2019): V = V0 + V_a cos θ,
 θ the stroke phase (K1) of :mod:`.kinematics` with its fraction σ.
 
-What is left out: the added mass (it would enter the mass matrix), the coupling with the body's
-motion, and the reaction torque of the rotor on the body.
+What is left out: the added mass (it would enter the mass matrix), the body's acceleration and
+angular acceleration (the body's velocity and rate enter the blade velocity, ``nu``, ``omega``:
+the free-flight plant of :mod:`.motor`), and the reaction torque of the rotor on the body.
 """
 import math
 from dataclasses import dataclass

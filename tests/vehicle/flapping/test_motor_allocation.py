@@ -1,0 +1,72 @@
+"""Hover and the allocation in volts of the motor-driven wings, and the body's periodic motion."""
+import numpy as np
+import pytest
+
+from fwmav.errors import ConfigError
+from fwmav.vehicle.flapping.dynamics import tethered_dynamic
+from fwmav.vehicle.flapping.motor_allocation import FLAPPY, body_oscillation, identify_motor
+
+from flapping_cases import VEHICLE
+
+LIMIT = 18.0                 # V
+WEIGHT = VEHICLE.mass * VEHICLE.gravity
+
+
+@pytest.fixture(scope="module")
+def allocation():
+    return identify_motor(VEHICLE, LIMIT)
+
+
+def test_the_hover_voltage_supports_the_weight_also_when_driven_from_rest(allocation):
+    assert -allocation.hover_wrench[2] == pytest.approx(WEIGHT, rel=1e-10)
+    assert 0 < allocation.hover_voltage < LIMIT
+    from_rest = tethered_dynamic(VEHICLE, allocation.hover_voltage, cycles=40)
+    assert -from_rest.mean[2] == pytest.approx(WEIGHT, rel=1e-8)
+    # the hover state is where the periodic motion is at the start of a wingbeat
+    np.testing.assert_allclose(from_rest.final, allocation.hover_state, rtol=0,
+                               atol=1e-6 * np.abs(allocation.hover_state).max())
+
+
+def test_each_drive_command_acts_on_its_own_axis_with_flappy_s_sign(allocation):
+    b = allocation.sensitivity
+    diagonal = np.diag(b)
+    assert (diagonal > 0).all()              # more thrust, roll right, pitch up, yaw right
+    off = b - np.diag(diagonal)
+    assert (np.abs(off) < 1e-6 * diagonal[None, :]).all()      # column by column
+    ratio = diagonal / np.asarray(FLAPPY)
+    assert ((0.5 < ratio) & (ratio < 2.0)).all()                # within a factor of two
+
+
+def test_the_sensitivities_are_the_slopes_of_the_tethered_means(allocation):
+    h = 0.2
+    up = tethered_dynamic(VEHICLE, allocation.hover_voltage, differential=h, cycles=12,
+                          start=allocation.hover_state).mean
+    down = tethered_dynamic(VEHICLE, allocation.hover_voltage, differential=-h, cycles=12,
+                            start=allocation.hover_state).mean
+    # twice the identification's step: the third-order term leaves 0.15 %
+    assert (up[3] - down[3]) / (2 * h) == pytest.approx(allocation.sensitivity[1, 1],
+                                                        rel=5e-3)
+    assert "Flappy" in allocation.table()
+
+
+def test_a_vehicle_that_needs_more_than_the_voltage_limit_is_refused():
+    with pytest.raises(ConfigError, match="within the voltage limit 8 V"):
+        identify_motor(VEHICLE, 8.0)
+
+
+def test_the_body_s_periodic_motion_integrates_a_sinusoidal_wrench():
+    f, m, n = 34.0, 0.012, 400
+    inertia = np.diag([4e-6, 3e-6, 2e-6])
+    t = np.arange(n) / (n * f)
+    w = 2 * np.pi * f
+    wrench = np.zeros((n, 6))
+    wrench[:, 0] = 0.3 + np.cos(w * t)                  # N, its mean does not move the body
+    wrench[:, 4] = 2e-3 * np.sin(2 * w * t)             # N m
+    motion = body_oscillation(wrench, f, m, inertia)
+    np.testing.assert_allclose(motion[:, 9], np.sin(w * t) / (m * w), atol=1e-12)
+    np.testing.assert_allclose(motion[:, 6], -np.cos(w * t) / (m * w ** 2), atol=1e-12)
+    np.testing.assert_allclose(motion[:, 4], -2e-3 * np.cos(2 * w * t) / (3e-6 * 2 * w),
+                               atol=1e-12)
+    np.testing.assert_allclose(motion[:, 1], -2e-3 * np.sin(2 * w * t) / (3e-6 * 4 * w * w),
+                               atol=1e-12)
+    assert np.abs(motion[:, [0, 2, 3, 5, 7, 8, 10, 11]]).max() < 1e-15
