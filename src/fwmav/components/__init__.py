@@ -76,6 +76,8 @@ class Plant(Component):
     ``hold_samples(table, context)`` (optional) gives, for a sampled-data run, the samples
     over which the plant holds one command: the command of every ``n``-th sample is applied
     until the next one, while the controllers still run at every sample. Default 1.
+    ``body_start(table, context, values)`` (optional) gives the body's departure from the
+    scenario's initial state at t = 0 (beating wings shake it within each wingbeat).
     """
     kind = "plant"
     equation = ""
@@ -84,6 +86,15 @@ class Plant(Component):
     def hold_samples(cls, table, context):
         """Samples over which a sampled-data run holds one command for this plant (1)."""
         return 1
+
+    @classmethod
+    def body_start(cls, table, context, values):
+        """The body's departure at t = 0 from the scenario's ``[initial]`` state (12: angles,
+        rates, position, velocity), added to it; None (the default): none. For a plant whose
+        own periodic motion shakes the body within each cycle (beating wings), so that the
+        body starts on that motion about the initial state, which stays the state the
+        sensors' first (averaged) measurement reads."""
+        return None
 
 
 class Actuator(Component):

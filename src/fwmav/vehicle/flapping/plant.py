@@ -142,6 +142,25 @@ def averaged_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, c
     return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
 
 
+def wingbeat_samples(name, context, refuse=True):
+    """``N`` of the scenario's sample rate ``N f``, a whole multiple of the wingbeat frequency
+    ``f`` of the vehicle: the samples over which the plant ``name`` holds a command; a
+    ConfigError at another rate if ``refuse`` (its wingbeat changes at stroke reversal only),
+    else 1."""
+    from .layout import flapping_table
+    f = flapping_table(context.vehicle).wingbeat_frequency
+    rate = context.scenario.sample_rate
+    n = 0 if rate is None else round(rate / f)
+    if n >= 1 and abs(rate - n * f) <= 1e-9 * rate:
+        return n
+    if refuse:
+        raise ConfigError(f"the {name} plant changes its wingbeat at stroke reversal only: "
+                          f"set [control] sample_rate to a whole multiple of {f:g} Hz (the "
+                          f"wingbeat frequency of {context.vehicle.name}); got "
+                          f"{'none' if rate is None else f'{rate:g}'}")
+    return 1
+
+
 class FlappingWings(Plant):
     """Two flapping wings: allocation, prescribed kinematics, blade-element wrench."""
     name = "flapping"
@@ -165,18 +184,7 @@ class FlappingWings(Plant):
     def hold_samples(cls, table, context):
         """``N`` of a sample rate ``N f``: the samples of one wingbeat (1 for the averaged
         plant at a rate that is not such a multiple)."""
-        from .layout import flapping_table
-        f = flapping_table(context.vehicle).wingbeat_frequency
-        rate = context.scenario.sample_rate
-        n = 0 if rate is None else round(rate / f)
-        if n >= 1 and abs(rate - n * f) <= 1e-9 * rate:
-            return n
-        if cls.needs_wingbeat_sampling:
-            raise ConfigError(f"the {cls.name} plant changes its wingbeat at stroke reversal "
-                              f"only: set [control] sample_rate to a whole multiple of {f:g} "
-                              f"Hz (the wingbeat frequency of {context.vehicle.name}); got "
-                              f"{'none' if rate is None else f'{rate:g}'}")
-        return 1
+        return wingbeat_samples(cls.name, context, refuse=cls.needs_wingbeat_sampling)
 
     @classmethod
     def values(cls, table, context):
