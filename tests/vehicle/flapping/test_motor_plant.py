@@ -124,3 +124,12 @@ def test_flapping_motor_hover_holds_the_point_from_its_periodic_start():
         assert np.abs(result[f"e_{axis}"][late]).max() < 0.02       # rad, from 0.05
     # the wings keep beating about hover: the left stroke's rate at the samples
     assert np.abs(result["plant.wings[1]"][late] / allocation.hover_state[1] - 1).max() < 0.2
+
+
+def test_at_four_samples_a_wingbeat_the_drive_of_each_reversal_holds_for_the_wingbeat():
+    result = simulate(load_scenario("flapping-motor-hover", {
+        "control.sample_rate": 136.0, "scenario.output_step": 1 / 136}), duration=6 / 34)
+    assert result.succeeded
+    for axis in ("roll", "pitch", "yaw", "z"):
+        beats = np.asarray(result[f"u_applied_{axis}"])[:-1].reshape(6, 4)
+        assert np.array_equal(beats, np.repeat(beats[:, :1], 4, axis=1)), axis
