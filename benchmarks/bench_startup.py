@@ -11,7 +11,8 @@ outputs. This benchmark times, in one run on one machine and interleaved, the wa
    beforehand, so it pays nothing for fwmav's loaders.
 
 and, for scale, a process that only imports numba and calls one function from numba's cache (the
-least any process using numba's compiled code pays). It prints the median of each and the ratio.
+least any process using numba's compiled code pays; it ends, as ``fwmav`` does, with its objects
+frozen, :func:`gc.freeze`, so that the interpreter's final collections skip numba's). It prints the median of each and the ratio.
 Both run with Python's bytecode cache allowed, as on a user's machine (``PYTHONDONTWRITEBYTECODE``
 is removed from their environment).
 Usage::
@@ -34,7 +35,9 @@ sys.path.insert(0, str(HERE))
 from reference_numpy import Reference  # noqa: E402
 
 
-FLOOR = """from numba import njit
+FLOOR = """import gc
+
+from numba import njit
 
 
 @njit(cache=True)
@@ -43,6 +46,7 @@ def one(x):
 
 
 one(1.0)
+gc.freeze()     # as fwmav's command line does: no final collection over numba's objects
 """
 
 

@@ -45,3 +45,49 @@ def test_directories_of_other_versions_unused_for_a_week_are_removed(tmp_path, m
     os.utime(old / ".used", (time.time() - week - 10, time.time() - week - 10))
     cache.prune()
     assert not old.exists() and recent.exists()
+
+
+def test_a_stored_result_is_read_back_exactly_and_a_corrupt_file_is_computed_again(
+        tmp_path, monkeypatch):
+    import dataclasses
+
+    import numpy as np
+    monkeypatch.setattr(cache, "directory", lambda: tmp_path)
+
+    @dataclasses.dataclass(frozen=True)
+    class Found:
+        value: float
+        count: int
+        rows: np.ndarray
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return Found(0.1 + 0.2, 7, np.array([[1 / 3, np.pi], [np.e, -0.0]]))
+    first = cache.stored(Found, "key", compute)
+    again = cache.stored(Found, "key", compute)
+    assert len(calls) == 1 and again.value == first.value and type(again.count) is int
+    assert np.array_equal(again.rows, first.rows) and again.rows.dtype == np.float64
+    cache.stored(Found, "another key", compute)
+    assert len(calls) == 2
+    assert len(list((tmp_path / "results").glob("Found-*.npz"))) == 2
+    for p in (tmp_path / "results").iterdir():
+        p.write_bytes(b"not a zip file")
+    assert cache.stored(Found, "key", compute).value == first.value and len(calls) == 3
+    assert cache.stored(Found, "key", compute).count == 7 and len(calls) == 3  # rewritten
+
+
+def test_a_flapping_vehicle_s_allocation_is_the_same_computed_or_read_back(tmp_path,
+                                                                          monkeypatch):
+    import numpy as np
+
+    from fwmav.vehicle.flapping import allocation
+    from fwmav.vehicle.model import load_vehicle
+    monkeypatch.setattr(cache, "directory", lambda: tmp_path)
+    vehicle = load_vehicle("flapping-hummingbird")
+    computed = allocation.identify(vehicle)
+    monkeypatch.setattr(allocation, "_identify", None)          # must not be called again
+    read = allocation.identify(vehicle)
+    assert read.hover_amplitude == computed.hover_amplitude
+    assert np.array_equal(read.sensitivity, computed.sensitivity)
+    assert np.array_equal(read.hover_wrench, computed.hover_wrench)

@@ -7,7 +7,9 @@ fwmav points numba's cache (``NUMBA_CACHE_DIR``) at a directory named after a ha
 all of its sources, ``~/.cache/fwmav/<hash>/numba`` (``$FWMAV_CACHE_DIR`` instead of
 ``~/.cache/fwmav``): a changed source gives a new, empty cache, which numba fills once.
 The loops composed for each set of components (:mod:`fwmav.closed_loop.compose`) live
-beside it, in ``<hash>/loops``. Directories of other versions left unused for
+beside it, in ``<hash>/loops``, and results that are costly to find and depend only on a
+vehicle's data (a flapping vehicle's identified allocation, :func:`stored`) in
+``<hash>/results``. Directories of other versions left unused for
 :data:`KEEP_DAYS` days are removed. A ``NUMBA_CACHE_DIR`` set by the user is respected.
 """
 import functools
@@ -100,3 +102,33 @@ def configure_numba():
     if "numba" in sys.modules:                      # numba imported first: its config too
         from numba.core import config
         config.CACHE_DIR = target
+
+
+def stored(cls, key, compute):
+    """The instance of the dataclass ``cls`` that ``compute()`` returns for ``key`` (text that
+    determines it, e.g. a vehicle's data), kept in ``<hash>/results`` so that later processes
+    read it instead of computing it again; its fields must be numbers or arrays. A file that
+    cannot be read is computed again and replaced; one that cannot be written is skipped."""
+    import dataclasses
+    import zipfile
+
+    import numpy as np
+    name = hashlib.sha256(f"{cls.__module__}.{cls.__qualname__}\n{key}".encode()).hexdigest()
+    path = directory() / "results" / f"{cls.__name__}-{name[:24]}.npz"
+    fields = [f.name for f in dataclasses.fields(cls)]
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            values = {n: data[n] for n in fields}
+        return cls(**{n: v.item() if v.ndim == 0 else v for n, v in values.items()})
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        pass
+    result = compute()
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        path.parent.mkdir(exist_ok=True)
+        with open(tmp, "wb") as f:
+            np.savez(f, **{n: np.asarray(getattr(result, n)) for n in fields})
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+    return result

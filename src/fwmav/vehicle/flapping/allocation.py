@@ -6,13 +6,13 @@ amplitude, differential amplitude (left − right), bias and split cycle — mov
 components y = (T, Mx, My, Mz), with the thrust T = −Fz (up). At hover, Φ = Φ_h supports the
 weight, T(Φ_h, 0, 0, 0) = m g, and near it y ≈ y_h + B (u − u_h); B = ∂y/∂u is taken by central
 differences of :func:`~.tethered.mean_wrench`. Nothing here is a stored number: every value
-comes from the vehicle's table when it is loaded.
+comes from the vehicle's table (and is kept in fwmav's cache, keyed by that table, so that a
+later process reads it: :func:`fwmav.cache.stored`).
 """
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
-
+from ...cache import stored
 from .layout import cycle_from_commands, flapping_table, pack_geometry
 from .tethered import mean_wrench
 
@@ -73,6 +73,13 @@ def identify(vehicle, pitch_amplitude=None, sharpness=None, phase=None, frequenc
     c = nominal.rotation_sharpness if sharpness is None else sharpness
     delta = nominal.rotation_phase if phase is None else phase
     f = table.wingbeat_frequency if frequency is None else frequency
+    key = repr((vehicle.name, vehicle.mass, vehicle.gravity, table.model_dump_json(),
+                float(psi_m), float(c), float(delta), float(f)))
+    return stored(Allocation, key, lambda: _identify(vehicle, table, psi_m, c, delta, f))
+
+
+def _identify(vehicle, table, psi_m, c, delta, f):
+    from scipy.optimize import brentq       # 0.2 s of import, only when not yet stored
     geometry = pack_geometry(table)
     weight = vehicle.mass * vehicle.gravity
 

@@ -12,12 +12,13 @@ Runge–Kutta, 4000 steps a wingbeat) once the wings' motion is periodic: warm-s
 periodic motion at the last voltage found, it is run wingbeat by wingbeat until the state at
 the start of a wingbeat repeats to :data:`PERIODIC` (angles in rad, rates over 2πf), then one
 wingbeat more for the mean. Nothing here is a stored number: every value comes from the
-vehicle's table when it is loaded.
+vehicle's table (and is kept in fwmav's cache, keyed by that table: :func:`fwmav.cache.stored`).
 """
 from dataclasses import dataclass
 
 import numpy as np
 
+from ...cache import stored
 from ...errors import ConfigError
 from .allocation import OUTPUT_UNITS, OUTPUTS, _selected
 from .dynamics import (integrate, pack_actuator, pack_drive, tethered_dynamic)
@@ -134,7 +135,8 @@ def identify_motor(vehicle, voltage_limit, frequency=None):
     """Hover voltage and allocation in volts of ``vehicle`` (with
     ``[vehicle.flapping.actuator]``), the hover voltage sought below ``voltage_limit`` (V);
     a :class:`VoltageAllocation`. Cached within a process per vehicle, limit and frequency
-    (a vehicle is immutable)."""
+    (a vehicle is immutable), and across processes in fwmav's cache
+    (:func:`fwmav.cache.stored`, keyed by the vehicle's data)."""
     table = flapping_table(vehicle)
     pack_actuator(vehicle)                             # ConfigError without an actuator
     f = table.wingbeat_frequency if frequency is None else float(frequency)
@@ -143,7 +145,8 @@ def identify_motor(vehicle, voltage_limit, frequency=None):
     key = (vehicle.name, vehicle.mass, vehicle.gravity, np.asarray(vehicle.inertia).tobytes(),
            table.model_dump_json(), f, float(voltage_limit))
     if key not in _FOUND:
-        _FOUND[key] = _identify(vehicle, f, float(voltage_limit))
+        _FOUND[key] = stored(VoltageAllocation, repr(key),
+                             lambda: _identify(vehicle, f, float(voltage_limit)))
     return _FOUND[key]
 
 
