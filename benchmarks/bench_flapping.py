@@ -19,7 +19,7 @@ In one run, on one machine:
 
 Prints both times and the ratio. Then, unless ``--no-processes``, it times whole processes with
 numba's cache warm: ``fwmav simulate SCENARIO --duration 10`` for each flapping scenario (10 s of
-controlled flight, 340 wingbeats, against a budget of 2 s), beside the process that only
+controlled flight, 340 wingbeats, against a budget of 2 s for the prescribed kinematics), beside the process that only
 imports numba and calls one cached function (:data:`bench_startup.FLOOR`, the least any process
 using compiled code pays), and prints each one's median and its ratio to that floor. Usage::
 
@@ -51,7 +51,9 @@ from fwmav.vehicle.flapping.reference import reference_wrench, wing_moments  # n
 from fwmav.vehicle.model import load_vehicle  # noqa: E402
 
 SCENARIOS = ("flapping-hover", "flapping-model-based", "flapping-nn-full-state",
-             "flapping-nn-output-feedback")
+             "flapping-nn-output-feedback", "flapping-motor-hover")
+#: The budget is that of the prescribed kinematics; the motor-driven wings are timed beside.
+BUDGETED = SCENARIOS[:4]
 BUDGET = 2.0
 LADDER = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8)
 
@@ -180,8 +182,9 @@ def main(argv=None):
     print(f"whole processes, `fwmav simulate SCENARIO --duration 10` (340 wingbeats), numba's "
           f"cache warm, median of {args.processes} (budget {BUDGET:g} s):")
     for name, value in medians.items():
-        print(f"  {name:28s} {value:6.2f} s   {value / floor:4.2f}x numba's floor   "
-              f"{'within' if value <= BUDGET else 'OVER'} the budget")
+        verdict = ("within the budget" if value <= BUDGET else "OVER the budget") \
+            if name in BUDGETED else "(motor-driven wings: no budget)"
+        print(f"  {name:28s} {value:6.2f} s   {value / floor:4.2f}x numba's floor   {verdict}")
     print(f"  numba's floor (import, one cached function) {floor:.2f} s")
 
 
