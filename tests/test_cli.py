@@ -42,7 +42,7 @@ def test_reproduce_and_simulate_write_to_their_own_default_directories(tmp_path,
     monkeypatch.chdir(tmp_path)
     assert main(["reproduce", "--vehicle", "unit", "--duration", "0.3",
                  "--param", "position.K3=400.0"]) == 0
-    run = tmp_path / "out" / "reproduce" / "paper-unit"
+    run = tmp_path / "out" / "reproduce" / "paper+position.K3=400-unit"
     figures = sorted(p.name for p in (run / "figures").glob("fig*.png"))
     assert len(figures) == 24
     assert [f[:5] for f in figures] == [f"fig{n:02d}" for n in range(4, 28)]
@@ -60,6 +60,21 @@ def test_reproduce_and_simulate_write_to_their_own_default_directories(tmp_path,
     assert main(["simulate", "paper-pd", "--vehicle", "unit", "--duration", "0.2"]) == 0
     assert (tmp_path / "out" / "simulate" / "paper-pd-unit" / "timeseries.csv").exists()
     assert (run / "metrics.csv").read_bytes() == before          # not overwritten
+
+
+def test_runs_with_other_parameters_get_default_directories_of_their_own(tmp_path,
+                                                                          monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    args = ["simulate", "paper-pd", "--vehicle", "unit", "--duration", "0.1"]
+    assert main(args) == 0
+    assert main([*args, "--param", "attitude.Kp=[1.0, 2.0, 3.0]", "--param",
+                 'scenario.description="a b/c"']) == 0
+    runs = sorted(p.name for p in (tmp_path / "out" / "simulate").iterdir())
+    assert runs == ["paper-pd+attitude.Kp=_1_2_3_+scenario.description=a_b_c-unit",
+                    "paper-pd-unit"]
+    assert main([*args, "--param", f'scenario.description="{"x" * 300}"']) == 0
+    names = [p.name for p in (tmp_path / "out" / "simulate").iterdir()]
+    assert len(names) == 3 and max(map(len, names)) <= 120
 
 
 def test_an_interrupted_rerun_leaves_the_previous_run_whole(tmp_path, monkeypatch, capsys):

@@ -78,6 +78,19 @@ def _slug(text):
     return re.sub(r"[^A-Za-z0-9._=+-]+", "_", text).strip("._") or "run"
 
 
+def _run_name(base, overrides, vehicle):
+    """The default directory name of a run: ``BASE-VEHICLE``, with the ``--param`` fields
+    set on it (``BASE+NAME=VALUE-VEHICLE``), so that runs with other parameters do not
+    replace it; a long one is shortened and told apart by a hash."""
+    import hashlib
+    from ..scenarios.model import _short
+    text = base + "".join(f"+{k}={_short(v)}" for k, v in overrides) + f"-{vehicle}"
+    slug = _slug(text)
+    if len(slug) > 120:
+        slug = f"{slug[:100]}-{hashlib.sha256(text.encode()).hexdigest()[:12]}"
+    return slug
+
+
 def _manifest(command, scenarios, vehicle, parameters, rtol, window):
     """What ``run.json`` records of a run (:func:`fwmav.output.run_directory`): also, per
     scenario, its components and the parameters their compiled laws received."""
@@ -117,7 +130,7 @@ def cmd_simulate(args):
     from ..analysis.metrics import default_window, metrics_rows, write_metrics
     from ..output import run_directory
     [scenario], vehicle, parameters = _prepare([args.scenario], args)
-    out = _out(args, "simulate", _slug(f"{scenario.name}-{vehicle.name}"))
+    out = _out(args, "simulate", _run_name(scenario.name, scenario.overrides, vehicle.name))
     _warn_if_unstable(scenario, vehicle)
     t0 = time.perf_counter()
     result = _simulate_with_progress(scenario, vehicle, args.rtol)
@@ -176,7 +189,7 @@ def cmd_reproduce(args):
     from ..scenarios.model import SCENARIO_SETS
     names = SCENARIO_SETS[args.set]
     scenarios, vehicle, parameters = _prepare(names, args)
-    out = _out(args, "reproduce", _slug(f"{args.set}-{vehicle.name}"))
+    out = _out(args, "reproduce", _run_name(args.set, parameters.items(), vehicle.name))
     t0 = time.perf_counter()
     # the stability conditions are checked while the workers compile
     results = _simulate_all(scenarios, parameters, vehicle, args.rtol, args.duration, args.jobs,
