@@ -2,7 +2,7 @@
 
     python examples/flapping/overlay.py [SCENARIO ...] [--out FIGURE.png]
 
-With no scenario, every shipped ``flapping-*`` scenario. Writes the figure of
+With no scenario, every shipped scenario on the prescribed flapping wings. Writes the figure of
 docs/flapping-results.md (position, yaw and roll against the reference, on both plants, one
 column per scenario) and prints, as the rows of a Markdown table, the rms and largest errors
 over [5 s, end] of each run.
@@ -25,8 +25,10 @@ SETTLED = 5.0       # s: the errors are measured from here to the end
 
 
 def flapping_scenarios():
-    """The shipped scenarios that fly the flapping wings."""
-    return [name for name in shipped_scenarios() if name.startswith("flapping-")]
+    """The shipped scenarios that fly the prescribed flapping wings (the motor-driven wings
+    of ``flapping-motor-hover`` have no averaged counterpart)."""
+    return [name for name in shipped_scenarios()
+            if load_scenario(name).plant_model in dict(PLANTS)]
 
 
 def errors(run, axis):
@@ -45,10 +47,15 @@ def table_row(name, plant, run):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenarios", nargs="*", help="default: every shipped flapping-* scenario")
+    ap.add_argument("scenarios", nargs="*", help="default: every shipped scenario on the "
+                                                 "prescribed flapping wings")
     ap.add_argument("--out", default="flapping-overlay.png")
     args = ap.parse_args(argv)
     names = args.scenarios or flapping_scenarios()
+    for name in names:
+        if load_scenario(name).plant_model not in dict(PLANTS):
+            ap.error(f"{name} does not fly the prescribed flapping wings "
+                     f"({' or '.join(dict(PLANTS))}), so it has no averaged counterpart")
     runs = {(name, plant): simulate(load_scenario(name, {"plant.model": plant}))
             for name in names for plant, _ in PLANTS}
     fig, axes = plt.subplots(len(AXES), len(names), figsize=(4.2 * len(names) + 1, 10),
