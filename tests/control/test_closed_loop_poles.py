@@ -181,3 +181,5 @@ def test_the_beating_wings_are_refused_before_a_search_and_pointed_to_their_aver
         fc.linearize("flapping-hover", at="hover")
     with pytest.raises(ConfigError, match="phase of the wingbeat"):
         fc.trim("flapping-model-based")
+    with pytest.raises(ConfigError, match="flapping-motor plant has no operating point"):
+        fc.linearize("flapping-motor-hover")

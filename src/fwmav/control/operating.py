@@ -124,10 +124,11 @@ def _closed_loop_solution(scenario, vehicle, at, outputs):
     scenario, vehicle = _resolve(scenario, vehicle)
     plant = load(scenario.plant_model, "plant")
     if getattr(plant, "needs_wingbeat_sampling", False):
-        raise ConfigError(f"the {component_name(scenario.plant_model, 'plant')} plant has no "
-                          f"operating point: its wrench follows the phase of the wingbeat. "
-                          f"Trim and linearise its averaged counterpart: plant.model = "
-                          f"\"flapping-averaged\"")
+        name = component_name(scenario.plant_model, "plant")
+        hint = (" Trim and linearise its averaged counterpart: plant.model = "
+                "\"flapping-averaged\"" if name == "flapping" else "")
+        raise ConfigError(f"the {name} plant has no operating point: its wrench follows the "
+                          f"phase of the wingbeat.{hint}")
     fn = points.closed_loop_function(points.frozen_scenario(scenario, at), vehicle, outputs)
     n, m = fn.x0.size, len(fn.input_names)
     return fn, newton.solve(fn, 0.0, fn.x0, np.zeros(m), np.ones(n, bool), np.zeros(m, bool))
