@@ -39,12 +39,12 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ...components import Param, Plant, State, compiled
+from ...components import Param, State, compiled
 from ...schema import Table
 from .dynamics import ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE, \
     wings_motion
 from .layout import G_ADDED_MASS, GEOMETRY_SIZE
-from .plant import _body_motion, _row, wingbeat_samples, within_limits
+from .plant import WingbeatPlant, _body_motion, _row, within_limits
 
 
 class MotorTable(Table):
@@ -111,7 +111,7 @@ def motor_wrench(t, x, trig, u, wings, wings_rate, geometry, actuator, hover, in
     return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
 
 
-class MotorWings(Plant):
+class MotorWings(WingbeatPlant):
     """Two motor-driven wings: allocation in volts, (D1)–(D2), blade-element wrench."""
     name = "flapping-motor"
     Table = MotorTable
@@ -129,14 +129,6 @@ class MotorWings(Plant):
     scratch = {"drive": Param(DRIVE_SIZE, "the drive of the wingbeat in progress"),
                "wrench": Param(6, "the wings' wrench")}
     update = motor_wrench
-    #: The drive must not change between reversals: the loop samples at a whole multiple of
-    #: the wingbeat frequency, and the plant takes a command once a wingbeat.
-    needs_wingbeat_sampling = True
-
-    @classmethod
-    def hold_samples(cls, table, context):
-        """``N`` of a sample rate ``N f``: the samples of one wingbeat."""
-        return wingbeat_samples(cls.name, context)
 
     @classmethod
     def values(cls, table, context):

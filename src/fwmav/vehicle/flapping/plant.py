@@ -161,7 +161,21 @@ def wingbeat_samples(name, context, refuse=True):
     return 1
 
 
-class FlappingWings(Plant):
+class WingbeatPlant(Plant):
+    """A plant whose wings take a command once a wingbeat, at stroke reversal: a sampled-data
+    loop at a whole multiple ``N f`` of the wingbeat frequency holds the command of each
+    reversal for ``N`` samples (:meth:`hold_samples`); another rate is refused unless
+    ``needs_wingbeat_sampling`` is False (then each sample's command is taken)."""
+    #: The wingbeat must not change between reversals.
+    needs_wingbeat_sampling = True
+
+    @classmethod
+    def hold_samples(cls, table, context):
+        """``N`` of a sample rate ``N f``: the samples of one wingbeat."""
+        return wingbeat_samples(cls.name, context, refuse=cls.needs_wingbeat_sampling)
+
+
+class FlappingWings(WingbeatPlant):
     """Two flapping wings: allocation, prescribed kinematics, blade-element wrench."""
     name = "flapping"
     Table = FlappingTable
@@ -176,15 +190,6 @@ class FlappingWings(Plant):
     scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
                "wrench": Param(6, "the wings' wrench")}
     update = flapping_wrench
-    #: The wingbeat must not change between reversals: the loop samples at a whole multiple
-    #: of the wingbeat frequency, and the plant takes a command once a wingbeat.
-    needs_wingbeat_sampling = True
-
-    @classmethod
-    def hold_samples(cls, table, context):
-        """``N`` of a sample rate ``N f``: the samples of one wingbeat (1 for the averaged
-        plant at a rate that is not such a multiple)."""
-        return wingbeat_samples(cls.name, context, refuse=cls.needs_wingbeat_sampling)
 
     @classmethod
     def values(cls, table, context):
