@@ -36,7 +36,6 @@ momentum at that instant (the spars sweep through mid-stroke: about 18 rad/s of 
 import math
 from typing import Literal
 
-import numpy as np
 from pydantic import Field
 
 from ...components import Param, State, compiled
@@ -44,7 +43,7 @@ from ...schema import Table
 from .dynamics import ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE, \
     wings_motion
 from .layout import G_ADDED_MASS, GEOMETRY_SIZE
-from .plant import WingbeatPlant, _body_motion, _row, within_limits
+from .plant import WingbeatPlant, _body_motion, _row, allocation_values, within_limits
 
 
 class MotorTable(Table):
@@ -133,21 +132,16 @@ class MotorWings(WingbeatPlant):
     @classmethod
     def values(cls, table, context):
         from .dynamics import pack_actuator
-        from .layout import flapping_table, pack_geometry
+        from .layout import pack_geometry
         from .motor_allocation import identify_motor
-        vehicle = context.vehicle
-        wings = flapping_table(vehicle)
+        vehicle, wings = cls.wings(table, context)
         f = wings.wingbeat_frequency
-        cls.hold_samples(table, context)            # refuses a rate the wings cannot follow
         alloc = identify_motor(vehicle, table.voltage_limit)
         geometry = pack_geometry(vehicle)
         geometry[G_ADDED_MASS] = 0.0                  # (D2) has no added mass
-        y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
         return {"geometry": geometry, "actuator": pack_actuator(vehicle),
-                "hover": np.concatenate([[alloc.hover_voltage, 0.0, 0.0, 0.0], y_h]),
-                "inverse": np.linalg.inv(alloc.sensitivity),
-                "limits": [table.voltage_limit, table.split_cycle_limit,
-                           1.0 if table.commands == "kinematics" else 0.0],
+                **allocation_values(vehicle, table, alloc.hover_voltage, alloc,
+                                    table.voltage_limit),
                 "frequency": f}
 
     @classmethod

@@ -161,6 +161,17 @@ def wingbeat_samples(name, context, refuse=True):
     return 1
 
 
+def allocation_values(vehicle, table, hover, alloc, limit):
+    """The ``hover``, ``inverse`` and ``limits`` parameters of an allocation ``alloc``
+    (its hover wrench and sensitivity) whose hover command is ``hover``, within the limit
+    ``limit`` of its amplitude and the table's split-cycle limit."""
+    y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
+    return {"hover": np.concatenate([[hover, 0.0, 0.0, 0.0], y_h]),
+            "inverse": np.linalg.inv(alloc.sensitivity),
+            "limits": [limit, table.split_cycle_limit,
+                       1.0 if table.commands == "kinematics" else 0.0]}
+
+
 class WingbeatPlant(Plant):
     """A plant whose wings take a command once a wingbeat, at stroke reversal: a sampled-data
     loop at a whole multiple ``N f`` of the wingbeat frequency holds the command of each
@@ -173,6 +184,14 @@ class WingbeatPlant(Plant):
     def hold_samples(cls, table, context):
         """``N`` of a sample rate ``N f``: the samples of one wingbeat."""
         return wingbeat_samples(cls.name, context, refuse=cls.needs_wingbeat_sampling)
+
+    @classmethod
+    def wings(cls, table, context):
+        """The vehicle and its ``[vehicle.flapping]`` table, once the sample rate is one the
+        wings can follow."""
+        from .layout import flapping_table
+        cls.hold_samples(table, context)
+        return context.vehicle, flapping_table(context.vehicle)
 
 
 class FlappingWings(WingbeatPlant):
@@ -194,20 +213,15 @@ class FlappingWings(WingbeatPlant):
     @classmethod
     def values(cls, table, context):
         from .allocation import identify
-        from .layout import flapping_table, pack_geometry
-        vehicle = context.vehicle
-        wings = flapping_table(vehicle)
+        from .layout import pack_geometry
+        vehicle, wings = cls.wings(table, context)
         f = wings.wingbeat_frequency
-        cls.hold_samples(table, context)            # refuses a rate the wings cannot follow
         alloc = identify(vehicle)
-        y_h = np.array([vehicle.mass * vehicle.gravity, *alloc.hover_wrench[3:6]])
         return {"geometry": pack_geometry(vehicle),
                 "rotation": [alloc.pitch_amplitude, alloc.sharpness, alloc.phase, f,
                              table.panels],
-                "hover": np.concatenate([[alloc.hover_amplitude, 0.0, 0.0, 0.0], y_h]),
-                "inverse": np.linalg.inv(alloc.sensitivity),
-                "limits": [wings.stroke_limit, table.split_cycle_limit,
-                           1.0 if table.commands == "kinematics" else 0.0]}
+                **allocation_values(vehicle, table, alloc.hover_amplitude, alloc,
+                                    wings.stroke_limit)}
 
 
 class AveragedFlapping(FlappingWings):
