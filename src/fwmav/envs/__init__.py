@@ -5,8 +5,8 @@ Importing this module registers
 - ``fwmav/Hover-v0``: hold the origin from a random offset;
 - ``fwmav/Track-v0``: follow the references (78)-(79);
 
-each on the averaged rigid body or on the flapping plant (``plant="rigid"`` or
-``"flapping"``)::
+each on the averaged rigid body, the flapping plant or the motor-driven wings
+(``plant="rigid"``, ``"flapping"`` or ``"flapping-motor"``)::
 
     import gymnasium
     import fwmav.envs

@@ -9,7 +9,8 @@ states on arrays of the policy's, advanced by forward Euler at the sample rate a
 :mod:`fwmav.closed_loop.sampled`, and starting from the first measurement. Their command
 becomes the normalised action (:class:`fwmav.envs.tasks.Actions`), on the flapping plant
 through the allocation the plant would otherwise make (:func:`fwmav.vehicle.flapping.plant.
-allocate`). With the same sensor noise that is the loop :func:`fwmav.simulate` runs; a test
+allocate`), on the motor-driven wings through their allocation in volts
+(:func:`fwmav.vehicle.flapping.motor.allocate_voltage`). With the same sensor noise that is the loop :func:`fwmav.simulate` runs; a test
 checks it without noise.
 
 >>> env = FwmavEnv("hover")                                  # doctest: +SKIP
@@ -22,6 +23,21 @@ import numpy as np
 
 from ..closed_loop.layout import PLANT_SIZE
 from ..interrupt import compiled_code
+
+
+def _kinematics_allocation():
+    from ..vehicle.flapping.plant import allocate
+    return allocate
+
+
+def _voltage_allocation():
+    from ..vehicle.flapping.motor import allocate_voltage
+    return allocate_voltage
+
+
+#: The plant's own compiled allocation, ``allocate(u, hover, inverse, limits)``, of each
+#: plant whose actions are not torques and forces.
+ALLOCATIONS = {"flapping": _kinematics_allocation, "flapping-motor": _voltage_allocation}
 
 
 class ModelBasedPolicy:
@@ -52,7 +68,7 @@ class ModelBasedPolicy:
         self._dx = np.zeros(run.x0.size)
         self._control, self._entry = run.loop.control_values, None
         self._allocation = None
-        if env.plant == "flapping":
+        if env.plant in ALLOCATIONS:
             from ..closed_loop.build import component_context
             from ..components.registry import load
             plant = load(scenario.components[3], "plant")
@@ -60,6 +76,7 @@ class ModelBasedPolicy:
                                   component_context(scenario, env.vehicle, "plant"))
             self._allocation = tuple(np.asarray(values[n], dtype=float)
                                      for n in ("hover", "inverse", "limits"))
+            self._allocate = ALLOCATIONS[env.plant]()
 
     def command(self, obs):
         """The six commands (torques N m, forces N) of the controllers on ``obs``."""
@@ -83,9 +100,8 @@ class ModelBasedPolicy:
         """The normalised action (not clipped) for the observation ``obs``."""
         u = self.command(obs)
         if self._allocation is not None:
-            from ..vehicle.flapping.plant import allocate
             with compiled_code():
-                u = np.array([*allocate(u, *self._allocation), 0.0, 0.0])
+                u = np.array([*self._allocate(u, *self._allocation), 0.0, 0.0])
         return self.env.actions.action(u)
 
 

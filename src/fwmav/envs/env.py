@@ -10,7 +10,7 @@ from gymnasium import spaces
 from ..errors import ConfigError
 from ..status import Outcome
 from .episode import OBSERVATION_NAMES, OBSERVATION_SIZE, Episode
-from .tasks import PLANTS, TASKS, Reward, flapping_actions, rigid_actions
+from .tasks import PLANTS, TASKS, Reward, flapping_actions, motor_actions, rigid_actions
 
 #: Bounds of the observation space: the state limit beyond which a run is called diverged.
 OBSERVATION_BOUND = 1e6
@@ -20,7 +20,7 @@ class FwmavEnv(gymnasium.Env):
     """A task on a scenario's closed loop, the agent in the place of its two controllers.
 
     Each step is one sample period of the scenario's sampled-data loop (``[control]
-    sample_rate``; one wingbeat on the flapping plant): the action is held (zero-order
+    sample_rate``; one wingbeat on the flapping plants): the action is held (zero-order
     hold) while the plant, its actuators and the disturbances are integrated, and the
     observation is what the scenario's sensors measure at the next sample (noise, delay,
     wingbeat average), never the true state, which is in ``info["state"]``.
@@ -30,10 +30,11 @@ class FwmavEnv(gymnasium.Env):
     task : {"hover", "track"}
         Hold the origin from a random offset, or follow the references (78)-(79)
         (:data:`fwmav.envs.tasks.TASKS`).
-    plant : {"rigid", "flapping"}
-        Actions are torques and forces on the averaged rigid body (6), or the wing
-        kinematics (amplitude, differential, bias, split cycle) of the flapping plant (4);
-        normalised to [−1, 1] (:mod:`fwmav.envs.tasks`).
+    plant : {"rigid", "flapping", "flapping-motor"}
+        Actions are torques and forces on the averaged rigid body (6), the wing
+        kinematics (amplitude, differential, bias, split cycle) of the flapping plant (4),
+        or the drive voltages (amplitude, differential, bias, split cycle) of the
+        motor-driven wings (4); normalised to [−1, 1] (:mod:`fwmav.envs.tasks`).
     scenario : str or path, optional
         A sampled-data scenario (name or TOML path); default: the task's for the plant.
     vehicle : str, path or Vehicle, optional
@@ -76,8 +77,13 @@ class FwmavEnv(gymnasium.Env):
         if not isinstance(self.reward_spec, Reward):
             raise ConfigError(f"reward must be a fwmav.envs.Reward, got "
                               f"{type(reward).__name__}")
-        make = flapping_actions if plant == "flapping" else rigid_actions
-        self.actions = make(self.vehicle, torque_scale, force_scale)
+        if plant == "flapping-motor":
+            table = base.plant_table
+            self.actions = motor_actions(self.vehicle, table.voltage_limit,
+                                         table.split_cycle_limit, torque_scale, force_scale)
+        else:
+            make = flapping_actions if plant == "flapping" else rigid_actions
+            self.actions = make(self.vehicle, torque_scale, force_scale)
         self.period = 1.0 / base.sample_rate
         self.duration = self.task.duration if duration is None else duration
         steps = self.duration * base.sample_rate if _number(self.duration) else -1.0

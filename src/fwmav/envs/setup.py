@@ -5,7 +5,7 @@ An episode's scenario is the base scenario file with, in this order, the task's 
 episode. That scenario, with its own controllers, is what a baseline policy reads
 (:mod:`fwmav.envs.baseline`); the loop that is flown has its two controllers replaced by
 the external ones (:mod:`fwmav.controllers.external`), holding the hover command until the
-first action, and on the flapping plant takes the kinematic commands directly
+first action, and on the flapping plants takes the kinematic or drive commands directly
 (``[plant] commands = "kinematics"``).
 """
 import numpy as np
@@ -19,6 +19,9 @@ from ..vehicle.model import Vehicle, vehicle_from_dict
 from .randomize import distributions, draw_fields
 
 FLAPPING_PLANTS = ("flapping", "flapping-averaged")
+#: The ``[plant] model`` of the scenarios each plant of an environment flies (the rigid body:
+#: any other).
+PLANT_MODELS = {"flapping": FLAPPING_PLANTS, "flapping-motor": ("flapping-motor",)}
 
 
 class EpisodeSource:
@@ -38,12 +41,14 @@ class EpisodeSource:
             raise ConfigError(f"{self.path}: an environment steps a sampled-data loop: set "
                               f"[control] sample_rate (or pass overrides="
                               f"{{'control.sample_rate': ...}})")
-        flapping = base.plant_model in FLAPPING_PLANTS
-        if flapping != (plant == "flapping"):
-            wanted = " or ".join(FLAPPING_PLANTS) if plant == "flapping" else "not a flapping one"
+        kind = next((k for k, models in PLANT_MODELS.items() if base.plant_model in models),
+                    "rigid")
+        if kind != plant:
+            wanted = (" or ".join(PLANT_MODELS[plant]) if plant in PLANT_MODELS
+                      else "not a flapping one")
             raise ConfigError(f"{self.path}: plant={plant!r} needs a scenario whose [plant] "
                               f"model is {wanted}, got {base.plant_model!r}")
-        self.flapping = flapping
+        self.flapping = kind != "rigid"
         self.vehicle_data = self.vehicle_path = None
         if isinstance(vehicle, Vehicle):
             self.nominal = vehicle
@@ -63,6 +68,10 @@ class EpisodeSource:
         v = self.nominal
         if not self.flapping:
             return np.array([0.0, 0.0, 0.0, 0.0, 0.0, -v.mass * v.gravity])
+        if self.base.plant_model == "flapping-motor":
+            from ..vehicle.flapping.motor_allocation import identify_motor
+            voltage = identify_motor(v, self.base.plant_table.voltage_limit).hover_voltage
+            return np.array([voltage, 0.0, 0.0, 0.0, 0.0, 0.0])
         from ..vehicle.flapping.allocation import identify
         return np.array([identify(v).hover_amplitude, 0.0, 0.0, 0.0, 0.0, 0.0])
 

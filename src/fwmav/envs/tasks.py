@@ -16,6 +16,12 @@ scenario per plant (:data:`TASKS`); any sampled-data scenario may be given inste
   ``S_k = (m g / B_00, τ_s,1 / B_11, τ_s,2 / B_22, τ_s,3 / B_33)`` with ``B`` the
   allocation's sensitivity (:func:`fwmav.vehicle.flapping.allocation.identify`). The
   plant holds them within its stroke and split-cycle limits.
+- ``flapping-motor`` (4): the drive commands of the motor-driven wings
+  ``v = (V_a, ΔV, V0, s) = v_h + S_v a`` (V, V, V, 1) with ``v_h = (V_h, 0, 0, 0)`` the hover
+  voltage and ``S_v,i`` as ``S_k`` from the voltage allocation's sensitivity
+  (:func:`fwmav.vehicle.flapping.motor_allocation.identify_motor`), each held to what its
+  axis alone can reach from hover within the plant's limits (:func:`motor_reach`). The
+  plant holds them within its voltage and split-cycle limits.
 
 The normalisation uses the nominal vehicle (what the agent is told), also when the flown
 vehicle is randomised.
@@ -38,10 +44,11 @@ import numpy as np
 
 from ..errors import ConfigError
 
-PLANTS = ("rigid", "flapping")
+PLANTS = ("rigid", "flapping", "flapping-motor")
 ACTION_NAMES = {"rigid": ("torque_roll", "torque_pitch", "torque_yaw", "force_x", "force_y",
                           "force_z"),
-                "flapping": ("amplitude", "differential", "bias", "split_cycle")}
+                "flapping": ("amplitude", "differential", "bias", "split_cycle"),
+                "flapping-motor": ("voltage", "differential", "bias", "split_cycle")}
 
 
 @dataclass(frozen=True)
@@ -56,13 +63,15 @@ class Task:
 
 TASKS = {
     "hover": Task(
-        "hover", {"rigid": "realistic-model-based", "flapping": "flapping-hover"},
+        "hover", {"rigid": "realistic-model-based", "flapping": "flapping-hover",
+                  "flapping-motor": "flapping-motor-hover"},
         overrides={"reference.attitude.amplitude": 0.0, "reference.position.amplitude": 0.0,
                    "initial.attitude_rate": 0.0, "initial.velocity": 0.0},
         randomize={"initial.attitude": {"uniform": [-0.05, 0.05], "size": 3},
                    "initial.position": {"uniform": [-0.02, 0.02], "size": 3}}),
     "track": Task("track", {"rigid": "realistic-model-based",
-                            "flapping": "flapping-model-based"}),
+                            "flapping": "flapping-model-based",
+                            "flapping-motor": "flapping-motor-model-based"}),
 }
 
 
@@ -161,3 +170,31 @@ def flapping_actions(vehicle, torque=None, force=None):
                       rigid.scale[2] / b[3], 0.0, 0.0])
     return Actions(ACTION_NAMES["flapping"],
                    np.array([alloc.hover_amplitude, 0, 0, 0, 0, 0], float), scale)
+
+
+def motor_reach(hover_voltage, voltage_limit, split_cycle_limit):
+    """The largest departure from hover each drive command can take alone within the motor
+    plant's limits (:func:`fwmav.vehicle.flapping.motor.within_voltage_limits`): the
+    amplitude between 0 and the limit, ``min(V_h, V_lim − V_h)``; the differential
+    ``2 (V_lim − V_h)`` (each wing ``V_h ± ΔV/2``); the bias ``min(V_lim / 2, V_lim − V_h)``
+    (``|V0| + V_h`` within the limit, the bias within half of it); the split cycle its limit."""
+    room = voltage_limit - hover_voltage
+    return np.array([min(hover_voltage, room), 2.0 * room, min(0.5 * voltage_limit, room),
+                     split_cycle_limit])
+
+
+def motor_actions(vehicle, voltage_limit, split_cycle_limit, torque=None, force=None):
+    """The drive commands of the motor-driven wings (:class:`Actions`), scaled as the rigid
+    body's actions, each within :func:`motor_reach`; ``voltage_limit`` (V) and
+    ``split_cycle_limit``: the scenario's ``[plant]``."""
+    from ..vehicle.flapping.motor_allocation import identify_motor
+    alloc = identify_motor(vehicle, voltage_limit)
+    rigid = rigid_actions(vehicle, torque, force)
+    b = np.diag(alloc.sensitivity)
+    first_order = np.array([rigid.scale[5] / b[0], rigid.scale[0] / b[1],
+                            rigid.scale[1] / b[2], rigid.scale[2] / b[3]])
+    reach = motor_reach(alloc.hover_voltage, voltage_limit, split_cycle_limit)
+    scale = np.concatenate([np.minimum(np.abs(first_order), reach)
+                            * np.sign(first_order), [0.0, 0.0]])
+    return Actions(ACTION_NAMES["flapping-motor"],
+                   np.array([alloc.hover_voltage, 0, 0, 0, 0, 0], float), scale)
