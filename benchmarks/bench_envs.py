@@ -14,6 +14,8 @@ noise, holding the same command; the ratio is what stepping from Python costs. C
    (:class:`fwmav.envs.baseline.ModelBasedPolicy`), against ``realistic-model-based``
    itself (its controllers compiled into the loop) over the same horizon.
 3. ``flapping, at rest``: the flapping wings, one wingbeat a step, the hover kinematics.
+4. ``flapping-motor, at rest``: the motor-driven wings, one wingbeat a step, the hover
+   voltage.
 
 CPU time of this process (one core), best of ``--repeat``; resets are outside the timed
 steps and timed on their own. Usage::
@@ -82,7 +84,7 @@ def driver(run, p, noise, n, rtol, repeat):
 
 
 def at_rest(plant, seconds, repeat):
-    """Case 1 or 3: the env holding hover against the driver holding the same command."""
+    """Case 1, 3 or 4: the env holding hover against the driver holding the same command."""
     kwargs = dict(overrides=AT_REST if plant == "rigid" else None, randomize=ORIGIN,
                   duration=seconds)
     env = FwmavEnv("hover", plant, **kwargs)
@@ -126,6 +128,9 @@ def main():
     rows.append(("rigid, baseline policy", n, step, sample, reset))
     step, wrapped, reset, sample, n = at_rest("flapping", args.seconds, max(1, args.repeat // 2))
     rows.append(("flapping, at rest (raw env)", n, step, sample, reset))
+    step, wrapped, reset, sample, n = at_rest("flapping-motor", args.seconds,
+                                              max(1, args.repeat // 2))
+    rows.append(("flapping-motor, at rest (raw env)", n, step, sample, reset))
     print(f"CPU time per step, best of {args.repeat}; {args.seconds:g} s episodes")
     print(f"{'case':34}{'steps':>7}{'env steps/s':>13}{'driver samples/s':>18}"
           f"{'ratio':>8}{'reset ms':>10}")

@@ -4,9 +4,9 @@ environments (the baseline of docs/envs.md), and of the hover action for compari
     python examples/envs/baseline_returns.py [--seeds 5]
 
 Each row: ``fwmav/Hover-v0`` or ``fwmav/Track-v0`` on the rigid body (1 kHz, 5 s: 5000
-steps) or the flapping wings (34 Hz, 5 s: 170 steps), with their default scenarios; the
-mean and standard deviation of the return over the seeds 0, 1, ..., the mean number of
-steps and how the episodes ended.
+steps), the flapping wings or the motor-driven wings (34 Hz, 5 s: 170 steps), with their
+default scenarios; the mean and standard deviation of the return over the seeds 0, 1, ...,
+the mean number of steps and how the episodes ended.
 """
 import argparse
 from collections import Counter
@@ -21,9 +21,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5)
     args = ap.parse_args()
-    print(f"{'env':18}{'plant':10}{'policy':14}{'return':>18}{'steps':>8}  ended")
+    print(f"{'env':18}{'plant':16}{'policy':14}{'return':>18}{'steps':>8}  ended")
     for task, name in (("hover", "fwmav/Hover-v0"), ("track", "fwmav/Track-v0")):
-        for plant in ("rigid", "flapping"):
+        for plant in ("rigid", "flapping", "flapping-motor"):
             env = FwmavEnv(task, plant)
             hover = np.zeros(len(env.action_names))
             for label, policy in (("model-based", ModelBasedPolicy(env)),
@@ -31,7 +31,7 @@ def main():
                 runs = [run_episode(env, policy, seed=s) for s in range(args.seeds)]
                 returns = [r[0] for r in runs]
                 ended = Counter(r[2]["outcome"] for r in runs)
-                print(f"{name:18}{plant:10}{label:14}"
+                print(f"{name:18}{plant:16}{label:14}"
                       f"{np.mean(returns):10.1f} ± {np.std(returns):5.1f}"
                       f"{np.mean([r[1] for r in runs]):8.0f}  "
                       + ", ".join(f"{k} {v}" for k, v in sorted(ended.items())))
