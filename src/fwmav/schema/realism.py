@@ -3,8 +3,9 @@
 
 Numbers may be scalars (all three axes) or lists of three.
 """
-from typing import Literal, Optional
+from typing import Annotated, Literal, Optional
 
+from annotated_types import Le
 from pydantic import Field, field_validator, model_validator
 
 from .base import Count, NonNegative, NonNegativeVector, Positive, PositiveVector, Seed, Table
@@ -39,11 +40,16 @@ class Sensors(Table):
     average: bool = Field(
         False, description="measure the mean of the state over the sample period before "
                            "each sample (integrate and dump) instead of its value")
+    average_periods: Annotated[Count, Le(64)] = Field(
+        1, description="with average: the mean over the last N sample periods, a sliding "
+                       "window (at a sample rate N f, a whole wingbeat)")
 
     @model_validator(mode="after")
     def _average_or_delay(self):
         if self.average and self.delay > 0:
             raise ValueError("average and a delay together are not supported")
+        if self.average_periods > 1 and not self.average:
+            raise ValueError("average_periods needs average = true")
         return self
 
 
