@@ -208,3 +208,18 @@ def test_what_does_not_grow_with_the_horizon_is_bounded_too(scenario, overrides,
     monkeypatch.setattr(simulation, "build_run", None)         # never reached
     with pytest.raises(ConfigError, match="GiB.*network nodes or fewer gust components"):
         simulate(load_scenario(scenario, overrides), "unit", duration=0.1)
+
+
+def test_a_vehicle_that_leaves_its_reference_beyond_the_limit_is_stopped_as_lost():
+    from fwmav.scenarios.model import load_scenario
+    from fwmav.status import Outcome
+    # the flapping hover without the wingbeat mean in its sensors drifts away (0.19 m in 10 s)
+    lost = load_scenario("flapping-hover", {"sensors.average": False,
+                                            "scenario.position_error_limit": 0.1})
+    result = simulate(lost)
+    assert result.status == Outcome.POSITION_ERROR_LIMIT and not result.succeeded
+    assert "position_error_limit" in result.message and result.t_stop < 10.0
+    settled = simulate("paper-model-based", "unit", duration=1.0)       # no limit: inf
+    held = simulate(load_scenario("paper-model-based",
+                                  {"scenario.position_error_limit": 0.05}), "unit", duration=1.0)
+    assert held.succeeded and np.array_equal(held["e_x"], settled["e_x"])

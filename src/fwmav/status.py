@@ -19,6 +19,8 @@ name                code   meaning
 ``state_limit``     102    a plant state left the plausible range
 ``controller_       103    a controller state became non-finite (sampled-data runs)
 diverged``
+``position_error_   104    the position left its reference (79) by more than the
+limit``                    scenario's ``position_error_limit``: the vehicle is lost
 ``invalid_input``   -1     the run's inputs were refused (e.g. a sampled gain < 0)
 ``crashed``         -2     the run raised an unexpected error
 ``worker_lost``     -3     the process running it died (sweeps)
@@ -45,6 +47,7 @@ class Outcome(IntEnum):
     PITCH_LIMIT = GUARD_BASE + 1
     STATE_LIMIT = GUARD_BASE + 2
     CONTROLLER_DIVERGED = GUARD_BASE + 3
+    POSITION_ERROR_LIMIT = GUARD_BASE + 4
     INVALID_INPUT = -1
     CRASHED = -2
     WORKER_LOST = -3
@@ -71,6 +74,8 @@ _MESSAGES = {
     Outcome.PITCH_LIMIT: "|pitch| reached the limit (T(q) is singular at 90 deg)",
     Outcome.STATE_LIMIT: "a plant state exceeded the divergence limit",
     Outcome.CONTROLLER_DIVERGED: "a controller state became non-finite",
+    Outcome.POSITION_ERROR_LIMIT: "the position left its reference by more than the "
+                                  "scenario's position_error_limit (the vehicle is lost)",
     Outcome.INVALID_INPUT: "the run's inputs were refused",
     Outcome.CRASHED: "the run raised an unexpected error",
     Outcome.WORKER_LOST: "the process running it died",

@@ -137,6 +137,7 @@ def build_run(scenario, vehicle):
         inertia=vehicle.inertia, mass=vehicle.mass, gravity=vehicle.gravity,
         step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
         pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
+        position_error_limit=scenario.position_error_limit,
         reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks)
 
     x0 = np.zeros(n)

@@ -18,9 +18,9 @@ from ..linalg3 import load3, load33, store3
 from ..status import GUARD_BASE, Outcome
 from ..vehicle.attitude import attitude_acceleration_t
 from ..vehicle.position import position_acceleration_t
-from .control import SIG_D, SIGNALS, control_work_size
+from .control import SIG_D, SIGNALS, control_work_size, reference
 from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
-                     P_INERTIA, P_MASS, P_PITCH_LIMIT, P_STATE_LIMIT,
+                     P_INERTIA, P_MASS, P_PITCH_LIMIT, P_POSITION_ERROR_LIMIT, P_STATE_LIMIT,
                      P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
                      PLANT_SIZE, Q, QT, gust_offset)
 
@@ -30,6 +30,7 @@ PITCH_SINGULAR = Outcome.PITCH_LIMIT - GUARD_BASE   # |pitch| reached the limit:
 BLOW_UP = Outcome.STATE_LIMIT - GUARD_BASE          # a plant state left the plausible range
 CONTROLLER_DIVERGED = Outcome.CONTROLLER_DIVERGED - GUARD_BASE   # a controller state became
                                                    # non-finite (sampled-data runs)
+LOST = Outcome.POSITION_ERROR_LIMIT - GUARD_BASE   # the position left its reference (79)
 
 
 @njit(cache=True, error_model="numpy")
@@ -92,12 +93,19 @@ def body_into(t, x, trig, p, dx, sig, work, added, torque, force):
 
 @cfunc(GUARD_SIGNATURE, cache=True)
 def guard(t, x, p):
-    """Stop a run whose pitch nears the singularity of ``T`` or whose plant state blows up."""
+    """Stop a run whose pitch nears the singularity of ``T``, whose plant state blows up, or
+    whose position leaves its reference (79) by more than the scenario's limit."""
     if abs(x[Q + 1]) >= p[P_PITCH_LIMIT]:
         return PITCH_SINGULAR
     for i in range(PLANT_SIZE):
         if abs(x[i]) > p[P_STATE_LIMIT]:
             return BLOW_UP
+    limit = p[P_POSITION_ERROR_LIMIT]
+    if limit < np.inf:
+        r = reference(t, p, 3)[0]
+        e0, e1, e2 = x[QT] - r[0], x[QT + 1] - r[1], x[QT + 2] - r[2]
+        if e0 * e0 + e1 * e1 + e2 * e2 > limit * limit:
+            return LOST
     return 0
 
 

@@ -52,6 +52,8 @@ LOOP_PARAMETERS = (
     ("GRAVITY", 1, "g"),
     ("PITCH_LIMIT", 1, "|pitch| (rad) beyond which the run is stopped (T singular at pi/2)"),
     ("STATE_LIMIT", 1, "max |x_i| of the plant state before the run is called diverged"),
+    ("POSITION_ERROR_LIMIT", 1, "m, distance from the position reference (79) at which the "
+                                "run is stopped as lost (inf: never)"),
     ("REFERENCE", 24, "(4, 6): amplitude, frequency, phase, offset of (78)-(79)"),
     ("DISTURBANCE", 24, "(4, 6) of (80)"),
     ("STEP_TIME", 6, "disturbance step times (s); inf = no step"),
@@ -78,7 +80,8 @@ LOOP_PARAMETERS = (
 
 _OFFSET, P_FIXED_SIZE = offsets(LOOP_PARAMETERS)
 # the offsets as module constants, which numba reads as compile-time constants
-(P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_REFERENCE, P_DISTURBANCE,
+(P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_POSITION_ERROR_LIMIT,
+ P_REFERENCE, P_DISTURBANCE,
  P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER, P_TAYLOR_T0, P_TAYLOR,
  P_TAYLOR_EVERY, P_HOLD_EVERY, P_ATTITUDE, P_POSITION, P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR,
  P_WORK, P_EXTERNAL) = _OFFSET.values()
@@ -98,7 +101,8 @@ _BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "D
 
 
 def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,
-                     disturbance, blocks, step_time=np.inf, step_size=0.0, gusts=None):
+                     disturbance, blocks, step_time=np.inf, step_size=0.0, gusts=None,
+                     position_error_limit=np.inf):
     """Pack the constants of one run into the flat vector ``p`` (see the layout above).
 
     ``blocks`` maps each kind of :data:`COMPONENTS` to its laid-out block
@@ -110,6 +114,7 @@ def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, refere
     values = dict(
         INERTIA=inertia, MASS=mass, GRAVITY=gravity,
         PITCH_LIMIT=pitch_limit, STATE_LIMIT=state_limit,
+        POSITION_ERROR_LIMIT=position_error_limit,
         REFERENCE=np.asarray(reference, dtype=float).reshape(4, 6),
         DISTURBANCE=np.asarray(disturbance, dtype=float).reshape(4, 6),
         STEP_TIME=np.broadcast_to(step_time, (6,)), STEP_SIZE=np.broadcast_to(step_size, (6,)),

@@ -91,6 +91,9 @@ class Scenario:
         Angles, angle rates, position, velocity at t = 0.
     pitch_limit : float
         |pitch| in rad at which the run is stopped (T is singular at π/2).
+    position_error_limit : float
+        Distance (m) from the position reference at which the run is stopped as lost
+        (``inf``: never).
     sample_rate : float or None
         Sampled-data controller rate (Hz); None for the paper's continuous-time loop.
     sensors, actuators, model_error, disturbance_extras
@@ -123,6 +126,7 @@ class Scenario:
     initial: np.ndarray
     pitch_limit: float
     sample_rate: float | None = None
+    position_error_limit: float = np.inf
     sensors: Sensors = field(default_factory=Sensors)
     actuators: Actuators = field(default_factory=Actuators)
     model_error: ModelError = field(default_factory=ModelError)
@@ -245,6 +249,8 @@ def scenario_from_dict(data, source="scenario"):
         initial=np.concatenate([vector(getattr(file.initial, k))
                                 for k in ("attitude", "attitude_rate", "position", "velocity")]),
         pitch_limit=np.deg2rad(float(meta.pitch_limit_deg)),
+        position_error_limit=(np.inf if meta.position_error_limit is None
+                              else float(meta.position_error_limit)),
         sample_rate=None if rate is None else float(rate),
         sensors=_sensors(file.sensors),
         actuators=(actuators_from(file.actuators)

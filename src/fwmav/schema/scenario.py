@@ -27,6 +27,9 @@ class ScenarioMeta(Table):
     rtol: Tolerance = Field(1e-8, description="default relative tolerance of the integrator")
     pitch_limit_deg: Positive = Field(
         85.0, description="deg, |pitch| at which the run is stopped (T is singular at 90 deg)")
+    position_error_limit: Optional[Positive] = Field(
+        None, description="m, distance from the position reference (79) at which the run is "
+                          "stopped as lost; none: never")
 
 
 E1_WEIGHT = ("N m/rad, weight P of -P e_1 in the control law; the paper's laws have P = I "
