@@ -19,9 +19,10 @@ In one run, on one machine:
 
 Prints both times and the ratio. Then, unless ``--no-processes``, it times whole processes with
 numba's cache warm: ``fwmav simulate SCENARIO --duration 10`` for each flapping scenario (10 s of
-controlled flight, 340 wingbeats, against a budget of 2 s for the prescribed kinematics), beside the process that only
-imports numba and calls one cached function (:data:`bench_startup.FLOOR`, the least any process
-using compiled code pays), and prints each one's median and its ratio to that floor. Usage::
+controlled flight, 340 wingbeats, against a budget of 2 s for the prescribed kinematics),
+beside the process that only imports numba and calls one cached function
+(:data:`bench_startup.FLOOR`, the least any process using compiled code pays), and prints each
+one's median and its ratio to that floor. Usage::
 
     python benchmarks/bench_flapping.py [--horizon 0.5] [--repeat 2] [--processes 5]
 """

@@ -12,7 +12,8 @@ outputs. This benchmark times, in one run on one machine and interleaved, the wa
 
 and, for scale, a process that only imports numba and calls one function from numba's cache (the
 least any process using numba's compiled code pays; it ends, as ``fwmav`` does, with its objects
-frozen, :func:`gc.freeze`, so that the interpreter's final collections skip numba's). It prints the median of each and the ratio.
+frozen, :func:`gc.freeze`, so that the interpreter's final collections skip numba's). It
+prints the median of each and the ratio.
 Both run with Python's bytecode cache allowed, as on a user's machine (``PYTHONDONTWRITEBYTECODE``
 is removed from their environment).
 Usage::

@@ -222,7 +222,7 @@ def sampled_parameters(run):
     p[P_TAYLOR_EVERY], p[P_TAYLOR_ORDER] = taylor_span(
         smooth_omega_max(p[P_DISTURBANCE:P_DISTURBANCE + 24],
                          p[gust_offset(p):blocks_start(p[P_GUSTS])]),
-        1.0 / run.scenario.sample_rate, TAYLOR_MAX_ORDER)
+        1.0 / scenario.sample_rate, TAYLOR_MAX_ORDER)
     return p
 
 

@@ -10,8 +10,8 @@ states on arrays of the policy's, advanced by forward Euler at the sample rate a
 becomes the normalised action (:class:`fwmav.envs.tasks.Actions`), on the flapping plant
 through the allocation the plant would otherwise make (:func:`fwmav.vehicle.flapping.plant.
 allocate`), on the motor-driven wings through their allocation in volts
-(:func:`fwmav.vehicle.flapping.motor.allocate_voltage`). With the same sensor noise that is the loop :func:`fwmav.simulate` runs; a test
-checks it without noise.
+(:func:`fwmav.vehicle.flapping.motor.allocate_voltage`). With the same sensor noise that is
+the loop :func:`fwmav.simulate` runs; a test checks it without noise.
 
 >>> env = FwmavEnv("hover")                                  # doctest: +SKIP
 >>> policy = ModelBasedPolicy(env)                           # doctest: +SKIP

@@ -160,14 +160,21 @@ def rigid_actions(vehicle, torque=None, force=None):
     return Actions(ACTION_NAMES["rigid"], np.array([0, 0, 0, 0, 0, -weight], float), scale)
 
 
+def _as_rigid(vehicle, sensitivity, torque, force):
+    """The change of each of four commands that makes the rigid body's unit action of its
+    axis (thrust, roll, pitch, yaw), to first order: the scale over the allocation's own
+    sensitivity ``B[i, i]``."""
+    rigid = rigid_actions(vehicle, torque, force)
+    b = np.diag(sensitivity)
+    return np.array([rigid.scale[5] / b[0], rigid.scale[0] / b[1], rigid.scale[1] / b[2],
+                     rigid.scale[2] / b[3]])
+
+
 def flapping_actions(vehicle, torque=None, force=None):
     """The wing kinematics (:class:`Actions`), scaled as the rigid body's actions."""
     from ..vehicle.flapping.allocation import identify
     alloc = identify(vehicle)
-    rigid = rigid_actions(vehicle, torque, force)
-    b = np.diag(alloc.sensitivity)
-    scale = np.array([rigid.scale[5] / b[0], rigid.scale[0] / b[1], rigid.scale[1] / b[2],
-                      rigid.scale[2] / b[3], 0.0, 0.0])
+    scale = np.concatenate([_as_rigid(vehicle, alloc.sensitivity, torque, force), [0.0, 0.0]])
     return Actions(ACTION_NAMES["flapping"],
                    np.array([alloc.hover_amplitude, 0, 0, 0, 0, 0], float), scale)
 
@@ -189,10 +196,7 @@ def motor_actions(vehicle, voltage_limit, split_cycle_limit, torque=None, force=
     ``split_cycle_limit``: the scenario's ``[plant]``."""
     from ..vehicle.flapping.motor_allocation import identify_motor
     alloc = identify_motor(vehicle, voltage_limit)
-    rigid = rigid_actions(vehicle, torque, force)
-    b = np.diag(alloc.sensitivity)
-    first_order = np.array([rigid.scale[5] / b[0], rigid.scale[0] / b[1],
-                            rigid.scale[1] / b[2], rigid.scale[2] / b[3]])
+    first_order = _as_rigid(vehicle, alloc.sensitivity, torque, force)
     reach = motor_reach(alloc.hover_voltage, voltage_limit, split_cycle_limit)
     scale = np.concatenate([np.minimum(np.abs(first_order), reach)
                             * np.sign(first_order), [0.0, 0.0]])

@@ -263,20 +263,21 @@ def integrate(x, drive, g, act, t0, step, steps, record, states):
 def dynamic_wrench_series(t0, step, states, drive, g, act, out):
     """:func:`wings_wrench` at ``t0 + i step`` of each state (row i of ``states``), into the
     rows of ``out``."""
-    zero = np.zeros(3)
+    zero, rate = np.zeros(3), np.empty(8)
     for i in range(states.shape[0]):
-        wings_wrench(t0 + i * step, states[i], drive, zero, zero, g, act, out[i])
+        wings_motion(t0 + i * step, states[i], drive, zero, zero, g, act, rate, out[i])
     return out
 
 
 def tethered_dynamic(vehicle, voltage, *, differential=0.0, bias=0.0, split_cycle=0.0,
                      frequency=None, cycles=40, steps=4000, record=1, start=None):
     """Drive the wings of ``vehicle`` with the voltage of :func:`pack_drive` on a fixed body,
-    from rest (or from the state ``start``, (8,), at t = 0), for ``cycles`` wingbeats of ``steps`` Runge–Kutta steps each (the rotation
-    stops ring at about 0.7 kHz; at 4000 steps per wingbeat, doubling them changes the mean
-    thrust by 1e-5 of itself). The last ``record`` wingbeats (at most ``cycles``) are
-    summarised (mean wrench, stroke, rotation), the last one returned at every step; each
-    mean is the average over the wingbeat's steps (the trapezoidal rule once periodic)."""
+    from rest (or from the state ``start``, (8,), at t = 0), for ``cycles`` wingbeats of
+    ``steps`` Runge–Kutta steps each (the rotation stops ring at about 0.7 kHz; at 4000
+    steps per wingbeat, doubling them changes the mean thrust by 1e-5 of itself). The last
+    ``record`` wingbeats (at most ``cycles``) are summarised (mean wrench, stroke, rotation),
+    the last one returned at every step; each mean is the average over the wingbeat's steps
+    (the trapezoidal rule once periodic)."""
     if not 1 <= record <= cycles:
         raise ConfigError(f"record = {record}: must lie in [1, cycles = {cycles}]")
     table = flapping_table(vehicle)

@@ -43,7 +43,8 @@ from ...schema import Table
 from .dynamics import ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE, \
     wings_motion
 from .layout import G_ADDED_MASS, GEOMETRY_SIZE
-from .plant import WingbeatPlant, _body_motion, _row, allocation_values, within_limits
+from .plant import (WingbeatPlant, _body_motion, allocated, allocation_values,
+                     within_limits)
 
 
 class MotorTable(Table):
@@ -73,11 +74,9 @@ def within_voltage_limits(k0, k1, k2, k3, limits):
 
 @compiled
 def allocate_voltage(u, hover, inverse, limits):
-    """Drive commands ``v_h + B⁻¹ (y − y_h)`` for the applied inputs ``u`` (torques, forces),
-    ``y = (−u_z, u_roll, u_pitch, u_yaw)``, within the limits."""
-    d0, d1, d2, d3 = -u[5] - hover[4], u[0] - hover[5], u[1] - hover[6], u[2] - hover[7]
-    k0, k1 = _row(hover, inverse, 0, d0, d1, d2, d3), _row(hover, inverse, 1, d0, d1, d2, d3)
-    k2, k3 = _row(hover, inverse, 2, d0, d1, d2, d3), _row(hover, inverse, 3, d0, d1, d2, d3)
+    """Drive commands ``v_h + B⁻¹ (y − y_h)`` for the applied inputs ``u`` (torques, forces;
+    :func:`~.plant.allocated`), within the limits."""
+    k0, k1, k2, k3 = allocated(u, hover, inverse)
     return within_voltage_limits(k0, k1, k2, k3, limits)
 
 

@@ -67,13 +67,20 @@ def _row(hover, inverse, j, d0, d1, d2, d3):
 
 
 @compiled
-def allocate(u, hover, inverse, limits):
-    """Kinematic commands ``(Φ, ΔΦ, φ0, s)`` for the applied inputs ``u`` (torques, forces):
-    ``k_h + B⁻¹ (y − y_h)`` with ``y = (−u_z, u_roll, u_pitch, u_yaw)``, within the limits
-    ``(stroke limit, split-cycle limit)``."""
+def allocated(u, hover, inverse):
+    """The four commands ``k_h + B⁻¹ (y − y_h)`` for the applied inputs ``u`` (torques,
+    forces), ``y = (−u_z, u_roll, u_pitch, u_yaw)``, before any limit."""
     d0, d1, d2, d3 = -u[5] - hover[4], u[0] - hover[5], u[1] - hover[6], u[2] - hover[7]
     k0, k1 = _row(hover, inverse, 0, d0, d1, d2, d3), _row(hover, inverse, 1, d0, d1, d2, d3)
     k2, k3 = _row(hover, inverse, 2, d0, d1, d2, d3), _row(hover, inverse, 3, d0, d1, d2, d3)
+    return k0, k1, k2, k3
+
+
+@compiled
+def allocate(u, hover, inverse, limits):
+    """Kinematic commands ``(Φ, ΔΦ, φ0, s)`` for the applied inputs ``u`` (:func:`allocated`),
+    within the limits ``(stroke limit, split-cycle limit)``."""
+    k0, k1, k2, k3 = allocated(u, hover, inverse)
     return within_limits(k0, k1, k2, k3, limits)
 
 
