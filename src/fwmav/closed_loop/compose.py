@@ -119,13 +119,22 @@ def module_source(name, references):
         doc=doc, references=refs,
         disturbance="disturbance_update" + _call(("t", "x[0:12]", "trig"), c["disturbance"],
                                                  "b", 8),
-        plant="plant_update" + _call(("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]"),
-                                     c["plant"], "b", 8),
+        body=_body(c["plant"]),
         actuator="actuator_update" + _call(("t", "x[0:12]", "trig", "cmd"),
                                            c["actuator"], "b", 8),
         sensor=_call(("t", "x", "noise", "y"), sen, "b", 4, x="state", dx=None),
         track=("    b = int(p[P_SENSOR])\n    sensor_track"
                + _call(("t", "x[0:12]", "trig"), sen, "b", 8) + "\n") if sen.states else "")
+
+
+def _body(plant):
+    """The text of the plant's call and of the body it drives (:data:`templates.RIGID_BODY`
+    or, for a plant that moves the body, :data:`templates.MOVED_BODY`)."""
+    moves = getattr(plant, "moves_body", False)
+    fixed = ("t", "x[0:12]", "trig", "sig[SIG_U:SIG_U + 6]") + (
+        ("sig[SIG_D:SIG_D + 6]",) if moves else ())
+    text = templates.MOVED_BODY if moves else templates.RIGID_BODY
+    return text.format(plant="plant_update" + _call(fixed, plant, "b", 8))
 
 
 def _title(references):

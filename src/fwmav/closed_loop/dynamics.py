@@ -14,9 +14,10 @@ from numba import cfunc, njit, types
 
 from ..disturbances import disturbance_into, taylor_disturbance_into
 from ..engine.common import GUARD_SIGNATURE
-from ..linalg3 import load3, load33, store3
+from ..linalg3 import inv3, load3, load33, mv, store3, sub
 from ..status import GUARD_BASE, Outcome
 from ..vehicle.attitude import attitude_acceleration_t
+from ..vehicle.kinematics import euler_rate_matrix_dot_t, euler_rate_matrix_t
 from ..vehicle.position import position_acceleration_t
 from .control import SIG_D, SIGNALS, control_work_size, reference
 from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
@@ -89,6 +90,30 @@ def body_into(t, x, trig, p, dx, sig, work, added, torque, force):
     store3(dx, attitude_acceleration_t(load33(p, P_INERTIA), trig, dq, torque, d_r), DQ)  # (5)
     store3(dx, load3(x, DQT), QT)                                                # (62)
     store3(dx, position_acceleration_t(p[P_MASS], p[P_GRAVITY], trig, force, d_t), DQT)  # (63)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def disturbance_total_into(t, p, sig, work, added):
+    """The disturbance the body feels, the scenario's (80) plus ``added = (torques, forces)``
+    of the disturbance model, into ``sig`` at ``SIG_D`` (as :func:`body_into` does): for a
+    plant that moves the body itself (``Plant.moves_body``), which receives it."""
+    disturbance_at_into(t, p, sig[SIG_D:SIG_D + 6], work)
+    for i in range(3):
+        sig[SIG_D + i] += added[0][i]
+        sig[SIG_D + 3 + i] += added[1][i]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def body_motion_into(x, trig, dx, angular, linear):
+    """The rates of the 12 body states into ``dx`` from the body's angular acceleration
+    ``angular`` (ω̇, body axes) and the inertial acceleration ``linear`` (q̈_t) that a plant
+    moving the body gives: q̇_r, q̈_r = T⁻¹ (ω̇ − Ṫ q̇_r) (from ω = T q̇_r, eq. 1), q̇_t, q̈_t."""
+    dq = load3(x, DQ)
+    t = euler_rate_matrix_t(trig)
+    store3(dx, dq, Q)
+    store3(dx, mv(inv3(t), sub(angular, mv(euler_rate_matrix_dot_t(trig, dq), dq))), DQ)
+    store3(dx, load3(x, DQT), QT)
+    store3(dx, linear, DQT)
 
 
 @cfunc(GUARD_SIGNATURE, cache=True)

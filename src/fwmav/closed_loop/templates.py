@@ -29,7 +29,8 @@ from fwmav.closed_loop.compose import checked, component_update, part
 from fwmav.closed_loop.control import (SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS,
                                        reference)
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
-                                        body_into, work_size)
+                                        body_into, body_motion_into,
+                                        disturbance_total_into, work_size)
 from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL,
                                       P_HOLD, P_PLANT, P_POSITION, P_SENSOR, Q)
 from fwmav.engine.common import RHS_SIGNATURE
@@ -87,9 +88,7 @@ def vehicle_into(t, x, trig, cmd, p, dx, sig, work):
     store3(sig, force, SIG_U + 3)
     b = int(p[P_DISTURBANCE_MODEL])
     added = {disturbance}
-    b = int(p[P_PLANT])
-    torque, force = {plant}
-    body_into(t, x, trig, p, dx, sig, work, added, torque, force)
+{body}
 {track}
 
 
@@ -189,6 +188,18 @@ def evaluate():
     return checked(REFERENCES, cfunc(EVALUATE_SIGNATURE, cache=True, error_model="numpy"),
                    _evaluate)
 '''
+
+#: The body under a plant's wrench: the rigid body of (5) and (63).
+RIGID_BODY = '''    b = int(p[P_PLANT])
+    torque, force = {plant}
+    body_into(t, x, trig, p, dx, sig, work, added, torque, force)'''
+
+#: The body moved by its plant (``Plant.moves_body``): the plant receives the disturbance
+#: and gives the body's accelerations.
+MOVED_BODY = '''    disturbance_total_into(t, p, sig, work, added)
+    b = int(p[P_PLANT])
+    angular, linear = {plant}
+    body_motion_into(x, trig, dx, angular, linear)'''
 
 #: The kinds of component each module names (the loop names them all).
 PART_KINDS = {"controllers": ("attitude", "position"),

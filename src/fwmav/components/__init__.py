@@ -78,9 +78,21 @@ class Plant(Component):
     until the next one, while the controllers still run at every sample. Default 1.
     ``body_start(table, context, values)`` (optional) gives the body's departure from the
     scenario's initial state at t = 0 (beating wings shake it within each wingbeat).
+
+    A plant whose moving parts change the body's inertia (wings as bodies of their own)
+    moves the body itself: with ``moves_body = True`` its ``update(t, x, trig, u, d,
+    **declared)`` also receives ``d``, the disturbance the body feels (6: the torques D_r
+    in the body frame and the forces D_t in the inertial frame, (80) plus the disturbance
+    model's), and returns ``(angular, linear)``: the body's angular acceleration ω̇ (body
+    frame, rad/s²) and the inertial acceleration q̈_t of its point (m/s², gravity
+    included); the Euler angles follow from ω = T q̇_r (1). ``outputs`` (optional): the
+    names and units of signals it writes into its scratch ``outputs`` at each evaluation,
+    recorded with the run.
     """
     kind = "plant"
     equation = ""
+    moves_body = False
+    outputs = ()
 
     @classmethod
     def hold_samples(cls, table, context):

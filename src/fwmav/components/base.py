@@ -259,8 +259,11 @@ FIXED_ARGUMENTS = {"attitude": ("t", "y", "trig", "ref"), "position": ("t", "y",
 def fixed_arguments(component, kind):
     """The arguments ``update`` takes before its declared ones: those of its kind, and for a
     position controller that steers the attitude (``steers_attitude``) ``attitude_ref``,
-    the scenario's attitude reference (78)."""
+    the scenario's attitude reference (78), and for a plant that moves the body itself
+    (``moves_body``) ``d``, the disturbance it feels."""
     steers = kind == "position" and getattr(component, "steers_attitude", False)
+    if kind == "plant" and getattr(component, "moves_body", False):
+        return FIXED_ARGUMENTS[kind] + ("d",)
     return FIXED_ARGUMENTS[kind] + (("attitude_ref",) if steers else ())
 
 

@@ -17,6 +17,8 @@ RadiusMoments = Annotated[_List, Len(4, 4)]
 ChordMoments = Annotated[_List, Len(3, 3)]
 CubeMoments = Annotated[_List, Len(2, 2)]
 Triple = Annotated[_List, Len(3, 3)]
+#: A 3×3 tensor as a list of three rows, or its diagonal as a list of 3.
+Tensor = Annotated[list, Len(3, 3)]
 Angle = Annotated[float, Gt(0), Le(3.2)]
 Fraction = Annotated[float, Gt(0), Le(1)]
 
@@ -56,21 +58,64 @@ class FlappingWing(Table):
         return self
 
 
+def _tensor_problem(value):
+    """Why ``value`` (a list of 3, the diagonal, or three rows of 3) is not an inertia
+    tensor: symmetric, positive semi-definite, each moment at most the sum of the other two
+    (the triangle inequality of a rigid body); or None."""
+    import numpy as np
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return "must be a list of 3 numbers (the diagonal) or three rows of 3"
+    if a.ndim == 1:
+        a = np.diag(a)
+    if a.shape != (3, 3) or not np.all(np.isfinite(a)):
+        return "must be a list of 3 numbers (the diagonal) or three rows of 3"
+    if not np.allclose(a, a.T, rtol=1e-12, atol=0.0):
+        return "must be symmetric"
+    moments = np.linalg.eigvalsh(a)
+    scale = max(abs(moments).max(), 1e-300)
+    if moments.min() < -1e-9 * scale:
+        return f"must be positive semi-definite (smallest principal moment {moments.min():g})"
+    if moments[2] > moments[0] + moments[1] + 1e-6 * scale:
+        return (f"has principal moments {toml_text(moments.round(15).tolist())} that no rigid "
+                f"body has (the largest must not exceed the sum of the other two)")
+    return None
+
+
 class MovingPart(Table):
     """A moving part of a wing (its leading-edge spar moves with the stroke; the membrane
-    also rotates): a rigid body of its own for the inertial reaction on the body."""
+    also rotates): one rigid body of the vehicle's tree (:mod:`fwmav.vehicle.flapping.parts`)."""
     mass: NonNegative = Field(description="kg")
     centre: Triple = Field(
         description="m, centre of mass from the hinge along [span, chord (leading to trailing "
                     "edge), wing normal] of the part's own frame")
-    inertia: Triple = Field(
-        description="kg m^2, principal moments of inertia about the part's centre of mass "
-                    "along [span, chord, normal]")
+    inertia: Tensor = Field(
+        description="kg m^2, inertia about the part's centre of mass in its axes [span, chord, "
+                    "normal]: three rows, or the principal moments as a list of 3")
 
     @model_validator(mode="after")
-    def _inertia_non_negative(self):
-        if any(v < 0 for v in self.inertia):
-            raise ValueError(f"inertia must not be negative, got {toml_text(self.inertia)}")
+    def _inertia_is_a_tensor(self):
+        problem = _tensor_problem(self.inertia)
+        if problem:
+            raise ValueError(f"inertia {problem}")
+        return self
+
+
+class Torso(Table):
+    """``[vehicle.flapping.torso]``: the body the wings are hinged to, one rigid body of the
+    vehicle's tree (everything but the four moving parts)."""
+    mass: Positive = Field(description="kg; with the four moving parts, [vehicle] mass")
+    centre: Triple = Field(description="m, its centre of mass in the body frame from the body "
+                                       "origin")
+    inertia: Tensor = Field(description="kg m^2, its inertia about its centre in body axes: "
+                                        "three rows, or the principal moments as a list of 3")
+
+    @model_validator(mode="after")
+    def _inertia_is_a_tensor(self):
+        problem = _tensor_problem(self.inertia)
+        if problem:
+            raise ValueError(f"inertia {problem}")
         return self
 
 
@@ -107,14 +152,15 @@ class Flapping(Table):
     """``[vehicle.flapping]``: wings, their moving masses and the quasi-steady aerodynamics
     (docs/flapping-model.md). A vehicle with it can be flown tethered (``fwmav tethered``)."""
     wingbeat_frequency: Positive = Field(description="Hz, f")
-    air_density: Positive = Field(1.18009, description="kg/m^3, ρ")
+    air_density: NonNegative = Field(1.18009, description="kg/m^3, ρ (0: vacuum)")
     stroke_limit: Angle = Field(description="rad, |φ| the stroke may reach (mechanical stop)")
     rotation_limit: Angle = Field(description="rad, |ψ| at the rotation stops")
     centre_of_mass: Triple = Field(
-        [0.0, 0.0, 0.0], description="m, the vehicle's centre of mass (wings at rest) in the body frame "
-                         "from the body origin; the wrench is about it")
-    torso_mass: Positive = Field(
-        description="kg; torso + 2 x (leading edge + membrane) must equal [vehicle] mass")
+        [0.0, 0.0, 0.0], description="m, the vehicle's centre of mass with the wings at "
+                                     "φ = ψ = 0, body frame from the body origin: the point O "
+                                     "whose position the body's state holds; wrenches are "
+                                     "about it")
+    torso: Torso = Field(description="the torso's mass properties")
     coefficients: Literal["flappy", "dickinson-1999"] = Field(
         "flappy", description="translational force coefficient C_N(α): Flappy's fit, or "
                               "C_L cos α + C_D sin α of Dickinson, Lehmann & Sane (1999)")
@@ -125,8 +171,9 @@ class Flapping(Table):
                            "leading edge (x̂0 = 0: 2.356)")
     added_mass: bool = Field(False, description="add the added-mass force of the wing's own "
                                                 "acceleration (Sane & Dickinson 2002)")
-    wing_inertia: bool = Field(True, description="add the reaction of the wings' prescribed "
-                                                 "motion on the body")
+    wing_inertia: bool = Field(True, description="the wings' parts move as bodies of their own "
+                                                 "(the vehicle a multibody system); false: "
+                                                 "their mass is fixed in the body at rest")
     wing: FlappingWing = Field(description="geometry and aerodynamic moments")
     leading_edge: MovingPart = Field(description="the spar: stroke only")
     membrane: MovingPart = Field(description="the membrane: stroke and rotation")
@@ -135,13 +182,13 @@ class Flapping(Table):
                                                            "kinematics; none: prescribed only")
 
 
-def total_mass_problem(flapping, mass):
-    """Why the parts of ``flapping`` do not add up to the rigid body's ``mass``, or None."""
-    parts = flapping.torso_mass + 2 * (flapping.leading_edge.mass + flapping.membrane.mass)
-    if abs(parts - mass) > 1e-3 * mass:
-        return (f"flapping: torso_mass + 2 x (leading_edge.mass + membrane.mass) = {parts:.6g} kg "
-                f"must equal mass = {mass:.6g} kg (within 0.1 %)")
-    return None
+def totals_problem(flapping, mass, inertia):
+    """Why the parts of ``flapping`` do not add up to the rigid body's ``mass``, its
+    ``centre_of_mass`` and ``inertia`` (3×3, kg m²), or None
+    (:func:`fwmav.vehicle.flapping.parts.totals_problem`)."""
+    from ..vehicle.flapping.parts import totals_problem as problem
+    return problem(flapping, mass, inertia)
 
 
-__all__ = ["Actuator", "Flapping", "FlappingWing", "Kinematics", "MovingPart", "total_mass_problem"]
+__all__ = ["Actuator", "Flapping", "FlappingWing", "Kinematics", "MovingPart", "Torso",
+           "totals_problem"]

@@ -4,7 +4,7 @@ from typing import Optional
 from pydantic import Field, model_validator
 
 from .base import Matrix, NonNegative, Positive, Table, matrix, spd_problem
-from .flapping import Flapping, total_mass_problem
+from .flapping import Flapping, totals_problem
 
 
 class Wing(Table):
@@ -40,7 +40,8 @@ class VehicleTable(Table):
         if problem:
             raise ValueError(f"inertia {problem}")
         if self.flapping is not None:
-            problem = total_mass_problem(self.flapping, self.mass)
+            problem = totals_problem(self.flapping, self.mass,
+                                     matrix(self.inertia) * self.inertia_scale)
             if problem:
                 raise ValueError(problem)
         return self

@@ -11,15 +11,25 @@ from flapping_cases import TABLE, VEHICLE
 ALLOCATION = identify(VEHICLE)
 
 
-def test_at_the_hover_amplitude_the_mean_thrust_is_the_weight():
-    assert -ALLOCATION.hover_wrench[2] == pytest.approx(VEHICLE.mass * VEHICLE.gravity, rel=1e-10)
-    assert np.abs(ALLOCATION.hover_wrench[[0, 1, 3, 4, 5]]).max() < 1e-12
+def test_at_the_hover_amplitude_the_mean_thrust_is_the_weight_through_the_hinges_line():
+    wrench = ALLOCATION.hover_wrench
+    assert -wrench[2] == pytest.approx(VEHICLE.mass * VEHICLE.gravity, rel=1e-10)
+    assert np.abs(wrench[[0, 1, 5]]).max() < 1e-12
+    # the mean lift acts below the hinges (x = y = 0 of the body origin), and the centre of
+    # mass lies 0.13 mm forward of them (Flappy's torso): a nose-down moment of T x_com
+    com = np.asarray(TABLE.centre_of_mass)
+    expected = np.cross(-com, [0.0, 0.0, wrench[2]])
+    np.testing.assert_allclose(wrench[3:5], expected[:2], rtol=0, atol=1e-3 * abs(expected[1]))
 
 
-def test_the_allocation_is_diagonal_with_positive_entries():
+def test_the_allocation_is_diagonal_but_for_the_thrust_s_lever_with_positive_entries():
     b = ALLOCATION.sensitivity
     assert (np.diag(b) > 0).all()
     off = b - np.diag(np.diag(b))
+    # the thrust pitches by its lever, the centre of mass 0.13 mm forward of the hinges
+    x_com = TABLE.centre_of_mass[0]
+    assert off[2, 0] == pytest.approx(-x_com * b[0, 0], rel=1e-2)
+    off[2, 0] = 0.0
     assert (np.abs(off) < 1e-6 * np.abs(np.diag(b))).all()      # off[i, j] against b[j, j]
 
 
@@ -30,7 +40,7 @@ def test_the_allocation_predicts_the_mean_wrench_of_a_small_command():
                                 differential=du[1], bias=du[2], split_cycle=du[3])
     w = mean_wrench(cycle, pack_geometry(VEHICLE))
     y = np.array([-w[2], w[3], w[4], w[5]])
-    y0 = np.array([-ALLOCATION.hover_wrench[2], 0.0, 0.0, 0.0])
+    y0 = np.array([-ALLOCATION.hover_wrench[2], *ALLOCATION.hover_wrench[3:6]])
     predicted = y0 + ALLOCATION.sensitivity @ du
     np.testing.assert_allclose(y, predicted, rtol=0.05)
 

@@ -4,6 +4,7 @@ import pytest
 
 from fwmav.config import read_toml
 from fwmav.errors import ConfigError
+from fwmav.vehicle.flapping.parts import rest_totals
 from fwmav.vehicle.flapping.layout import (CYCLE, CYCLE_OFFSET, CYCLE_SIZE, GEOMETRY,
                                            GEOMETRY_OFFSET, GEOMETRY_SIZE, G_HINGE,
                                            cycle_from_commands, pack_geometry)
@@ -35,9 +36,11 @@ def test_the_packed_geometry_holds_every_value_of_the_table():
 
 def test_the_hummingbird_is_flappys_geometry_turned_into_the_body_frame():
     # Flappy's hinges (0, ±13.95, 18.99) mm, z up and y left: the right wing at +y, above (−z)
-    assert TABLE.wing.hinge == pytest.approx([0.0, 13.95e-3, -18.99e-3])
+    assert TABLE.wing.hinge == pytest.approx([0.0, 13.95e-3, -18.9913e-3])
     assert VEHICLE.mass == pytest.approx(10.9067e-3 + 2 * (0.7081e-3 + 0.0626e-3))
-    np.testing.assert_array_equal(VEHICLE.inertia, load_vehicle("hummingbird-robot").inertia)
+    # [vehicle] inertia: Flappy's torso and the wings' parts at rest, about their centre
+    np.testing.assert_allclose(VEHICLE.inertia, rest_totals(TABLE)[2], rtol=0, atol=1e-12)
+    assert VEHICLE.inertia[0, 0] > 1.3 * TABLE.torso.inertia[0][0]    # the wings' 31 %
 
 
 def test_the_split_cycle_and_differential_go_to_the_wings_with_opposite_signs():
@@ -54,15 +57,15 @@ def test_a_vehicle_without_wings_is_refused_by_name():
 
 def test_parts_that_do_not_add_up_to_the_mass_are_refused():
     data = read_toml(DATA_DIR / "flapping-hummingbird.toml")
-    data["vehicle"]["flapping"]["torso_mass"] = 11.5e-3
-    with pytest.raises(ConfigError, match="torso_mass \\+ 2 x"):
+    data["vehicle"]["flapping"]["torso"]["mass"] = 11.5e-3
+    with pytest.raises(ConfigError, match="torso.mass \\+ 2 x"):
         vehicle_from_dict(data, "v.toml")
 
 
 @pytest.mark.parametrize("table, key, value, words", [
     ("wing", "radius_moments", [0.99, 0.45, 0.28], "at least 4"),
     ("wing", "chord_moments", [1.0, -0.4, 0.2], "must be positive"),
-    ("membrane", "inertia", [1e-9, -1e-9, 1e-9], "must not be negative"),
+    ("membrane", "inertia", [1e-9, -1e-9, 1e-9], "must be positive semi-definite"),
     (None, "coefficients", "sane", "'flappy' or 'dickinson-1999'"),
     (None, "added_mass", 1, "true or false"),
 ])

@@ -32,7 +32,14 @@ def test_each_drive_command_acts_on_its_own_axis_with_flappy_s_sign(allocation):
     diagonal = np.diag(b)
     assert (diagonal > 0).all()              # more thrust, roll right, pitch up, yaw right
     off = b - np.diag(diagonal)
-    assert (np.abs(off) < 1e-6 * diagonal[None, :]).all()      # column by column
+    # the voltage pitches by the thrust's lever (the centre of mass 0.13 mm forward of the
+    # hinges), less the forward shift of the mean stroke a stronger drive gives
+    lever = -VEHICLE.flapping.centre_of_mass[0] * b[0, 0]
+    assert 0.5 * abs(lever) < -off[2, 0] < abs(lever)
+    off[2, 0] = 0.0
+    # the rest within 2e-4 column by column (the differential's drag yaws by 1e-4 through the
+    # same offset; 1e-6 with the centre of mass under the hinges)
+    assert (np.abs(off) < 2e-4 * diagonal[None, :]).all()
     ratio = diagonal / np.asarray(FLAPPY)
     assert ((0.5 < ratio) & (ratio < 2.0)).all()                # within a factor of two
 
@@ -43,14 +50,15 @@ def test_the_sensitivities_are_the_slopes_of_the_tethered_means(allocation):
                           start=allocation.hover_state).mean
     down = tethered_dynamic(VEHICLE, allocation.hover_voltage, differential=-h, cycles=12,
                             start=allocation.hover_state).mean
-    # twice the identification's step: the third-order term leaves 0.15 %
+    # twice the identification's step: the third-order term leaves 0.7 %
     assert (up[3] - down[3]) / (2 * h) == pytest.approx(allocation.sensitivity[1, 1],
-                                                        rel=5e-3)
+                                                        rel=1e-2)
     assert "Flappy" in allocation.table()
 
 
 def test_a_vehicle_that_needs_more_than_the_voltage_limit_is_refused():
-    with pytest.raises(ConfigError, match="within the voltage limit 8 V"):
+    # the search for the hover voltage stops at the first voltage whose wings do not settle
+    with pytest.raises(ConfigError, match="within the voltage limit 8 V|do not settle"):
         identify_motor(VEHICLE, 8.0)
 
 

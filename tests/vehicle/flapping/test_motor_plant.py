@@ -1,18 +1,13 @@
-"""The motor-driven wings as a plant: the adaptive solve of its wings against the tethered
-drive, the commands in volts, and hover in free flight."""
+"""The motor-driven wings as a plant: the commands in volts, and hover in free flight."""
 import numpy as np
 import pytest
-from numba import cfunc
 
 from fwmav import simulate
 from fwmav.components import Context
-from fwmav.engine.common import RHS_SIGNATURE
-from fwmav.engine.explicit import WORK_ROWS, dopri5_interval_work
 from fwmav.errors import ConfigError
 from fwmav.scenarios.model import load_scenario
-from fwmav.vehicle.flapping.dynamics import ACTUATOR_SIZE, DRIVE_SIZE, tethered_dynamic
-from fwmav.vehicle.flapping.layout import GEOMETRY_SIZE
-from fwmav.vehicle.flapping.motor import (MotorWings, allocate_voltage, motor_wrench,
+from fwmav.vehicle.flapping.dynamics import DRIVE_SIZE
+from fwmav.vehicle.flapping.motor import (MotorWings, allocate_voltage, motor_motion,
                                           wingbeat_drive)
 from fwmav.vehicle.flapping.motor_allocation import identify_motor
 
@@ -20,20 +15,6 @@ from flapping_cases import VEHICLE
 
 F = VEHICLE.flapping.wingbeat_frequency
 NAMES = ("geometry", "actuator", "hover", "inverse", "limits", "frequency")
-A0 = 6 + GEOMETRY_SIZE
-H0 = A0 + ACTUATOR_SIZE
-I0, L0 = H0 + 8, H0 + 24
-
-
-@cfunc(RHS_SIGNATURE, cache=True, error_model="numpy")
-def _fixed_body(t, x, p):
-    """The wings (8) and the integral of their wrench (6) on a body held level and still;
-    ``p``: the applied inputs (6), then the plant's parameters in the order of NAMES."""
-    dx = np.empty(14)
-    motor_wrench(t, np.zeros(12), (0.0, 1.0, 0.0, 1.0, 0.0, 1.0), p[0:6], x[0:8], dx[0:8],
-                 p[6:A0], p[A0:H0], p[H0:I0], p[I0:L0].reshape((4, 4)), p[L0:L0 + 3],
-                 p[L0 + 3], np.empty(DRIVE_SIZE), dx[8:14])
-    return dx
 
 
 @pytest.fixture(scope="module")
@@ -46,27 +27,6 @@ def plant():
 def _hover_inputs(values):
     hover = values["hover"]
     return np.array([*hover[5:8], 0.0, 0.0, -hover[4]])
-
-
-def test_body_fixed_the_adaptive_solve_of_the_wings_gives_the_tethered_mean(plant):
-    state = identify_motor(VEHICLE, 18.0).hover_state
-    rtol = 1e-6                                        # flapping-motor-hover's
-    atol = np.concatenate([np.full(8, 1e-3 * rtol), np.full(6, 1.0)])   # the loop's atol
-    for u in (_hover_inputs(plant), np.array([1e-4, -1.5e-4, 2e-4, 0.0, 0.0, -0.13])):
-        p = np.concatenate([u] + [np.ravel(plant[n]) for n in NAMES])
-        x, h, stats = np.concatenate([state, np.zeros(6)]), 0.0, np.zeros(4, np.int64)
-        work = np.empty((WORK_ROWS, 14))
-        for k in range(12):                            # the last wingbeat is periodic
-            x[8:] = 0.0
-            status, _, h = dopri5_interval_work(_fixed_body, x, k / F, (k + 1) / F, p, rtol,
-                                                atol, h, 100_000, stats, work)
-            assert status == 0
-        va, dv, v0, s = allocate_voltage(u, plant["hover"], plant["inverse"], plant["limits"])
-        # RK4 at 16000 steps a wingbeat: converged to 1e-5 (at 4000, 1e-4)
-        tethered = tethered_dynamic(VEHICLE, va, differential=dv, bias=v0, split_cycle=s,
-                                    cycles=12, steps=16000, start=state).mean
-        np.testing.assert_allclose(x[8:] * F, tethered, rtol=0,
-                                   atol=5e-5 * np.abs(tethered).max())
 
 
 def test_the_drive_holds_over_the_wingbeat_and_stays_within_the_limits(plant):
@@ -97,10 +57,12 @@ def test_with_kinematic_commands_the_wings_fly_the_voltages_as_the_allocation_wo
             out = []
             for inputs, limits in ((u, plant["limits"]), (volts, direct)):
                 rate = np.empty(8)
-                args = [plant[n] for n in NAMES[:4]] + [limits, plant["frequency"][0]]
-                wrench = motor_wrench(t, x, trig, inputs, wings, rate, *args,
-                                      np.empty(DRIVE_SIZE), np.empty(6))
-                out.append(np.concatenate([np.ravel(wrench), rate]))
+                args = [plant[n] for n in NAMES[:4]] + [limits, plant["frequency"][0],
+                                                        VEHICLE.gravity]
+                motion = motor_motion(t, x, trig, inputs, np.zeros(6), wings, rate, *args,
+                                      np.empty(DRIVE_SIZE), np.empty(10), np.empty((10, 10)),
+                                      np.empty(10), np.empty(13))
+                out.append(np.concatenate([np.ravel(motion), rate]))
             np.testing.assert_array_equal(out[0], out[1])
 
 

@@ -58,9 +58,11 @@ def test_each_command_gives_a_torque_of_the_documented_sign_mainly_about_its_own
     # differential (left − right) > 0: roll right, +Mx; bias > 0 (stroke forward): pitch up,
     # +My; split cycle > 0 (right wing slower front to back): yaw right, +Mz.
     geometry = pack_geometry(VEHICLE)
+    # about the hover's own moments (the thrust's lever: the centre of mass 0.13 mm forward)
+    level = mean_wrench(cycle_from_commands(0.0, F, HOVER, 0.78, 3.0), geometry)[3:]
     for size in (0.1, -0.1):
         cycle = cycle_from_commands(0.0, F, HOVER, 0.78, 3.0, **{command: size})
-        torque = mean_wrench(cycle, geometry)[3:]
+        torque = mean_wrench(cycle, geometry)[3:] - level
         others = np.delete(torque, axis)
         assert torque[axis] * size > 0, (command, size, torque)
         assert np.abs(others).max() < 0.05 * abs(torque[axis]), (command, torque)

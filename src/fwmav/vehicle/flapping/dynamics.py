@@ -2,31 +2,27 @@
 passive between stops (docs/flapping-model.md, "Dynamic kinematics").
 
 Each wing has two degrees of freedom, q = (φ, ψ) (:mod:`.frames`), and the state
-x = (φ, φ̇, ψ, ψ̇) per wing, left then right. With the body held fixed its kinetic energy is
-that of the spar turning at −s φ̇ e_z and of the membrane turning at −s φ̇ e_z + s ψ̇ e_span
-about the hinge, plus the motor's rotor, N φ̇ (J about the hinge in each part's axes, span,
-chord, normal; J_sc = −m a b the membrane's product of span and chord):
+x = (φ, φ̇, ψ, ψ̇) per wing, left then right. They are the joints of the vehicle's tree
+(:mod:`.multibody`): on a torso held still (tethered) their accelerations are the joints'
+rows of (M2), M_jj q̈ = Q − h_j, with the motor's rotor as an armature N² η J_rotor on the
+stroke (as Flappy's actuator model has it, and MuJoCo's joint armature); in free flight
+they are solved with the torso's (:mod:`.motor`).
 
-    T = ½ J_φ(ψ) φ̇² − J_sc cos ψ φ̇ ψ̇ + ½ J_ss ψ̇²,
-    J_φ(ψ) = J_spar + J_cc cos²ψ + J_nn sin²ψ + N² J_rotor                        (D1)
-
-and Lagrange's equations are
-
-    J_φ φ̈ − J_sc cos ψ ψ̈ = Q_φ − J_φ' φ̇ ψ̇ − J_sc sin ψ ψ̇²
-    −J_sc cos ψ φ̈ + J_ss ψ̈ = Q_ψ + ½ J_φ' φ̇²,   J_φ' = 2 (J_nn − J_cc) sin ψ cos ψ   (D2)
-
-The generalised forces: the aerodynamic torque about the hinge (:mod:`.aerodynamics`)
+The generalised forces (D2): the aerodynamic torque about the hinge (:mod:`.aerodynamics`)
 projected on the stroke axis −s e_z and on the rotation axis s e_span; on the stroke the
-motor, N η K_t i with i = (V − N K_t φ̇)/R, its viscous and Coulomb friction N² b φ̇ and
-N f tanh(φ̇/ε) (ε = 0.5 rad/s, 0.2 % of the peak stroke rate) and the spring −k φ; on the
-rotation the stops: at a depth d = |ψ| − ψ_s > 0, −sign(ψ) k_s d − c_s min(d/d_0, 1) ψ̇
-(d_0 = 0.01 rad: the damping grows from zero at contact, so the torque stays continuous).
-The drive voltage of a wing in a wingbeat is Flappy's (Fei et al. 2019): V = V0 + V_a cos θ,
-θ the stroke phase (K1) of :mod:`.kinematics` with its fraction σ.
+motor through its gear, as Flappy's actuator (Fei et al. 2019) applies the efficiency η to
+all of the motor's torque,
 
-What is left out: the added mass (it would enter the mass matrix), the body's acceleration and
-angular acceleration (the body's velocity and rate enter the blade velocity, ``nu``, ``omega``:
-the free-flight plant of :mod:`.motor`), and the reaction torque of the rotor on the body.
+    Q_φ = N η [K_t i − b N φ̇ − f tanh(φ̇/ε)] − k φ,   i = (V − N K_t φ̇)/R            (D1)
+
+(ε = 0.5 rad/s, 0.2 % of the peak stroke rate: Coulomb friction made smooth) and the spring;
+on the rotation the stops: at a depth d = |ψ| − ψ_s > 0, −sign(ψ) k_s d − c_s min(d/d_0, 1) ψ̇
+(d_0 = 0.01 rad: the damping grows from zero at contact, so the torque stays continuous).
+The drive voltage of a wing in a wingbeat is Flappy's: V = V0 + V_a cos θ, θ the stroke phase
+(K1) of :mod:`.kinematics` with its fraction σ.
+
+What is left out: the added mass (it would enter the mass matrix) and the gyroscopic torque
+of the rotor's own spin on the body (the armature carries its inertia on the stroke only).
 """
 import math
 from dataclasses import dataclass
@@ -38,11 +34,10 @@ from ...errors import ConfigError
 from ...linalg3 import add
 from .aerodynamics import wing_aerodynamics
 from .frames import wing_axes
-from .inertia import wing_inertial_reaction
 from .kinematics import stroke_phase
-from .layout import (G_ADDED_MASS, G_COM_Y, G_HINGE, G_INERTIAL, G_MEMBRANE_CENTRE,
-                     G_MEMBRANE_INERTIA, G_MEMBRANE_MASS, G_SPAR_CENTRE, G_SPAR_INERTIA,
-                     G_SPAR_MASS, flapping_table, offsets, pack_geometry)
+from .layout import G_ADDED_MASS, G_INERTIAL, flapping_table, offsets, pack_geometry
+from .multibody import (SIZE, assemble, fixed_base_motion, fixed_reaction, hinge_of,
+                        joint_torques)
 
 ACTUATOR = (
     ("RESISTANCE", 1, "ohm"), ("TORQUE_CONSTANT", 1, "N m/A"), ("GEAR", 1, "N"),
@@ -86,50 +81,45 @@ def pack_drive(start, frequency, voltage, *, differential=0.0, bias=0.0, split_c
                      voltage - 0.5 * differential, bias, 0.5 + split_cycle])
 
 
-@njit(cache=True, error_model="numpy")
-def hinge_inertia(g):
-    """``(J_spar, J_ss, J_cc, J_nn, J_sc)`` of (D1), kg m², from the parts in the geometry."""
-    m, a = g[G_SPAR_MASS], g[G_SPAR_CENTRE]
-    n = g[G_SPAR_CENTRE + 2]
-    j_spar = g[G_SPAR_INERTIA + 1] + m * (a * a + n * n)
-    m = g[G_MEMBRANE_MASS]
-    a, b, n = g[G_MEMBRANE_CENTRE], g[G_MEMBRANE_CENTRE + 1], g[G_MEMBRANE_CENTRE + 2]
-    return (j_spar, g[G_MEMBRANE_INERTIA] + m * (b * b + n * n),
-            g[G_MEMBRANE_INERTIA + 1] + m * (a * a + n * n),
-            g[G_MEMBRANE_INERTIA + 2] + m * (a * a + b * b), -m * a * b)
+@njit(cache=True, error_model="numpy", inline="always")
+def armature(act):
+    """N² η J_rotor, kg m²: the rotor's inertia on the stroke (D1)."""
+    return act[A_GEAR] * act[A_GEAR] * act[A_EFF] * act[A_ROTOR]
 
 
-@njit(cache=True, error_model="numpy")
-def wing_accelerations(side, phi, dphi, psi, dpsi, voltage, nu, omega, g, act):
-    """``(φ̈, ψ̈)`` of (D2) for one wing, and its aerodynamic force and torque about the
-    centre of mass (the geometry ``g`` and actuator ``act`` arrays)."""
-    hinge = (g[G_HINGE], side * g[G_HINGE + 1] + (side - 1.0) * g[G_COM_Y], g[G_HINGE + 2])
-    axes = wing_axes(side, phi, psi)
-    force, torque = wing_aerodynamics(side, (phi, dphi, 0.0, psi, dpsi, 0.0), axes, hinge, nu,
-                                      omega, g)
-    # torque about the hinge: minus the moment of the force about the centre of mass
-    tx = torque[0] - (hinge[1] * force[2] - hinge[2] * force[1])
-    ty = torque[1] - (hinge[2] * force[0] - hinge[0] * force[2])
-    tz = torque[2] - (hinge[0] * force[1] - hinge[1] * force[0])
-    span = axes[0]
+@njit(cache=True, error_model="numpy", inline="always")
+def joint_drive(phi, dphi, psi, dpsi, voltage, act):
+    """(Q_φ, Q_ψ) of (D1): the motor and spring on the stroke, the stops on the rotation."""
     gear, kt = act[A_GEAR], act[A_KT]
     current = (voltage - gear * kt * dphi) / act[A_R]
-    q_phi = (-side * tz + gear * act[A_EFF] * kt * current - gear * gear * act[A_DAMPING] * dphi
-             - gear * act[A_FRICTION] * math.tanh(dphi / FRICTION_RATE) - act[A_SPRING] * phi)
-    q_psi = side * (tx * span[0] + ty * span[1] + tz * span[2])
+    q_phi = (gear * act[A_EFF] * (kt * current - gear * act[A_DAMPING] * dphi
+                                  - act[A_FRICTION] * math.tanh(dphi / FRICTION_RATE))
+             - act[A_SPRING] * phi)
+    q_psi = 0.0
     depth = abs(psi) - act[A_STOP]                 # into the stop
     if depth > 0.0:
         q_psi -= math.copysign(act[A_STOP_K] * depth, psi) \
             + act[A_STOP_C] * min(depth / STOP_DEPTH, 1.0) * dpsi
-    j_spar, j_ss, j_cc, j_nn, j_sc = hinge_inertia(g)
-    s, c = math.sin(psi), math.cos(psi)
-    j_phi = j_spar + j_cc * c * c + j_nn * s * s + gear * gear * act[A_ROTOR]
-    dj_phi = 2.0 * (j_nn - j_cc) * s * c
-    m12 = -j_sc * c
-    r1 = q_phi - dj_phi * dphi * dpsi - j_sc * s * dpsi * dpsi
-    r2 = q_psi + 0.5 * dj_phi * dphi * dphi
-    det = j_phi * j_ss - m12 * m12
-    return (r1 * j_ss - m12 * r2) / det, (j_phi * r2 - m12 * r1) / det, force, torque
+    return q_phi, q_psi
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def wings_load(t, x, drive, nu, omega, g, act, load):
+    """The joint torques (air, motor, spring, stops) of both wings into ``load[0:4]``; returns
+    the air's wrench on them (torque about O, force; body axes)."""
+    torque, force = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    for w in range(2):
+        side, i = 2.0 * w - 1.0, 4 * w
+        phi, dphi, psi, dpsi = x[i], x[i + 1], x[i + 2], x[i + 3]
+        axes = wing_axes(side, phi, psi)
+        f, m = wing_aerodynamics(side, (phi, dphi, 0.0, psi, dpsi, 0.0), axes,
+                                 hinge_of(side, g), nu, omega, g)
+        a_phi, a_psi = joint_torques(side, axes, f, m, g)
+        d_phi, d_psi = joint_drive(phi, dphi, psi, dpsi,
+                                   drive_voltage(t, drive, D_LEFT + 3 * w), act)
+        load[2 * w], load[2 * w + 1] = a_phi + d_phi, a_psi + d_psi
+        torque, force = add(torque, m), add(force, f)
+    return torque, force
 
 
 @njit(cache=True, error_model="numpy")
@@ -140,61 +130,53 @@ def drive_voltage(t, drive, base):
 
 
 @njit(cache=True, error_model="numpy")
-def wings_rhs(t, x, drive, nu, omega, g, act, dx):
-    """dx/dt of the wings' state ``x`` (8,) = (φ, φ̇, ψ, ψ̇) left then right; writes ``dx``."""
+def wings_motion(t, x, drive, g, act, dx, out, m_sys, h):
+    """dx/dt of the wings' state ``x`` (8,) on a torso held still into ``dx``, and the
+    wrench (torque about O, force) of the air and of the wings' motion on it into ``out``
+    (6: force, then torque, as :func:`~.wrench.body_wrench`); ``m_sys`` (10 × 10) and ``h``
+    (10) scratch. Returns ``out``."""
+    zero = (0.0, 0.0, 0.0)
+    torque, force = wings_load(t, x, drive, zero, zero, g, act, h)
+    load = (h[0], h[1], h[2], h[3])
+    fixed_base_motion(x, load, armature(act), g, m_sys, h)
+    accel = (h[0], h[1], h[2], h[3])
     for w in range(2):
-        side, base, i = 2.0 * w - 1.0, D_LEFT + 3 * w, 4 * w
-        ddphi, ddpsi, _, _ = wing_accelerations(side, x[i], x[i + 1], x[i + 2], x[i + 3],
-                                                drive_voltage(t, drive, base), nu, omega, g,
-                                                act)
-        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = x[i + 1], ddphi, x[i + 3], ddpsi
-    return dx
-
-
-def energy(x, g, act):
-    """Kinetic energy (D1) plus the stroke spring's, J, of the wings' state ``x`` (8,)."""
-    j_spar, j_ss, j_cc, j_nn, j_sc = hinge_inertia(g)
-    total = 0.0
-    for i in (0, 4):
-        phi, dphi, psi, dpsi = x[i:i + 4]
-        j_phi = (j_spar + j_cc * np.cos(psi) ** 2 + j_nn * np.sin(psi) ** 2
-                 + act[A_GEAR] ** 2 * act[A_ROTOR])
-        total += (0.5 * j_phi * dphi ** 2 - j_sc * np.cos(psi) * dphi * dpsi
-                  + 0.5 * j_ss * dpsi ** 2 + 0.5 * act[A_SPRING] * phi ** 2)
-    return total
-
-
-@njit(cache=True, error_model="numpy")
-def wings_motion(t, x, drive, nu, omega, g, act, dx, out):
-    """dx/dt of the wings' state ``x`` (8,) into ``dx`` (as :func:`wings_rhs`) and their
-    wrench (6,) on the body into ``out`` (as :func:`wings_wrench`), from one evaluation of
-    (D2) per wing: what a free-flying plant needs at each instant. Returns ``out``."""
-    from_inertia = g[G_INERTIAL] != 0.0
-    for k in range(6):
-        out[k] = 0.0
-    for w in range(2):
-        side, base, i = 2.0 * w - 1.0, D_LEFT + 3 * w, 4 * w
-        phi, dphi, psi, dpsi = x[i], x[i + 1], x[i + 2], x[i + 3]
-        ddphi, ddpsi, force, torque = wing_accelerations(
-            side, phi, dphi, psi, dpsi, drive_voltage(t, drive, base), nu, omega, g, act)
-        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = dphi, ddphi, dpsi, ddpsi
-        if from_inertia:
-            hinge = (g[G_HINGE], side * g[G_HINGE + 1] + (side - 1.0) * g[G_COM_Y],
-                     g[G_HINGE + 2])
-            f, m = wing_inertial_reaction(side, (phi, dphi, ddphi, psi, dpsi, ddpsi),
-                                          wing_axes(side, phi, psi), hinge, g)
-            force, torque = add(force, f), add(torque, m)
-        for k in range(3):
-            out[k] += force[k]
-            out[3 + k] += torque[k]
+        i = 4 * w
+        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = x[i + 1], accel[2 * w], x[i + 3], accel[2 * w + 1]
+    if g[G_INERTIAL] != 0.0:
+        m, f = fixed_reaction(x, accel, g, m_sys, h)
+        torque, force = add(torque, m), add(force, f)
+    for k in range(3):
+        out[k] = force[k]
+        out[3 + k] = torque[k]
     return out
 
 
 @njit(cache=True, error_model="numpy")
-def wings_wrench(t, x, drive, nu, omega, g, act, out):
-    """The wrench (6,) of the dynamically driven wings on the body (aerodynamic and inertial,
-    :mod:`.inertia`), body frame, about the centre of mass; writes ``out``."""
-    return wings_motion(t, x, drive, nu, omega, g, act, np.empty(8), out)
+def wings_rhs(t, x, drive, g, act, dx, m_sys, h):
+    """dx/dt of the wings' state ``x`` (8,) = (φ, φ̇, ψ, ψ̇) left then right on a torso held
+    still; writes ``dx`` (``m_sys`` and ``h`` scratch, as :func:`wings_motion`)."""
+    zero = (0.0, 0.0, 0.0)
+    wings_load(t, x, drive, zero, zero, g, act, h)
+    load = (h[0], h[1], h[2], h[3])
+    fixed_base_motion(x, load, armature(act), g, m_sys, h)
+    for w in range(2):
+        i = 4 * w
+        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = x[i + 1], h[2 * w], x[i + 3], h[2 * w + 1]
+    return dx
+
+
+def energy(x, g, act):
+    """Kinetic energy ½ q̇ᵀ M_jj q̇ of the wings on a torso held still (M2), the rotor's
+    and the stroke springs', J, of the wings' state ``x`` (8,)."""
+    m_sys, h = np.empty((SIZE, SIZE)), np.empty(SIZE)
+    x = np.asarray(x, dtype=float)
+    assemble((0.0, 0.0, 0.0), x, g, m_sys, h)
+    rates = x[[1, 3, 5, 7]]
+    j = m_sys[6:, 6:].copy()
+    j[0, 0] += armature(act)
+    j[2, 2] += armature(act)
+    return 0.5 * rates @ j @ rates + 0.5 * act[A_SPRING] * (x[0] ** 2 + x[4] ** 2)
 
 
 @dataclass(frozen=True)
@@ -239,8 +221,8 @@ def integrate(x, drive, g, act, t0, step, steps, record, states):
     """Advance the wings' state ``x`` (8,) from ``t0`` by ``steps`` classical Runge–Kutta
     steps of ``step`` s on a fixed body, in place; the last ``record`` states (the one before
     each of the last steps) go into the rows of ``states``."""
-    zero = np.zeros(3)
     k, y = np.empty((4, 8)), np.empty(8)
+    m_sys, h = np.empty((SIZE, SIZE)), np.empty(SIZE)
     nodes = (0.0, 0.5, 0.5, 1.0)
     for n in range(steps):     # one call site of wings_rhs: a quarter of the code to compile
         t = t0 + n * step
@@ -250,7 +232,7 @@ def integrate(x, drive, g, act, t0, step, steps, record, states):
         for i in range(8):
             y[i] = x[i]
         for stage in range(4):
-            wings_rhs(t + nodes[stage] * step, y, drive, zero, zero, g, act, k[stage])
+            wings_rhs(t + nodes[stage] * step, y, drive, g, act, k[stage], m_sys, h)
             if stage < 3:
                 for i in range(8):
                     y[i] = x[i] + nodes[stage + 1] * step * k[stage, i]
@@ -261,11 +243,11 @@ def integrate(x, drive, g, act, t0, step, steps, record, states):
 
 @njit(cache=True, error_model="numpy")
 def dynamic_wrench_series(t0, step, states, drive, g, act, out):
-    """:func:`wings_wrench` at ``t0 + i step`` of each state (row i of ``states``), into the
-    rows of ``out``."""
-    zero, rate = np.zeros(3), np.empty(8)
+    """The wrench of :func:`wings_motion` at ``t0 + i step`` of each state (row i of
+    ``states``), into the rows of ``out``."""
+    rate, m_sys, h = np.empty(8), np.empty((SIZE, SIZE)), np.empty(SIZE)
     for i in range(states.shape[0]):
-        wings_motion(t0 + i * step, states[i], drive, zero, zero, g, act, rate, out[i])
+        wings_motion(t0 + i * step, states[i], drive, g, act, rate, out[i], m_sys, h)
     return out
 
 

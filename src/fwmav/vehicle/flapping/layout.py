@@ -30,13 +30,17 @@ GEOMETRY = (
     ("ROTATIONAL", 1, "1: add the rotational force (Sane & Dickinson 2002)"),
     ("ROTATIONAL_COEFFICIENT", 1, "C_rot"),
     ("ADDED_MASS", 1, "1: add the added-mass force"),
-    ("INERTIAL", 1, "1: add the reaction of the wings' motion"),
+    ("INERTIAL", 1, "1: the wings' parts move as bodies of their own; 0: their mass is "
+                    "fixed in the torso at rest (the parts' masses below are then 0)"),
+    ("TORSO_MASS", 1, "kg"),
+    ("TORSO_CENTRE", 3, "m, from the centre of mass O"),
+    ("TORSO_INERTIA", 9, "kg m^2 about its centre, body axes, row by row"),
     ("SPAR_MASS", 1, "kg, leading edge"),
     ("SPAR_CENTRE", 3, "m, [span, chord, normal] from the hinge"),
-    ("SPAR_INERTIA", 3, "kg m^2 about its centre, [span, chord, normal]"),
+    ("SPAR_INERTIA", 9, "kg m^2 about its centre, [span, chord, normal] axes, row by row"),
     ("MEMBRANE_MASS", 1, "kg"),
     ("MEMBRANE_CENTRE", 3, "m, [span, chord, normal] from the hinge"),
-    ("MEMBRANE_INERTIA", 3, "kg m^2 about its centre, [span, chord, normal]"),
+    ("MEMBRANE_INERTIA", 9, "kg m^2 about its centre, [span, chord, normal] axes, row by row"),
 )
 
 #: One wing's parameters for one wingbeat (piecewise constant: they change at reversal).
@@ -63,9 +67,9 @@ WING_OFFSET, WING_SIZE = offsets(WING)
 CYCLE_OFFSET, CYCLE_SIZE = offsets(CYCLE)
 # module constants, compiled in by numba
 (G_RHO, G_LENGTH, G_CHORD, G_RADIUS, G_ZCP, G_CUBE, G_ZRD, G_CRD, G_HINGE, G_COM_Y,
- G_COEFFICIENTS, G_ROTATIONAL, G_CROT, G_ADDED_MASS, G_INERTIAL, G_SPAR_MASS, G_SPAR_CENTRE,
- G_SPAR_INERTIA, G_MEMBRANE_MASS, G_MEMBRANE_CENTRE, G_MEMBRANE_INERTIA) = \
-    GEOMETRY_OFFSET.values()
+ G_COEFFICIENTS, G_ROTATIONAL, G_CROT, G_ADDED_MASS, G_INERTIAL, G_TORSO_MASS, G_TORSO_CENTRE,
+ G_TORSO_INERTIA, G_SPAR_MASS, G_SPAR_CENTRE, G_SPAR_INERTIA, G_MEMBRANE_MASS,
+ G_MEMBRANE_CENTRE, G_MEMBRANE_INERTIA) = GEOMETRY_OFFSET.values()
 W_AMPLITUDE, W_BIAS, W_FRACTION, W_PITCH, W_SHARPNESS, W_PHASE = WING_OFFSET.values()
 C_START, C_FREQUENCY, C_LEFT, C_RIGHT = CYCLE_OFFSET.values()
 
@@ -85,8 +89,16 @@ def pack_geometry(vehicle):
     table (a :class:`~fwmav.vehicle.model.Vehicle`, or the table itself)."""
     from ...schema.flapping import Flapping
     table = vehicle if isinstance(vehicle, Flapping) else flapping_table(vehicle)
+    from .parts import local_inertia, rest_totals
     w = table.wing
     com = np.asarray(table.centre_of_mass, dtype=float)
+    torso, spar, membrane = table.torso, table.leading_edge, table.membrane
+    torso_values = (torso.mass, np.asarray(torso.centre, dtype=float) - com,
+                    local_inertia(torso.inertia))
+    spar_mass, membrane_mass = spar.mass, membrane.mass
+    if not table.wing_inertia:       # the whole vehicle one rigid body, as at rest
+        mass, centre, inertia = rest_totals(table)
+        torso_values, spar_mass, membrane_mass = (mass, centre - com, inertia), 0.0, 0.0
     values = {
         "AIR_DENSITY": table.air_density, "LENGTH": w.length, "CHORD": w.mean_chord,
         "RADIUS_MOMENTS": w.radius_moments, "CHORD_MOMENTS": w.chord_moments,
@@ -97,9 +109,12 @@ def pack_geometry(vehicle):
         "ROTATIONAL": float(table.rotational_circulation),
         "ROTATIONAL_COEFFICIENT": table.rotational_coefficient,
         "ADDED_MASS": float(table.added_mass), "INERTIAL": float(table.wing_inertia),
-        "SPAR_MASS": table.leading_edge.mass, "SPAR_CENTRE": table.leading_edge.centre,
-        "SPAR_INERTIA": table.leading_edge.inertia, "MEMBRANE_MASS": table.membrane.mass,
-        "MEMBRANE_CENTRE": table.membrane.centre, "MEMBRANE_INERTIA": table.membrane.inertia,
+        "TORSO_MASS": torso_values[0], "TORSO_CENTRE": torso_values[1],
+        "TORSO_INERTIA": torso_values[2].ravel(),
+        "SPAR_MASS": spar_mass, "SPAR_CENTRE": spar.centre,
+        "SPAR_INERTIA": local_inertia(spar.inertia).ravel() * (spar_mass > 0),
+        "MEMBRANE_MASS": membrane_mass, "MEMBRANE_CENTRE": membrane.centre,
+        "MEMBRANE_INERTIA": local_inertia(membrane.inertia).ravel() * (membrane_mass > 0),
     }
     g = np.empty(GEOMETRY_SIZE)
     for name, size, _ in GEOMETRY:

@@ -22,9 +22,10 @@ with the rigid body's between samples. In the closed loop:
    its fraction 0.5 ∓ s), holds for the wingbeat in progress, which starts at ``t = n/f``; a
    sampled-data loop at a whole multiple ``N f`` of the wingbeat frequency changes it only
    there (the command of the sample at each reversal holds for ``N`` samples).
-4. **Wings and wrench.** (D2) with the body's velocity and rate in the blade velocities
-   gives the wings' accelerations; their aerodynamic wrench and the reaction of their motion
-   (:func:`~.dynamics.wings_motion`) act on the rigid body.
+4. **Motion.** Torso and wings are one multibody system (:mod:`.multibody`, (M2)), all ten
+   degrees of freedom solved together under the air's wrench on the wings (with the body's
+   velocity and rate in the blade velocities), the motors, springs and stops (D1), the
+   disturbance and gravity: the plant moves the body itself (``moves_body``).
 
 The vehicle starts in its periodic hover motion: the wings in the state at the start of a
 wingbeat of the tethered drive at the hover voltage (found with the allocation), and the body
@@ -40,11 +41,14 @@ from pydantic import Field
 
 from ...components import Param, State, compiled
 from ...schema import Table
-from .dynamics import ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE, \
-    wings_motion
+from ...errors import ConfigError
+from .dynamics import (ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE,
+                       armature, wings_load)
+from .free_flight import (OUTPUT_COUNT, OUTPUTS, add_disturbance, body_state,
+                          inertial_acceleration, record_air, record_centre, total_mass)
 from .layout import G_ADDED_MASS, GEOMETRY_SIZE
-from .plant import (WingbeatPlant, _body_motion, allocated, allocation_values,
-                     within_limits)
+from .multibody import SIZE, free_motion
+from .plant import WingbeatPlant, allocated, allocation_values, within_limits
 
 
 class MotorTable(Table):
@@ -99,20 +103,37 @@ def wingbeat_drive(t, u, hover, inverse, limits, frequency, drive):
 
 
 @compiled
-def motor_wrench(t, x, trig, u, wings, wings_rate, geometry, actuator, hover, inverse, limits,
-                 frequency, drive, wrench):
-    """The wings' accelerations (D2) under the drive that ``u`` commands, with the body's
-    velocity and rate in the blade velocities, and their wrench on the body."""
+def motor_motion(t, x, trig, u, d, wings, wings_rate, geometry, actuator, hover, inverse,
+                 limits, frequency, gravity, drive, load, system, bias, outputs):
+    """The body's accelerations (ω̇, q̈_t) and the wings' rates under the drive that ``u``
+    commands: (M2), all joints free, under the air's wrench, the motors, the disturbance
+    ``d`` and gravity."""
     wingbeat_drive(t, u, hover, inverse, limits, frequency, drive)
-    nu, omega = _body_motion(x, trig)
-    wings_motion(t, wings, drive, nu, omega, geometry, actuator, wings_rate, wrench)
-    return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
+    nu, omega, r_ib = body_state(x, trig)
+    torque, force = wings_load(t, wings, drive, nu, omega, geometry, actuator, bias)
+    for k in range(3):
+        load[k], load[3 + k] = torque[k], force[k]
+    for k in range(4):
+        load[6 + k] = bias[k]
+    record_air(outputs, wings[0], wings[4], wings[2], wings[6], load)
+    add_disturbance(load, r_ib, d)
+    first = free_motion(omega, wings, load, armature(actuator), geometry, system, bias)
+    for w in range(2):
+        i = 4 * w
+        wings_rate[i], wings_rate[i + 1] = wings[i + 1], bias[6 + 2 * w]
+        wings_rate[i + 2], wings_rate[i + 3] = wings[i + 3], bias[7 + 2 * w]
+    record_centre(outputs, x, r_ib, first, total_mass(geometry))
+    return ((bias[0], bias[1], bias[2]),
+            inertial_acceleration(r_ib, (bias[3], bias[4], bias[5]), gravity))
 
 
 class MotorWings(WingbeatPlant):
-    """Two motor-driven wings: allocation in volts, (D1)–(D2), blade-element wrench."""
+    """Two motor-driven wings on the torso, one multibody system: allocation in volts, (D1),
+    blade-element wrench, (M2)."""
     name = "flapping-motor"
     Table = MotorTable
+    moves_body = True
+    outputs = OUTPUTS
     states = {"wings": State(8, "φ, φ̇, ψ, ψ̇ of the left then the right wing",
                              "rad, rad/s")}
     parameters = {
@@ -123,10 +144,14 @@ class MotorWings(WingbeatPlant):
         "limits": Param(3, "voltage limit (V), split-cycle limit, 1 if the inputs are the "
                            "drive commands (else 0)"),
         "frequency": Param((), "f, the wingbeat frequency", "Hz"),
+        "gravity": Param((), "g", "m/s^2"),
     }
     scratch = {"drive": Param(DRIVE_SIZE, "the drive of the wingbeat in progress"),
-               "wrench": Param(6, "the wings' wrench")}
-    update = motor_wrench
+               "load": Param(SIZE, "the generalised forces of (M2)"),
+               "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
+               "bias": Param(SIZE, "h of (M2), then the solution"),
+               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)")}
+    update = motor_motion
 
     @classmethod
     def values(cls, table, context):
@@ -134,6 +159,9 @@ class MotorWings(WingbeatPlant):
         from .layout import pack_geometry
         from .motor_allocation import identify_motor
         vehicle, wings = cls.wings(table, context)
+        if not wings.wing_inertia:
+            raise ConfigError(f"vehicle {vehicle.name}: the motor-driven wings need their "
+                              f"parts' inertia (set [vehicle.flapping] wing_inertia = true)")
         f = wings.wingbeat_frequency
         alloc = identify_motor(vehicle, table.voltage_limit)
         geometry = pack_geometry(vehicle)
@@ -141,7 +169,7 @@ class MotorWings(WingbeatPlant):
         return {"geometry": geometry, "actuator": pack_actuator(vehicle),
                 **allocation_values(vehicle, table, alloc.hover_voltage, alloc,
                                     table.voltage_limit),
-                "frequency": f}
+                "frequency": f, "gravity": vehicle.gravity}
 
     @classmethod
     def initial(cls, table, context, values):

@@ -23,11 +23,13 @@ kinematics and flies them (docs/flapping-model.md, docs/paper-notes.md "Flapping
    the wingbeat frequency (the scenario's ``[control] sample_rate``) changes them only
    there: the plant holds the command of the sample at each reversal for ``N`` samples
    (:meth:`FlappingWings.hold_samples`), while the controllers run at every sample.
-4. **Wrench.** ``flapping``: the instantaneous blade-element wrench of both wings with the
-   body's velocity and rate in the blade velocity (:func:`~.wrench.body_wrench`);
-   ``flapping-averaged``: its mean over the wingbeat at the body's present velocity and
-   rate (:func:`~.tethered.cycle_mean`), the averaged model the paper's kind of design
-   assumes.
+4. **Motion.** ``flapping``: torso and wings as one multibody system (:mod:`.multibody`,
+   (M3)), the joints following the kinematics, under the instantaneous blade-element wrench
+   of the air on both wings with the body's velocity and rate in the blade velocity
+   (:mod:`.free_flight`): the plant moves the body itself (``moves_body``);
+   ``flapping-averaged``: the rigid body of (5) and (63) under the air's mean wrench over
+   the wingbeat at the body's present velocity and rate (:func:`~.tethered.cycle_mean`),
+   the averaged model the paper's kind of design assumes.
 """
 from typing import Literal
 
@@ -39,10 +41,13 @@ from ...errors import ConfigError
 from ...linalg3 import mtv, mv
 from ...schema import Table
 from ..kinematics import euler_rate_matrix_t, rotation_inertial_from_body_t
+from .free_flight import (OUTPUT_COUNT, OUTPUTS, add_disturbance, air_on_wings, body_state,
+                          inertial_acceleration, record_air, record_centre, total_mass)
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, CYCLE_SIZE, GEOMETRY_SIZE,
                      W_AMPLITUDE, W_BIAS, W_FRACTION, W_PHASE, W_PITCH, W_SHARPNESS)
+from .multibody import SIZE, prescribed_motion
 from .tethered import _NODES, _WEIGHTS, cycle_mean
-from .wrench import body_wrench
+from .wrench import air_wrench, cycle_angles
 
 
 class FlappingTable(Table):
@@ -132,17 +137,38 @@ def _body_motion(x, trig):
 
 
 @compiled
+def flapping_motion(t, x, trig, u, d, geometry, rotation, hover, inverse, limits, gravity,
+                    cycle, load, system, bias, outputs):
+    """The body's accelerations (ω̇, q̈_t) with the wings beating the wingbeat that ``u``
+    commands: (M3) under the air's wrench, the disturbance ``d`` and gravity."""
+    _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
+    nu, omega, r_ib = body_state(x, trig)
+    left, right = cycle_angles(t, cycle, C_LEFT), cycle_angles(t, cycle, C_RIGHT)
+    air_on_wings(left, right, nu, omega, geometry, load)
+    record_air(outputs, left[0], right[0], left[3], right[3], load)
+    add_disturbance(load, r_ib, d)
+    wings = (left[0], left[1], left[3], left[4], right[0], right[1], right[3], right[4])
+    angular, relative, first = prescribed_motion(omega, wings,
+                                                 (left[2], left[5], right[2], right[5]), load,
+                                                 geometry, system, bias)
+    record_centre(outputs, x, r_ib, first, total_mass(geometry))
+    return angular, inertial_acceleration(r_ib, relative, gravity)
+
+
+@compiled
 def flapping_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, cycle, wrench):
-    """The instantaneous wrench of the wings flapping the wingbeat that ``u`` commands."""
+    """The air's instantaneous wrench on the wings beating the wingbeat that ``u`` commands,
+    on a body at ``x`` (``(torque, force)``; what :func:`averaged_wrench` averages)."""
     _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
     nu, omega = _body_motion(x, trig)
-    body_wrench(t, cycle, nu, omega, geometry, wrench)
+    air_wrench(t, cycle, nu, omega, geometry, wrench)
     return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
 
 
 @compiled
 def averaged_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, cycle, wrench):
-    """The wingbeat-mean wrench of that wingbeat at the body's present velocity and rate."""
+    """The air's wingbeat-mean wrench of that wingbeat at the body's present velocity and
+    rate."""
     _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
     nu, omega = _body_motion(x, trig)
     cycle_mean(cycle, geometry, int(rotation[4]), _NODES, _WEIGHTS, wrench, nu, omega)
@@ -201,40 +227,91 @@ class WingbeatPlant(Plant):
         return context.vehicle, flapping_table(context.vehicle)
 
 
+def prescribed_values(cls, table, context):
+    """The parameters shared by the prescribed wings and their average: the geometry, the
+    rotation, and the allocation (identified from the vehicle's tethered means; with
+    ``commands = "kinematics"`` none is needed, and none is identified)."""
+    from .layout import pack_geometry
+    vehicle, wings = cls.wings(table, context)
+    f = wings.wingbeat_frequency
+    geometry = pack_geometry(vehicle)
+    if table.commands == "kinematics":
+        k = wings.kinematics
+        return {"geometry": geometry,
+                "rotation": [k.pitch_amplitude, k.rotation_sharpness, k.rotation_phase, f,
+                             table.panels],
+                "hover": np.zeros(8), "inverse": np.eye(4),
+                "limits": [wings.stroke_limit, table.split_cycle_limit, 1.0]}
+    from .allocation import identify
+    alloc = identify(vehicle)
+    return {"geometry": geometry,
+            "rotation": [alloc.pitch_amplitude, alloc.sharpness, alloc.phase, f, table.panels],
+            **allocation_values(vehicle, table, alloc.hover_amplitude, alloc,
+                                wings.stroke_limit)}
+
+
 class FlappingWings(WingbeatPlant):
-    """Two flapping wings: allocation, prescribed kinematics, blade-element wrench."""
+    """Two flapping wings on the torso, one multibody system: allocation, prescribed
+    kinematics, blade-element wrench, (M3)."""
     name = "flapping"
     Table = FlappingTable
+    moves_body = True
+    outputs = OUTPUTS
     parameters = {
-        "geometry": Param(GEOMETRY_SIZE, "the wing geometry (layout.GEOMETRY)"),
+        "geometry": Param(GEOMETRY_SIZE, "the wing geometry and mass properties "
+                                         "(layout.GEOMETRY)"),
         "rotation": Param(5, "ψm (rad), C, δ (rad), f (Hz), quadrature panels"),
         "hover": Param(8, "hover commands (Φ_h, 0, 0, 0) and outputs y_h = (T, Mx, My, Mz)"),
         "inverse": Param((4, 4), "B⁻¹: kinematic commands per (T, Mx, My, Mz)"),
         "limits": Param(3, "stroke limit (rad), split-cycle limit, 1 if the inputs are the "
                            "kinematic commands (else 0)"),
+        "gravity": Param((), "g", "m/s^2"),
     }
     scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
-               "wrench": Param(6, "the wings' wrench")}
-    update = flapping_wrench
+               "load": Param(SIZE, "the generalised forces of (M2)"),
+               "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
+               "bias": Param(SIZE, "h of (M2), then the solution"),
+               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)")}
+    update = flapping_motion
 
     @classmethod
     def values(cls, table, context):
-        from .allocation import identify
-        from .layout import pack_geometry
-        vehicle, wings = cls.wings(table, context)
-        f = wings.wingbeat_frequency
-        alloc = identify(vehicle)
-        return {"geometry": pack_geometry(vehicle),
-                "rotation": [alloc.pitch_amplitude, alloc.sharpness, alloc.phase, f,
-                             table.panels],
-                **allocation_values(vehicle, table, alloc.hover_amplitude, alloc,
-                                    wings.stroke_limit)}
+        return {**prescribed_values(cls, table, context), "gravity": context.vehicle.gravity}
+
+    @classmethod
+    def body_start(cls, table, context, values):
+        """The body on the periodic motion the commanded hover wingbeat shakes it with, at
+        the wingbeat's start (:func:`~.motor_allocation.body_oscillation` of the wrench on a
+        held torso): started at rest, it would carry the wings' momentum at that instant
+        as a drift."""
+        from .layout import cycle_from_commands
+        from .motor_allocation import body_oscillation
+        from .tethered import wrench_series
+        if table.commands == "kinematics":
+            return None
+        vehicle = context.vehicle
+        rotation = values["rotation"]
+        f = rotation[3]
+        cycle = cycle_from_commands(0.0, f, values["hover"][0], rotation[0], rotation[1],
+                                    phase=rotation[2])
+        samples = 400
+        wrench = wrench_series(np.arange(samples) / (samples * f), cycle, values["geometry"],
+                               np.empty((samples, 6)))
+        return body_oscillation(wrench, f, vehicle.mass, vehicle.inertia)[0]
 
 
-class AveragedFlapping(FlappingWings):
-    """The averaged counterpart: the wingbeat-mean wrench of the same allocation, a command
-    held for a wingbeat as on the wings where the sample rate allows (a whole multiple of
-    the wingbeat frequency), else for a sample."""
+class AveragedFlapping(WingbeatPlant):
+    """The averaged counterpart: the rigid body under the air's wingbeat-mean wrench of the
+    same allocation, a command held for a wingbeat as on the wings where the sample rate
+    allows (a whole multiple of the wingbeat frequency), else for a sample."""
     name = "flapping-averaged"
+    Table = FlappingTable
+    parameters = {k: v for k, v in FlappingWings.parameters.items() if k != "gravity"}
+    scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
+               "wrench": Param(6, "the wings' wrench")}
     update = averaged_wrench
     needs_wingbeat_sampling = False
+
+    @classmethod
+    def values(cls, table, context):
+        return prescribed_values(cls, table, context)

@@ -13,6 +13,8 @@ up to ``stations / 2 - 1``).
 """
 import numpy as np
 
+from .parts import local_inertia
+
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, W_AMPLITUDE, W_BIAS, W_FRACTION,
                      W_PHASE, W_PITCH, W_SHARPNESS)
 
@@ -93,7 +95,7 @@ def _part(side, rz, ry, dphi, ddphi, dpsi, ddpsi, hinge, part, membrane):
     """Force and torque (n, 3) of one moving part on the body, from the matrix derivatives."""
     base = np.array([[0.0, side, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])  # span, chord, normal
     rho = np.asarray(part.centre) @ base
-    inertia = base.T @ np.diag(part.inertia) @ base
+    inertia = base.T @ local_inertia(part.inertia) @ base
     if not membrane:
         dpsi, ddpsi, ry = 0 * dpsi, 0 * ddpsi, np.broadcast_to(np.eye(3), ry.shape)
     ry_ky = ry @ _KY

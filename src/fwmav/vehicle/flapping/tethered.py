@@ -20,7 +20,7 @@ from numba import njit
 
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, W_FRACTION, W_SHARPNESS,
                      cycle_from_commands, flapping_table, pack_geometry)
-from .wrench import body_wrench
+from .wrench import air_wrench, body_wrench
 
 PANELS = 64
 _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(4)
@@ -29,7 +29,9 @@ _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(4)
 @njit(cache=True, error_model="numpy")
 def cycle_mean(cycle, geometry, panels, nodes, weights, out, nu, omega):
     """Mean wrench over the wingbeat of ``cycle`` into ``out[0:6]``, on a body that moves at
-    the velocity ``nu`` and rate ``omega`` (body frame) throughout; zeros: held fixed."""
+    the velocity ``nu`` and rate ``omega`` (body frame) throughout; zeros: held fixed. The
+    air's alone: the reaction of the wings' periodic motion on a still torso has no mean
+    (it is minus the rate of change of the parts' momentum)."""
     period = 1.0 / cycle[C_FREQUENCY]
     a = min(cycle[C_LEFT + W_FRACTION], cycle[C_RIGHT + W_FRACTION]) * period
     b = max(cycle[C_LEFT + W_FRACTION], cycle[C_RIGHT + W_FRACTION]) * period
@@ -45,8 +47,8 @@ def cycle_mean(cycle, geometry, panels, nodes, weights, out, nu, omega):
         for p in range(panels):
             mid = lo + (p + 0.5) * h
             for j in range(nodes.size):
-                body_wrench(cycle[C_START] + mid + 0.5 * h * nodes[j], cycle, nu, omega,
-                            geometry, w)
+                air_wrench(cycle[C_START] + mid + 0.5 * h * nodes[j], cycle, nu, omega,
+                           geometry, w)
                 for k in range(6):
                     out[k] += 0.5 * h * weights[j] * w[k]
     for k in range(6):
