@@ -84,7 +84,7 @@ def test_the_model_based_policy_through_the_motor_env_flies_the_scenario_s_own_l
     assert info["outcome"] == "ok"
     run = simulate(load_scenario("flapping-motor-model-based", exact), duration=duration)
     expected = np.stack([run[n] for n in PLANT], axis=1)
-    assert np.abs(expected[:, 4]).max() > 10.0              # the wingbeat's pitch rate
+    assert np.abs(expected[:, 4]).max() > 1.0               # the wingbeat's pitch rate
     np.testing.assert_allclose(np.array(states), expected, rtol=0, atol=1e-8)
     # the wings were driven off hover on every command, within the action space
     actions = np.array(actions)

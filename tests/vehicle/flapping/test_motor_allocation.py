@@ -4,7 +4,8 @@ import pytest
 
 from fwmav.errors import ConfigError
 from fwmav.vehicle.flapping.dynamics import tethered_dynamic
-from fwmav.vehicle.flapping.motor_allocation import FLAPPY, body_oscillation, identify_motor
+from fwmav.vehicle.flapping.motor_allocation import (FLAPPY, FLAPPY_SCALE, body_oscillation,
+                                                     identify_motor)
 
 from flapping_cases import VEHICLE
 
@@ -37,11 +38,14 @@ def test_each_drive_command_acts_on_its_own_axis_with_flappy_s_sign(allocation):
     lever = -VEHICLE.flapping.centre_of_mass[0] * b[0, 0]
     assert 0.5 * abs(lever) < -off[2, 0] < abs(lever)
     off[2, 0] = 0.0
-    # the rest within 2e-4 column by column (the differential's drag yaws by 1e-4 through the
-    # same offset; 1e-6 with the centre of mass under the hinges)
-    assert (np.abs(off) < 2e-4 * diagonal[None, :]).all()
-    ratio = diagonal / np.asarray(FLAPPY)
-    assert ((0.5 < ratio) & (ratio < 2.0)).all()                # within a factor of two
+    # the rest within 5e-4 column by column: through the same offset the split cycle rolls by
+    # 4e-4 and the differential yaws by 1e-4 of their own axes (1e-6 with the centre of mass
+    # under the hinges)
+    assert (np.abs(off) < 5e-4 * diagonal[None, :]).all()
+    # in Flappy's commands (its roll δ is half of fwmav's differential): thrust 1.21, roll
+    # 1.20, pitch 1.78, yaw 2.05 times Flappy's identified sensitivities
+    ratio = diagonal * np.asarray(FLAPPY_SCALE) / np.asarray(FLAPPY)
+    assert ((0.8 < ratio) & (ratio < 2.5)).all()
 
 
 def test_the_sensitivities_are_the_slopes_of_the_tethered_means(allocation):

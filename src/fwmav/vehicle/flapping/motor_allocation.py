@@ -36,6 +36,9 @@ FROM_REST = 20                # wingbeats from rest before the first periodicity
 #: Flappy's identified sensitivities (Fei et al. 2019): lift N/V, roll N m/V (differential),
 #: pitch N m/V (bias), yaw N m per unit split cycle.
 FLAPPY = (0.0165, 0.9068e-3, 0.3199e-3, 1.8401e-3)
+#: fwmav's sensitivity per command times these is per Flappy's command: Flappy's roll
+#: command δ goes +δ on the left wing and −δ on the right, fwmav's differential ΔV = 2δ.
+FLAPPY_SCALE = (1.0, 2.0, 1.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -73,12 +76,13 @@ class VoltageAllocation:
     wingbeats: int
 
     def table(self):
-        """The sensitivities as text, one row per output, and the diagonal beside Flappy's."""
+        """The sensitivities as text, one row per output, and the diagonal in Flappy's
+        commands (:data:`FLAPPY_SCALE`) beside Flappy's."""
         head = "".join(f"{f'd/d {n} ({u})':>24}" for n, u in zip(INPUTS, INPUT_UNITS))
-        rows = [f"{'':14}{head}{'Flappy':>12}"]
+        rows = [f"{'':14}{head}{'as Flappy':>12}{'Flappy':>12}"]
         for i, (name, unit, row) in enumerate(zip(OUTPUTS, OUTPUT_UNITS, self.sensitivity)):
             rows.append(f"{name + ' (' + unit + ')':14}" + "".join(f"{v:24.4e}" for v in row)
-                        + f"{FLAPPY[i]:12.4e}")
+                        + f"{row[i] * FLAPPY_SCALE[i]:12.4e}{FLAPPY[i]:12.4e}")
         return "\n".join(rows)
 
 
