@@ -127,7 +127,10 @@ def _gusts(scenario):
 
 
 def build_run(scenario, vehicle):
-    """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle``."""
+    """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle`` (in
+    the scenario's ``[environment]``)."""
+    from ..vehicle.model import in_environment
+    vehicle = in_environment(vehicle, scenario.environment)
     extra = scenario.disturbance_extras
     gusts = _gusts(scenario)
     blocks, built = _blocks(scenario, vehicle, 0 if gusts is None else gusts.shape[0])

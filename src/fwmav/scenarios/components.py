@@ -24,6 +24,10 @@ DEFAULTS = {"position": "model-based", "disturbance": "none", "plant": "rigid-bo
             "actuator": "first-order", "sensor": "white-noise"}
 
 
+#: The attitude controllers of the shipped file format's tagged union.
+DECLARED_ATTITUDE = ("pd", "model-based", "nn-full-state", "nn-output-feedback")
+
+
 def _with_table(model, path, table, description):
     """``model`` with the table at ``path`` (a tuple of keys) replaced by ``table``."""
     from pydantic import Field, create_model
@@ -72,7 +76,9 @@ def has_own_table(reference, kind):
     declares (the attitude controllers are all declared there, a tagged union)."""
     if is_reference(reference, kind):
         return True
-    return kind != "attitude" and reference in BUILT_IN[kind] and reference != DEFAULTS[kind]
+    if kind == "attitude":
+        return reference in BUILT_IN[kind] and reference not in DECLARED_ATTITUDE
+    return reference in BUILT_IN[kind] and reference != DEFAULTS[kind]
 
 
 def _named(data, path, key):

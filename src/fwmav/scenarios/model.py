@@ -143,6 +143,7 @@ class Scenario:
     actuator_table: object = None
     sensor_model: str = "white-noise"
     sensor_table: object = None
+    environment: object = None
 
     @property
     def label(self):
@@ -268,6 +269,7 @@ def scenario_from_dict(data, source="scenario"):
         actuator_table=file.actuators,
         sensor_model=file.sensors.model,
         sensor_table=file.sensors,
+        environment=file.environment,
     )
 
 

@@ -9,8 +9,8 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
-from .base import (Count, Interval, Positive, PositiveVector, SPDMatrix, Table, Tolerance,
-                   Vector, vector, words_or)
+from .base import (Count, Interval, NonNegative, Positive, PositiveVector, SPDMatrix, Table,
+                   Tolerance, Vector, vector, words_or)
 from .realism import Actuators, Control, Gust, ModelError, Sensors, Step
 
 
@@ -167,6 +167,16 @@ class RigidBodyPlant(Table):
                                                                  "reference 'file.py:Class'")
 
 
+class Environment(Table):
+    """``[environment]``: the air and the gravity the vehicle flies in, where they are not
+    the vehicle file's (``none``: the vehicle's)."""
+    air_density: Optional[NonNegative] = Field(
+        None, description="kg/m^3, ρ of the flapping wings' air (0: vacuum); none: the "
+                          "vehicle's [vehicle.flapping] air_density")
+    gravity: Optional[NonNegative] = Field(None, description="m/s^2, g; none: the "
+                                                             "vehicle's")
+
+
 class Initial(Table):
     """``[initial]``: the state at t = 0."""
     attitude: Vector = Field(0.0, description="rad, Euler angles x_r1(0)")
@@ -196,6 +206,8 @@ class ScenarioFile(Table):
     actuators: Actuators = Field(default_factory=Actuators, description="actuator limits")
     model_error: ModelError = Field(default_factory=ModelError,
                                     description="the controllers' model of the vehicle")
+    environment: Environment = Field(default_factory=Environment,
+                                     description="the air and gravity, if not the vehicle's")
 
     @model_validator(mode="after")
     def _consistent(self):

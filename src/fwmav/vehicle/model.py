@@ -81,3 +81,22 @@ def load_vehicle(name_or_path):
 def shipped_vehicles():
     """Names of the vehicles shipped with fwmav."""
     return sorted(p.stem for p in DATA_DIR.glob("*.toml"))
+
+
+def in_environment(vehicle, environment):
+    """``vehicle`` in a scenario's ``[environment]``: its gravity and its wings' air density
+    replaced where the table gives them (None: the vehicle as it is)."""
+    import dataclasses
+    if environment is None:
+        return vehicle
+    changes = {}
+    if environment.gravity is not None:
+        changes["gravity"] = float(environment.gravity)
+    if environment.air_density is not None:
+        if vehicle.flapping is None:
+            from ..errors import ConfigError
+            raise ConfigError(f"[environment] air_density: vehicle {vehicle.name} has no "
+                              f"[vehicle.flapping] table, and nothing else feels the air")
+        changes["flapping"] = vehicle.flapping.model_copy(
+            update={"air_density": float(environment.air_density)})
+    return dataclasses.replace(vehicle, **changes) if changes else vehicle

@@ -35,6 +35,8 @@ momentum at that instant (the spars sweep through mid-stroke: about 18 rad/s of 
 0.4 m/s fore and aft on flapping-hummingbird) as a drift.
 """
 import math
+
+import numpy as np
 from typing import Literal
 
 from pydantic import Field
@@ -65,6 +67,10 @@ class MotorTable(Table):
                               "the allocation turns into drive voltages; kinematics, the "
                               "voltage amplitude, differential, bias and split cycle "
                               "(V_a, ΔV, V0, s) in the first four inputs")
+    start: Literal["hover", "rest"] = Field(
+        "hover", description="hover: the wings and the body start in the periodic hover "
+                             "motion (identified in the vehicle's air); rest: the wings at "
+                             "rest, the body at the scenario's initial state")
 
 
 @compiled
@@ -163,23 +169,32 @@ class MotorWings(WingbeatPlant):
             raise ConfigError(f"vehicle {vehicle.name}: the motor-driven wings need their "
                               f"parts' inertia (set [vehicle.flapping] wing_inertia = true)")
         f = wings.wingbeat_frequency
-        alloc = identify_motor(vehicle, table.voltage_limit)
         geometry = pack_geometry(vehicle)
         geometry[G_ADDED_MASS] = 0.0                  # (D2) has no added mass
-        return {"geometry": geometry, "actuator": pack_actuator(vehicle),
-                **allocation_values(vehicle, table, alloc.hover_voltage, alloc,
-                                    table.voltage_limit),
-                "frequency": f, "gravity": vehicle.gravity}
+        common = {"geometry": geometry, "actuator": pack_actuator(vehicle), "frequency": f,
+                  "gravity": vehicle.gravity}
+        if table.commands == "kinematics":            # no allocation needed, none identified
+            return {**common, "hover": np.zeros(8), "inverse": np.eye(4),
+                    "limits": [table.voltage_limit, table.split_cycle_limit, 1.0]}
+        alloc = identify_motor(vehicle, table.voltage_limit)
+        return {**common, **allocation_values(vehicle, table, alloc.hover_voltage, alloc,
+                                              table.voltage_limit)}
 
     @classmethod
     def initial(cls, table, context, values):
-        """The wings in their periodic hover motion at the start of a wingbeat."""
+        """The wings in their periodic hover motion at the start of a wingbeat; with
+        ``start = "rest"`` at rest."""
         from .motor_allocation import identify_motor
+        if table.start == "rest":
+            return {}
         return {"wings": identify_motor(context.vehicle, table.voltage_limit).hover_state}
 
     @classmethod
     def body_start(cls, table, context, values):
         """The body on the periodic motion the hover wingbeat shakes it with, at the
-        wingbeat's start (:func:`~.motor_allocation.body_oscillation`)."""
+        wingbeat's start (:func:`~.motor_allocation.body_oscillation`); none with
+        ``start = "rest"``."""
         from .motor_allocation import identify_motor
+        if table.start == "rest":
+            return None
         return identify_motor(context.vehicle, table.voltage_limit).hover_body[0]

@@ -60,6 +60,11 @@ class FlappingTable(Table):
                               "the allocation turns into kinematics; kinematics, the "
                               "amplitude, differential, bias and split cycle (Φ, ΔΦ, φ0, s) "
                               "in the first four inputs")
+    start: Literal["hover", "rest"] = Field(
+        "hover", description="flapping: hover, the body starts on the periodic motion the "
+                             "hover wingbeat shakes it with; rest, at the scenario's initial "
+                             "state (the wings' momentum at t = 0 then sets the body "
+                             "drifting)")
     panels: int = Field(8, ge=1, le=256,
                         description="flapping-averaged: Gauss-Legendre panels (4 nodes) per "
                                     "piece of the wingbeat for its mean")
@@ -284,16 +289,17 @@ class FlappingWings(WingbeatPlant):
         the wingbeat's start (:func:`~.motor_allocation.body_oscillation` of the wrench on a
         held torso): started at rest, it would carry the wings' momentum at that instant
         as a drift."""
+        from .allocation import identify
         from .layout import cycle_from_commands
         from .motor_allocation import body_oscillation
         from .tethered import wrench_series
-        if table.commands == "kinematics":
+        if table.start == "rest":
             return None
         vehicle = context.vehicle
         rotation = values["rotation"]
         f = rotation[3]
-        cycle = cycle_from_commands(0.0, f, values["hover"][0], rotation[0], rotation[1],
-                                    phase=rotation[2])
+        cycle = cycle_from_commands(0.0, f, identify(vehicle).hover_amplitude, rotation[0],
+                                    rotation[1], phase=rotation[2])
         samples = 400
         wrench = wrench_series(np.arange(samples) / (samples * f), cycle, values["geometry"],
                                np.empty((samples, 6)))
