@@ -24,7 +24,7 @@ from .engine import radau as engine
 from .engine.result import SIGNAL_NAMES, SimulationResult
 from .errors import ConfigError
 from .interrupt import compiled_code
-from .closed_loop.control import SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD
+from .closed_loop.control import SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS
 from .scenarios.model import Scenario, load_scenario
 from .status import Outcome, describe
 from .vehicle.model import Vehicle, load_vehicle
@@ -113,6 +113,11 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
             f"{round(steps) * scenario.output_step:g} s (give a duration of "
             f"{math.floor(steps) * scenario.output_step:g} or "
             f"{math.ceil(steps) * scenario.output_step:g} s)")
+    periods = None if scenario.sample_rate is None else scenario.duration * scenario.sample_rate
+    if periods is not None and abs(periods - round(periods)) > 1e-9 * max(1.0, periods):
+        raise ConfigError(
+            f"duration {scenario.duration:g} s of {scenario.name} is not a whole number of "
+            f"sample periods (1/{scenario.sample_rate:g} s)")
     if scenario.sample_rate is None:
         python = [load(r, k).__name__ for r, k in zip(scenario.components[:2],
                                                        ("attitude", "position"))
@@ -190,8 +195,10 @@ def measurement_noise(scenario, n_samples):
 def simulate_sampled(run, rtol, callback=None):
     """Run a sampled-data scenario (:mod:`fwmav.closed_loop.sampled`) and record it."""
     sc = run.scenario
-    per_output = int(round(sc.output_step * sc.sample_rate))
-    n_samples = (run.t.size - 1) * per_output
+    per_output = sc.output_step * sc.sample_rate
+    if abs(per_output - round(per_output)) <= 1e-6 * max(1.0, per_output):
+        per_output = int(round(per_output))     # outputs at samples only
+    n_samples = int(round(sc.duration * sc.sample_rate))
     delay = int(round(sc.sensors.delay * sc.sample_rate))
     atol = absolute_tolerance(run, rtol)
     p = sampled_parameters(run)
@@ -306,6 +313,9 @@ def record(run, states, status, t_stop, stats, signals=None):
                         ("u_applied_{}", u), ("d_{}", d), ("d_hat_{}", d_hat)):
         for j, a in enumerate(axes):
             sig[prefix.format(a)] = arr[:, j]
+    # the plant's recorded outputs (Plant.outputs: the flapping wings' angles, ...)
+    for j, name in enumerate(run.output_names):
+        sig[name] = signals[:, SIGNALS + j]
     # every other integrated state, by the name its component declares it under
     for j, name in enumerate(run.state_names[PLANT_SIZE:], start=PLANT_SIZE):
         sig[name] = states[:, j]

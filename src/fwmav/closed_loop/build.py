@@ -14,6 +14,7 @@ from ..components import Actuator
 from ..components.base import ATOL_PER_RTOL, Context, is_compiled, pack_block, views
 from ..components.registry import KINDS, load
 from ..disturbances import gust_table
+from ..errors import ConfigError
 from ..interrupt import compiled_code
 from ..references import sinusoid_samples
 from .compose import checked, compose
@@ -44,6 +45,11 @@ class Run:
     state_names: tuple
     atol: np.ndarray
     controller_end: int
+
+    @property
+    def output_names(self):
+        """The names of the plant's recorded outputs (``Plant.outputs``), in their order."""
+        return tuple(n for n, _ in load(self.scenario.plant_model, "plant").outputs)
 
     @property
     def loop(self):
@@ -126,6 +132,21 @@ def _gusts(scenario):
             if np.any(extra.gust_std > 0) else None)
 
 
+def plant_outputs(plant, block):
+    """(offset in the scratch, count) of the outputs ``plant`` records (``Plant.outputs``,
+    written into its scratch ``outputs``), or (0, 0)."""
+    from ..components.base import block_plan
+    names = getattr(plant, "outputs", ())
+    if not names:
+        return 0, 0
+    slot = next((s for s in block_plan(plant)[0] if s.role == "scratch" and s.name == "outputs"),
+                None)
+    if slot is None or plant.scratch["outputs"].shape != len(names):
+        raise ConfigError(f"{plant.__name__} declares outputs {[n for n, _ in names]} but no "
+                          f"scratch 'outputs' of {len(names)} floats to write them into")
+    return int(block.header[slot.slot]), len(names)
+
+
 def build_run(scenario, vehicle):
     """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle`` (in
     the scenario's ``[environment]``)."""
@@ -141,7 +162,8 @@ def build_run(scenario, vehicle):
         step_time=extra.step_time, step_size=extra.step_size, gusts=gusts,
         pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
         position_error_limit=scenario.position_error_limit,
-        reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks)
+        reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks,
+        plant_outputs=plant_outputs(built["plant"][0], blocks["plant"]))
 
     x0 = np.zeros(n)
     x0[:PLANT_SIZE] = scenario.initial

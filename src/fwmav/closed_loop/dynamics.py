@@ -20,7 +20,7 @@ from ..vehicle.attitude import attitude_acceleration_t
 from ..vehicle.kinematics import euler_rate_matrix_dot_t, euler_rate_matrix_t
 from ..vehicle.position import position_acceleration_t
 from .control import SIG_D, SIGNALS, control_work_size, reference
-from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS,
+from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS, P_PLANT_OUTPUTS,
                      P_INERTIA, P_MASS, P_PITCH_LIMIT, P_POSITION_ERROR_LIMIT, P_STATE_LIMIT,
                      P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
                      PLANT_SIZE, Q, QT, gust_offset)
@@ -149,9 +149,10 @@ SENSE_SIGNATURE = types.void(types.float64, _V, _V, _V, _V, _V)
 
 
 def signals(evaluate, t, states, p):
-    """The signals of the loop at each sample: ``(len(t), SIGNALS)``, NaN where the state
-    is not finite (commanded and applied inputs, disturbances, estimates and references at
-    the offsets ``SIG_*`` of :mod:`.control`).
+    """The signals of the loop at each sample: ``(len(t), SIGNALS + outputs)``, NaN where the
+    state is not finite (commanded and applied inputs, disturbances, estimates and
+    references at the offsets ``SIG_*`` of :mod:`.control`, then the plant's recorded
+    outputs).
 
     ``evaluate`` is a loop's compiled evaluation (signature :data:`EVALUATE_SIGNATURE`,
     :func:`fwmav.closed_loop.compose.compose`).
@@ -159,10 +160,19 @@ def signals(evaluate, t, states, p):
     return _signals(evaluate, t, np.ascontiguousarray(states), p)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def record_plant_outputs(p, work, row):
+    """The plant's recorded outputs (``p[P_PLANT_OUTPUTS]``: where in the scratch, how many)
+    from ``work`` after an evaluation, into ``row[SIGNALS:]``."""
+    at, count = int(p[P_PLANT_OUTPUTS]), int(p[P_PLANT_OUTPUTS + 1])
+    for j in range(count):
+        row[SIGNALS + j] = work[at + j]
+
+
 @njit(cache=True, error_model="numpy")
 def _signals(evaluate, t, states, p):
     n = t.shape[0]
-    out = np.full((n, SIGNALS), np.nan)
+    out = np.full((n, SIGNALS + int(p[P_PLANT_OUTPUTS + 1])), np.nan)
     dx = np.zeros(states.shape[1])
     sig = np.empty(SIGNALS)
     work = np.empty(work_size(p))
@@ -171,4 +181,5 @@ def _signals(evaluate, t, states, p):
             evaluate(t[i], states[i], p, dx, sig, work)
             for j in range(SIGNALS):
                 out[i, j] = sig[j]
+            record_plant_outputs(p, work, out[i])
     return out

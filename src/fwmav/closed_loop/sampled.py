@@ -27,15 +27,16 @@ from ..disturbances import taylor_coefficients_into
 from ..engine.common import GUARD_BASE, SUCCESS, copy_into
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from .control import SIG_U_CMD, SIGNALS
-from .dynamics import CONTROLLER_DIVERGED, work_size
-from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P_TAYLOR,
-                     P_TAYLOR_EVERY, P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE, gust_offset)
+from .dynamics import CONTROLLER_DIVERGED, record_plant_outputs, work_size
+from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P_PLANT_OUTPUTS,
+                     P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE,
+                     gust_offset)
 
 
 #: The arrays a sampled-data run carries from sample to sample: the state, the measurement
 #: history and measurement, the controllers' rates, scratch, the signals, the step size
 #: (one float), the integrator's counters and the recorded outputs.
-Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats X S")
+Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats X S next_out")
 
 
 @njit(cache=True, error_model="numpy")
@@ -67,8 +68,12 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
         :func:`fwmav.disturbances.taylor_span`).
     period : float
         Sample period ``T``, s.
-    n_samples, per_output : int
-        Number of periods; samples per recorded output (``n_samples % per_output == 0``).
+    n_samples : int
+        Number of periods.
+    per_output : int or float
+        Samples per recorded output: a whole number (outputs at samples), or not (outputs
+        between samples too, the plant integrated up to each); ``n_samples / per_output``
+        whole.
     noise : ndarray (n_samples + 1, 12)
         Standard normal draws handed to the sensors at each sample.
     delay : int
@@ -104,11 +109,13 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
 def _buffers(x0, p, n_samples, per_output, delay):
     """The state, the measurement history, the scratch and the recorded outputs of a run."""
     n = x0.size
-    n_out = n_samples // per_output + 1
+    n_out = int(round(n_samples / per_output)) + 1
     return Buffers(x0.copy(), np.empty((delay + 1, PLANT_SIZE)), np.empty(PLANT_SIZE),
                    np.zeros(n), np.zeros(n), np.empty(SIGNALS), np.empty(work_size(p)),
                    np.empty((WORK_ROWS, n)), np.zeros(1), np.zeros(4, dtype=np.int64),
-                   np.full((n_out, n), np.nan), np.full((n_out, SIGNALS), np.nan))
+                   np.full((n_out, n), np.nan),
+                   np.full((n_out, SIGNALS + int(p[P_PLANT_OUTPUTS + 1])), np.nan),
+                   np.zeros(1, dtype=np.int64))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -130,33 +137,57 @@ def _measure(k, period, x0, p, noise, delay, sense, b):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _record(j, t, plant, p, b):
+    """Record output ``j`` at ``t``: the state, the signals of the last sample (the applied
+    inputs and the disturbance of the held command at ``t``) and the plant's outputs."""
+    if int(p[P_HOLD_EVERY]) == 1:
+        plant(t, b.x, p, b.scratch, b.sig, b.work)
+    else:                   # the applied inputs are those of the held command
+        commanded = b.sig[SIG_U_CMD:SIG_U_CMD + 6].copy()
+        copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], p[P_HOLD:P_HOLD + 6])
+        plant(t, b.x, p, b.scratch, b.sig, b.work)
+        copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], commanded)
+    copy_into(b.X[j], b.x)
+    copy_into(b.S[j], b.sig)
+    record_plant_outputs(p, b.work, b.S[j])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, controller_end,
              rtol, atol, max_steps, b):
     """End sample ``k`` once the controllers have written ``b.sig`` and ``b.dx``: take its
-    command into the hold if due (every ``p[P_HOLD_EVERY]``-th sample), record it if due
-    (the applied inputs of the held command), hold the command over the period while the
-    plant is integrated, advance the controllers' states by forward Euler, and check the
-    guard.
+    command into the hold if due (every ``p[P_HOLD_EVERY]``-th sample), record the outputs
+    due at it and within its period (``per_output`` samples apart, a whole number or not:
+    the plant integrated up to each, the signals of this sample with the applied inputs of
+    the held command there), hold the command over the period while the plant is
+    integrated, advance the controllers' states by forward Euler, and check the guard.
 
     Returns ``(status, t_stop)``: ``SUCCESS`` to go on.
     """
     every = int(p[P_HOLD_EVERY])
     if k % every == 0:          # the plant takes a new command (every sample, or a wingbeat's)
         copy_into(p[P_HOLD:P_HOLD + 6], b.sig[SIG_U_CMD:SIG_U_CMD + 6])
-    if k % per_output == 0:
-        j = k // per_output
-        if every == 1:
-            plant(t, b.x, p, b.scratch, b.sig, b.work)
-        else:                   # the applied inputs are those of the held command
-            commanded = b.sig[SIG_U_CMD:SIG_U_CMD + 6].copy()
-            copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], p[P_HOLD:P_HOLD + 6])
-            plant(t, b.x, p, b.scratch, b.sig, b.work)
-            copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], commanded)
-        copy_into(b.X[j], b.x)
-        copy_into(b.S[j], b.sig)
+    step = float(per_output)
+    n_out = b.X.shape[0]
+    j = b.next_out[0]
+    if j < n_out and abs(j * step - k) <= 1e-9 * max(1.0, k):
+        _record(j, t, plant, p, b)
+        j += 1
     if k == n_samples:
+        b.next_out[0] = j
         return SUCCESS, n_samples * period
-    status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, t, t + period, p, rtol,
+    start = t
+    while j < n_out and j * step < (k + 1) - 1e-9 * (k + 1):   # outputs within the period
+        t_j = j * step * period
+        status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, t_j, p, rtol,
+                                                         atol, b.h[0], max_steps, b.stats,
+                                                         b.step_work)
+        if status != SUCCESS:
+            return status, t_reached
+        _record(j, t_j, plant, p, b)
+        start, j = t_j, j + 1
+    b.next_out[0] = j
+    status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, t + period, p, rtol,
                                                      atol, b.h[0], max_steps, b.stats,
                                                      b.step_work)
     if status != SUCCESS:

@@ -189,9 +189,10 @@ class ScenarioFile(Table):
     """A scenario file: ``[scenario]``, ``[attitude]`` and ``[position]`` are required, the
     other tables are optional and "off" (zero, no limit) by default.
 
-    Across tables: ``output_step`` must not exceed ``duration``; with ``[control]
-    sample_rate`` the output step is a whole number of sample periods; sensor noise and
-    delay need a sample rate, and the delay is a whole number of sample periods.
+    Across tables: ``output_step`` must not exceed ``duration``; sensor noise and delay need
+    a sample rate, and the delay is a whole number of sample periods. With ``[control]
+    sample_rate`` the output step may be any: outputs between samples hold the signals of
+    the last sample (commands, estimates, references) beside the state at that instant.
     """
     scenario: ScenarioMeta = Field(description="name, horizon and integration")
     attitude: Attitude = Field(description="the attitude controller and its gains")
@@ -214,11 +215,6 @@ class ScenarioFile(Table):
         step, rate = self.scenario.output_step, self.control.sample_rate
         if step > self.scenario.duration:
             raise ValueError("[scenario] output_step must not exceed duration")
-        if rate is not None:
-            per_output = step * rate
-            if per_output < 1 - 1e-9 or abs(per_output - round(per_output)) > 1e-6:
-                raise ValueError(f"[scenario] output_step ({step:g} s) must be a whole number "
-                                 f"of controller sample periods (1/{rate:g} s)")
         s = self.sensors
         if isinstance(s, Sensors):
             noisy = s.average or any(vector(v).any() for v in (
