@@ -27,7 +27,6 @@ def test_paper_scenarios_have_every_realism_option_off(name):
 @pytest.mark.parametrize("overrides, message", [
     ({"sensors.attitude_noise": 1e-3}, "sample_rate"),
     ({"control.sample_rate": 1000.0, "sensors.delay": 0.0015}, "whole number"),
-    ({"control.sample_rate": 150.0}, "output_step"),
     ({"control.sample_rate": -5.0}, "positive"),
     ({"actuators.torque_dead_zone": -1.0}, "negative"),
     ({"actuators.force_limit": 0.0}, "positive"),

@@ -15,7 +15,9 @@ DOCS = Path(__file__).resolve().parents[2] / "docs" / "file-formats.md"
 
 
 def test_the_compiled_controller_codes_follow_the_declared_controllers():
-    assert tuple(BUILT_IN["attitude"]) == ATTITUDE_CONTROLLERS
+    # the shipped format declares these; a built-in beside them brings its own table
+    assert tuple(BUILT_IN["attitude"])[:len(ATTITUDE_CONTROLLERS)] == ATTITUDE_CONTROLLERS
+    assert tuple(BUILT_IN["attitude"])[len(ATTITUDE_CONTROLLERS):] == ("open-loop",)
     assert set(ATTITUDE_GAINS) == set(ATTITUDE_CONTROLLERS)
     assert ATTITUDE_GAINS["pd"] == ("Kp", "Kd")
     assert ATTITUDE_GAINS["model-based"] == ("K1", "K2", "observer_gain", "e1_weight")
