@@ -61,8 +61,7 @@ def test_the_sensitivities_are_the_slopes_of_the_tethered_means(allocation):
 
 
 def test_a_vehicle_that_needs_more_than_the_voltage_limit_is_refused():
-    # the search for the hover voltage stops at the first voltage whose wings do not settle
-    with pytest.raises(ConfigError, match="within the voltage limit 8 V|do not settle"):
+    with pytest.raises(ConfigError, match=r"within the voltage limit 8 V: they lift 0\.0"):
         identify_motor(VEHICLE, 8.0)
 
 

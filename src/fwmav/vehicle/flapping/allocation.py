@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from ...cache import stored
+from ...errors import ConfigError
 from .layout import cycle_from_commands, flapping_table, pack_geometry
 from .tethered import mean_wrench
 
@@ -89,10 +90,14 @@ def _identify(vehicle, table, psi_m, c, delta, f):
         return mean_wrench(cycle, geometry)
 
     top = 2.0 * table.stroke_limit
-    if -wrench(top)[2] < weight:
-        raise ValueError(f"vehicle {vehicle.name}: the wings cannot support the weight "
-                         f"{weight:.4g} N within the stroke limits (thrust "
-                         f"{-wrench(top)[2]:.4g} N at {np.degrees(top):.1f} deg)")
+    if not weight > 0:
+        raise ConfigError(no_weight(vehicle))
+    reach = -wrench(top)[2]
+    if reach < weight:
+        raise ConfigError(f"vehicle {vehicle.name}: the wings cannot support the weight "
+                          f"{weight:.4g} N within the stroke limits: they lift {reach + 0.0:.4g} N at "
+                          f"the widest stroke, {np.degrees(top):.1f} deg"
+                          + (" (the air density is 0)" if table.air_density == 0 else ""))
     hover = brentq(lambda a: -wrench(a)[2] - weight, 1e-3, top, xtol=1e-12, rtol=1e-14)
     u0 = np.array([hover, 0.0, 0.0, 0.0])
     full = np.empty((6, 4))
@@ -101,3 +106,10 @@ def _identify(vehicle, table, psi_m, c, delta, f):
         du[j] = h
         full[:, j] = (wrench(*(u0 + du)) - wrench(*(u0 - du))) / (2 * h)
     return Allocation(hover, wrench(hover), _selected(full.T).T, full, psi_m, c, delta, f)
+
+
+def no_weight(vehicle):
+    """Why a vehicle without weight has no hover to allocate about."""
+    return (f"vehicle {vehicle.name}: gravity is {vehicle.gravity:g}, so there is no hover to "
+            f"identify an allocation about; without gravity fly the wings' own commands "
+            f"([plant] commands = \"kinematics\", e.g. flapping-vacuum)")

@@ -159,6 +159,9 @@ _FOUND = {}
 
 def _identify(vehicle, f, voltage_limit):
     weight = vehicle.mass * vehicle.gravity
+    if not weight > 0:
+        from .allocation import no_weight
+        raise ConfigError(no_weight(vehicle))
     wings = _Periodic(vehicle, f)
     hover = _hover_voltage(wings, weight, voltage_limit)
     result, state = wings.wingbeat(hover, keep=True)
@@ -176,13 +179,21 @@ def _identify(vehicle, f, voltage_limit):
 
 def _hover_voltage(wings, weight, voltage_limit, tol=1e-12):
     """V_a whose periodic mean thrust is the weight: secant steps on log T against log V_a
-    (the thrust grows about as V_a^1.6), each warm-started from the last."""
-    v = 0.5 * voltage_limit                # a first voltage: half the limit
+    (the thrust grows about as V_a^1.6), each warm-started from the last, from the voltage
+    limit (where the wings settle firmly on their stops; a vehicle they cannot lift there is
+    refused with the lift they reach)."""
+    v = voltage_limit
     points = []
     for _ in range(30):
         thrust = -wings.wingbeat(v, keep=True)[0].mean[2]
         if thrust <= 0:
-            raise ConfigError(f"vehicle {wings.vehicle.name}: no thrust at {v:.4g} V")
+            raise ConfigError(f"vehicle {wings.vehicle.name}: no thrust at {v:.4g} V"
+                              + (" (the air density is 0)"
+                                 if wings.vehicle.flapping.air_density == 0 else ""))
+        if not points and thrust < weight:
+            raise ConfigError(f"vehicle {wings.vehicle.name}: the wings cannot support the "
+                              f"weight {weight:.4g} N within the voltage limit "
+                              f"{voltage_limit:g} V: they lift {thrust:.4g} N there")
         points.append((np.log(v), np.log(thrust)))
         if abs(thrust - weight) <= tol * weight:
             return v
