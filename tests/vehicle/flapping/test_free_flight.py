@@ -78,3 +78,20 @@ def test_hovering_the_air_s_mean_force_carries_the_weight():
     weight = VEHICLE.mass * VEHICLE.gravity
     assert -inertial[:, 2].mean() == pytest.approx(weight, rel=0.02)
     assert np.abs(inertial[:, :2].mean(0)).max() < 0.02 * weight
+
+
+def test_free_the_same_wings_lift_less_than_held_and_the_free_mean_says_how_much():
+    from fwmav.vehicle.flapping.allocation import identify
+    from fwmav.vehicle.flapping.layout import cycle_from_commands
+    from fwmav.vehicle.flapping.tethered import free_mean
+    a = identify(VEHICLE)
+    cycle = cycle_from_commands(0.0, F, a.hover_amplitude, a.pitch_amplitude, a.sharpness,
+                                phase=a.phase)
+    weight = VEHICLE.mass * VEHICLE.gravity
+    free = -free_mean(VEHICLE, cycle)[2] / weight        # held: 1 at the hover amplitude
+    # hovering on the beating wings, the thrust the allocation is asked for (its held means)
+    result = simulate("flapping-hover")
+    late = result.t > 5.0
+    flown = weight / -result["u_z"][late].mean()
+    assert 0.95 < flown < 0.99                          # free flight lifts 2-3 % less
+    assert free == pytest.approx(flown, abs=0.005)

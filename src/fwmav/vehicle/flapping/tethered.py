@@ -124,3 +124,28 @@ def tethered(vehicle, amplitude, pitch_amplitude, sharpness, *, bias=0.0, differ
     t = cycle[C_START] + np.arange(samples) / (samples * f)
     wrench = wrench_series(t, cycle, geometry, np.empty((samples, 6)))
     return TetheredResult(means, t, wrench, cycle)
+
+
+def free_mean(vehicle, cycle, samples=2000):
+    """The air's mean wrench over the wingbeat ``cycle`` on a free body in its periodic motion,
+    to first order: the body moves as the held torso's wrench shakes it
+    (:func:`~.motor_allocation.body_oscillation`), its velocity and rate enter the blade
+    velocities, and the air's force is turned into the frame of the body's mean attitude
+    (the torque stays in the body's). Force and torque (6,), N and N m. On a held torso the
+    mean is :func:`mean_wrench`'s; free, the body recoils against the wings and lowers
+    their airspeed (docs/flapping-model.md, "Free flight against tethered")."""
+    from ..kinematics import euler_rate_matrix, rotation_inertial_from_body
+    from .motor_allocation import body_oscillation
+    geometry = pack_geometry(vehicle)
+    f = cycle[C_FREQUENCY]
+    t = cycle[C_START] + np.arange(samples) / (samples * f)
+    held = wrench_series(t, cycle, geometry, np.empty((samples, 6)))
+    motion = body_oscillation(held, f, vehicle.mass, vehicle.inertia)
+    total, w = np.zeros(6), np.empty(6)
+    for i in range(samples):
+        q, dq = motion[i, 0:3], motion[i, 3:6]
+        r = rotation_inertial_from_body(q)
+        air_wrench(t[i], cycle, r.T @ motion[i, 9:12], euler_rate_matrix(q) @ dq, geometry, w)
+        total[:3] += r @ w[:3]
+        total[3:] += w[3:]
+    return total / samples
