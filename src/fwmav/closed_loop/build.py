@@ -147,6 +147,15 @@ def plant_outputs(plant, block):
     return int(block.header[slot.slot]), len(names)
 
 
+def plant_break(plant, block):
+    """(offset in the scratch, 1) of the plant's scratch ``next_break``, where its ``update``
+    writes the next instant its right-hand side jumps; (0, 0) if it declares none."""
+    from ..components.base import block_plan
+    slot = next((s for s in block_plan(plant)[0]
+                 if s.role == "scratch" and s.name == "next_break"), None)
+    return (0, 0) if slot is None else (int(block.header[slot.slot]), 1)
+
+
 def build_run(scenario, vehicle):
     """Pack parameters and the initial closed-loop state of ``scenario`` on ``vehicle`` (in
     the scenario's ``[environment]``)."""
@@ -163,7 +172,8 @@ def build_run(scenario, vehicle):
         pitch_limit=scenario.pitch_limit, state_limit=STATE_LIMIT,
         position_error_limit=scenario.position_error_limit,
         reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks,
-        plant_outputs=plant_outputs(built["plant"][0], blocks["plant"]))
+        plant_outputs=plant_outputs(built["plant"][0], blocks["plant"]),
+        plant_break=plant_break(built["plant"][0], blocks["plant"]))
 
     x0 = np.zeros(n)
     x0[:PLANT_SIZE] = scenario.initial

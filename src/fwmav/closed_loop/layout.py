@@ -75,6 +75,8 @@ LOOP_PARAMETERS = (
     ("WORK", 1, "floats of scratch the components declare (the most of any one)"),
     ("PLANT_OUTPUTS", 2, "where the plant's recorded outputs are in the scratch, and how "
                          "many (Plant.outputs; 0 0: none)"),
+    ("PLANT_BREAK", 2, "where the plant writes the next instant its right-hand side jumps "
+                       "(its scratch next_break), and 1 if it does (0 0: it does not)"),
     ("EXTERNAL", 12, "torques and their estimates, forces and their estimates, of "
                      "controllers written in plain Python (sampled-data runs)"),
 )
@@ -85,7 +87,7 @@ _OFFSET, P_FIXED_SIZE = offsets(LOOP_PARAMETERS)
 (P_INERTIA, P_MASS, P_GRAVITY, P_PITCH_LIMIT, P_STATE_LIMIT, P_POSITION_ERROR_LIMIT,
  P_REFERENCE, P_DISTURBANCE, P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER,
  P_TAYLOR_T0, P_TAYLOR, P_TAYLOR_EVERY, P_HOLD_EVERY, P_ATTITUDE, P_POSITION,
- P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR, P_WORK, P_PLANT_OUTPUTS,
+ P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR, P_WORK, P_PLANT_OUTPUTS, P_PLANT_BREAK,
  P_EXTERNAL) = _OFFSET.values()
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
@@ -104,13 +106,14 @@ _BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "D
 
 def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,
                      disturbance, blocks, step_time=np.inf, step_size=0.0, gusts=None,
-                     position_error_limit=np.inf, plant_outputs=(0, 0)):
+                     position_error_limit=np.inf, plant_outputs=(0, 0), plant_break=(0, 0)):
     """Pack the constants of one run into the flat vector ``p`` (see the layout above).
 
     ``blocks`` maps each kind of :data:`COMPONENTS` to its laid-out block
     (:func:`fwmav.components.base.pack_block`, placed from :func:`blocks_start`, in that
     order). The realism entries default to "off": no step or gust. ``plant_outputs``:
-    (offset in the scratch, count) of the plant's recorded outputs.
+    (offset in the scratch, count) of the plant's recorded outputs; ``plant_break``: (offset
+    in the scratch, 1) of the next instant the plant's right-hand side jumps, if it says.
     """
     gusts = np.zeros((0, 3, 6)) if gusts is None else np.asarray(gusts, dtype=float)
     at = blocks_start(gusts.shape[0])
@@ -122,7 +125,8 @@ def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, refere
         DISTURBANCE=np.asarray(disturbance, dtype=float).reshape(4, 6),
         STEP_TIME=np.broadcast_to(step_time, (6,)), STEP_SIZE=np.broadcast_to(step_size, (6,)),
         GUSTS=gusts.shape[0], TAYLOR_ORDER=-1, TAYLOR_EVERY=1, HOLD_EVERY=1,
-        WORK=max(b.scratch_size for b in blocks.values()), PLANT_OUTPUTS=plant_outputs)
+        WORK=max(b.scratch_size for b in blocks.values()), PLANT_OUTPUTS=plant_outputs,
+        PLANT_BREAK=plant_break)
     parts = []
     for kind in COMPONENTS:
         values[_BLOCK_SLOT[kind]] = at

@@ -26,9 +26,11 @@ from numba import njit
 from ..disturbances import taylor_coefficients_into
 from ..engine.common import GUARD_BASE, SUCCESS, copy_into
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
+from ..engine.steps import EPS
 from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, record_plant_outputs, work_size
-from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P_PLANT_OUTPUTS,
+from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P_PLANT_BREAK,
+                     P_PLANT_OUTPUTS,
                      P_TAYLOR, P_TAYLOR_EVERY, P_TAYLOR_ORDER, P_TAYLOR_T0, PLANT_SIZE,
                      gust_offset)
 
@@ -137,9 +139,9 @@ def _measure(k, period, x0, p, noise, delay, sense, b):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _record(j, t, plant, p, b):
-    """Record output ``j`` at ``t``: the state, the signals of the last sample (the applied
-    inputs and the disturbance of the held command at ``t``) and the plant's outputs."""
+def _held_plant(t, plant, p, b):
+    """The plant at ``t`` under the held command (its signals into ``b.sig``, its scratch
+    into ``b.work``)."""
     if int(p[P_HOLD_EVERY]) == 1:
         plant(t, b.x, p, b.scratch, b.sig, b.work)
     else:                   # the applied inputs are those of the held command
@@ -147,6 +149,37 @@ def _record(j, t, plant, p, b):
         copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], p[P_HOLD:P_HOLD + 6])
         plant(t, b.x, p, b.scratch, b.sig, b.work)
         copy_into(b.sig[SIG_U_CMD:SIG_U_CMD + 6], commanded)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _integrate(t0, t1, plant, rhs_held, p, rtol, atol, max_steps, b):
+    """The plant under the held command from ``t0`` to ``t1``, stopped at each instant its
+    right-hand side jumps in between (the plant's ``next_break``, if it says), so that no
+    step straddles a jump. Returns ``(status, t_reached)``."""
+    start = t0
+    if int(p[P_PLANT_BREAK + 1]) != 0:
+        while True:
+            inside = 16.0 * EPS * max(abs(start), abs(t1))
+            _held_plant(start + inside, plant, p, b)
+            jump = b.work[int(p[P_PLANT_BREAK])]
+            if not (start + inside < jump < t1 - inside):
+                break
+            status, reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, jump, p,
+                                                           rtol, atol, b.h[0], max_steps,
+                                                           b.stats, b.step_work)
+            if status != SUCCESS:
+                return status, reached
+            start = jump
+    status, reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, t1, p, rtol, atol,
+                                                   b.h[0], max_steps, b.stats, b.step_work)
+    return status, reached
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _record(j, t, plant, p, b):
+    """Record output ``j`` at ``t``: the state, the signals of the last sample (the applied
+    inputs and the disturbance of the held command at ``t``) and the plant's outputs."""
+    _held_plant(t, plant, p, b)
     copy_into(b.X[j], b.x)
     copy_into(b.S[j], b.sig)
     record_plant_outputs(p, b.work, b.S[j])
@@ -179,17 +212,15 @@ def _advance(k, t, period, n_samples, per_output, plant, rhs_held, guard, p, con
     start = t
     while j < n_out and j * step < (k + 1) - 1e-9 * (k + 1):   # outputs within the period
         t_j = j * step * period
-        status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, t_j, p, rtol,
-                                                         atol, b.h[0], max_steps, b.stats,
-                                                         b.step_work)
+        status, t_reached = _integrate(start, t_j, plant, rhs_held, p, rtol, atol, max_steps,
+                                       b)
         if status != SUCCESS:
             return status, t_reached
         _record(j, t_j, plant, p, b)
         start, j = t_j, j + 1
     b.next_out[0] = j
-    status, t_reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, t + period, p, rtol,
-                                                     atol, b.h[0], max_steps, b.stats,
-                                                     b.step_work)
+    status, t_reached = _integrate(start, t + period, plant, rhs_held, p, rtol, atol,
+                                   max_steps, b)
     if status != SUCCESS:
         return status, t_reached
     diverged = False

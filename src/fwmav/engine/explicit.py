@@ -11,6 +11,14 @@ Coefficients: J. R. Dormand and P. J. Prince, "A family of embedded Runge–Kutt
 formulae", J. Comput. Appl. Math. 6, 19 (1980); order 5 with an embedded order-4
 solution, first same as last. Step control as in Hairer, Nørsett & Wanner, Solving
 ODEs I, Sec. II.4 (Hairer's RMS norm, safety 0.9, ratio in [0.2, 10]).
+
+**The ends of an interval are evaluated from inside it.** A right-hand side may jump at an
+interval's end (a sampled command changes there, a flapping wing reverses there): the first
+stage is taken at ``t0 + δ`` and a stage at the landing ``t1`` at ``t1 − δ``, with δ sixteen
+units in the last place of the larger end (4e-15 s at t = 1 s). Both one-sided values are the
+limits the interval's solution sees; taken exactly at ``t1``, a right-hand side that switches
+at ``t ≥ t1`` (and a wingbeat's floor(t f) that rounds up) would hand the step the value
+after the jump. For a smooth right-hand side the shift changes a stage by δ |ḟ|.
 """
 import numpy as np
 from numba import njit, types
@@ -81,7 +89,8 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     xs = work[7]
     err = work[8]
     t = t0
-    copy_into(k[0], rhs(t, x, p))
+    delta = min(16.0 * EPS * max(abs(t0), abs(t1)), 0.25 * span)   # see the module's docstring
+    copy_into(k[0], rhs(t0 + delta, x, p))
     stats[2] += 1
     steps = retries = 0
     reject = False
@@ -101,7 +110,8 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
                 for j in range(s):
                     acc += h * _A[s, j] * k[j, i]
                 xs[i] = acc
-            copy_into(k[s], rhs(t + _C[s] * h, xs, p))
+            ts = t + _C[s] * h
+            copy_into(k[s], rhs(min(ts, t1 - delta) if landing else ts, xs, p))
         stats[2] += 6
         steps += 1
         for i in range(n):

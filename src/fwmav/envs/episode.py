@@ -17,7 +17,7 @@ from numba import cfunc, njit
 
 from ..closed_loop import dynamics
 from ..closed_loop.control import reference
-from ..closed_loop.layout import PLANT_SIZE
+from ..closed_loop.layout import P_PLANT_BREAK, PLANT_SIZE
 from ..closed_loop.sampled import _buffers, _entry, drive
 from ..engine.common import SUCCESS
 from ..errors import ConfigError
@@ -140,7 +140,9 @@ class Episode:
         from ..engine.common import RHS_SIGNATURE
         self.functions = (held(loop.control(), dynamics.CONTROL_SIGNATURE),
                           held(loop.sense(), dynamics.SENSE_SIGNATURE),
-                          held(NOT_RECORDED, dynamics.EVALUATE_SIGNATURE),
+                          # the plant itself where the loop asks it for its next jump
+                          held(loop.plant() if p[P_PLANT_BREAK + 1] else NOT_RECORDED,
+                               dynamics.EVALUATE_SIGNATURE),
                           held(loop.held_rhs(), RHS_SIGNATURE), dynamics.guard)
         self.controller_end = run.controller_end
         self.rtol, self.atol = float(rtol), absolute_tolerance(run, rtol)

@@ -95,3 +95,15 @@ def test_free_the_same_wings_lift_less_than_held_and_the_free_mean_says_how_much
     flown = weight / -result["u_z"][late].mean()
     assert 0.95 < flown < 0.99                          # free flight lifts 2-3 % less
     assert free == pytest.approx(flown, abs=0.005)
+
+
+def test_a_split_cycle_s_reversals_between_samples_stop_the_steps_at_any_sample_rate():
+    # the reversals at 0.4463 and 0.5537 of the wingbeat fall between samples at either rate;
+    # open loop, the flight cannot depend on how often the controllers would run
+    commands = {"attitude.command": [2.2, 0.1, 0.05], "position.command": [0.0537, 0.0, 0.0]}
+    fine = simulate(load_scenario("flapping-vacuum", commands))
+    coarse = simulate(load_scenario("flapping-vacuum", {**commands, "control.sample_rate": F}))
+    assert fine.status == coarse.status == 0             # at rtol 1e-10
+    for name in ("x", "y", "z", "roll", "pitch", "yaw"):
+        scale = np.abs(fine[name]).max()
+        np.testing.assert_allclose(coarse[name], fine[name], rtol=0, atol=1e-9 * scale)

@@ -61,7 +61,7 @@ def test_with_kinematic_commands_the_wings_fly_the_voltages_as_the_allocation_wo
                                                         VEHICLE.gravity]
                 motion = motor_motion(t, x, trig, inputs, np.zeros(6), wings, rate, *args,
                                       np.empty(DRIVE_SIZE), np.empty(10), np.empty((10, 10)),
-                                      np.empty(10), np.empty(13))
+                                      np.empty(10), np.empty(13), np.empty(1))
                 out.append(np.concatenate([np.ravel(motion), rate]))
             np.testing.assert_array_equal(out[0], out[1])
 

@@ -38,12 +38,11 @@ def _agree(result, reference, steps):
         assert np.abs(ours - theirs).max() < 1e-6 * scale
 
 
-# A split cycle is not compared yet: its stroke acceleration jumps at the reversals, and at
-# the tolerance this comparison needs the adaptive solve between samples either stops there
-# (a reversal inside a sample) or reads the far side of the jump (a reversal on a sample):
-# 1.4e-7 rad of yaw in 10 wingbeats against MuJoCo.
+# With a split cycle the stroke's acceleration jumps at the reversals: the loop stops its
+# steps there, and evaluates each interval's ends from inside it (reading the far side of the
+# jump left 1.4e-7 rad of yaw in 10 wingbeats).
 @pytest.mark.parametrize("amplitude, differential, bias, split", [
-    (2.1707, 0.0, 0.0, 0.0), (2.2, 0.1, 0.05, 0.0)], ids=["hover", "differential-and-bias"])
+    (2.1707, 0.0, 0.0, 0.0), (2.2, 0.1, 0.05, 0.05)], ids=["hover", "every-command"])
 def test_the_prescribed_wings_move_the_body_as_in_mujoco(amplitude, differential, bias, split):
     scenario = load_scenario("flapping-vacuum", {
         "attitude.command": [amplitude, differential, bias],

@@ -99,3 +99,17 @@ def inertial_acceleration(r_ib, relative, gravity):
 def total_mass(g):
     """The vehicle's mass, kg: the torso and the four parts."""
     return g[G_TORSO_MASS] + 2.0 * (g[G_SPAR_MASS] + g[G_MEMBRANE_MASS])
+
+
+@_J
+def next_reversal(t, start, frequency, fraction_left, fraction_right):
+    """The first stroke reversal of either wing after ``t`` in the wingbeat that started at
+    ``start`` (its end, the next front reversal, at the latest): where the prescribed
+    stroke's acceleration jumps (K1), and the motors' drive turns."""
+    period = 1.0 / frequency
+    out = start + period
+    for fraction in (fraction_left, fraction_right):
+        at = start + fraction * period
+        if t < at < out:
+            out = at
+    return out

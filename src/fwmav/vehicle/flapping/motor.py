@@ -47,7 +47,8 @@ from ...errors import ConfigError
 from .dynamics import (ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE,
                        armature, wings_load)
 from .free_flight import (OUTPUT_COUNT, OUTPUTS, add_disturbance, body_state,
-                          inertial_acceleration, record_air, record_centre, total_mass)
+                          inertial_acceleration, next_reversal, record_air, record_centre,
+                          total_mass)
 from .layout import G_ADDED_MASS, GEOMETRY_SIZE
 from .multibody import SIZE, free_motion
 from .plant import WingbeatPlant, allocated, allocation_values, within_limits
@@ -110,11 +111,14 @@ def wingbeat_drive(t, u, hover, inverse, limits, frequency, drive):
 
 @compiled
 def motor_motion(t, x, trig, u, d, wings, wings_rate, geometry, actuator, hover, inverse,
-                 limits, frequency, gravity, drive, load, system, bias, outputs):
+                 limits, frequency, gravity, drive, load, system, bias, outputs, next_break):
     """The body's accelerations (ω̇, q̈_t) and the wings' rates under the drive that ``u``
     commands: (M2), all joints free, under the air's wrench, the motors, the disturbance
-    ``d`` and gravity."""
+    ``d`` and gravity; the next reversal of the drive, where it turns, into
+    ``next_break``."""
     wingbeat_drive(t, u, hover, inverse, limits, frequency, drive)
+    next_break[0] = next_reversal(t, drive[D_START], drive[D_FREQUENCY], drive[D_LEFT + 2],
+                                  drive[D_RIGHT + 2])
     nu, omega, r_ib = body_state(x, trig)
     torque, force = wings_load(t, wings, drive, nu, omega, geometry, actuator, bias)
     for k in range(3):
@@ -156,7 +160,8 @@ class MotorWings(WingbeatPlant):
                "load": Param(SIZE, "the generalised forces of (M2)"),
                "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
                "bias": Param(SIZE, "h of (M2), then the solution"),
-               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)")}
+               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)"),
+               "next_break": Param((), "the next reversal, s (where the loop stops its steps)")}
     update = motor_motion
 
     @classmethod

@@ -42,7 +42,8 @@ from ...linalg3 import mtv, mv
 from ...schema import Table
 from ..kinematics import euler_rate_matrix_t, rotation_inertial_from_body_t
 from .free_flight import (OUTPUT_COUNT, OUTPUTS, add_disturbance, air_on_wings, body_state,
-                          inertial_acceleration, record_air, record_centre, total_mass)
+                          inertial_acceleration, next_reversal, record_air, record_centre,
+                          total_mass)
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, CYCLE_SIZE, GEOMETRY_SIZE,
                      W_AMPLITUDE, W_BIAS, W_FRACTION, W_PHASE, W_PITCH, W_SHARPNESS)
 from .multibody import SIZE, prescribed_motion
@@ -143,10 +144,13 @@ def _body_motion(x, trig):
 
 @compiled
 def flapping_motion(t, x, trig, u, d, geometry, rotation, hover, inverse, limits, gravity,
-                    cycle, load, system, bias, outputs):
+                    cycle, load, system, bias, outputs, next_break):
     """The body's accelerations (ω̇, q̈_t) with the wings beating the wingbeat that ``u``
-    commands: (M3) under the air's wrench, the disturbance ``d`` and gravity."""
+    commands: (M3) under the air's wrench, the disturbance ``d`` and gravity; the next
+    reversal, where the stroke's acceleration jumps, into ``next_break``."""
     _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
+    next_break[0] = next_reversal(t, cycle[C_START], cycle[C_FREQUENCY],
+                                  cycle[C_LEFT + W_FRACTION], cycle[C_RIGHT + W_FRACTION])
     nu, omega, r_ib = body_state(x, trig)
     left, right = cycle_angles(t, cycle, C_LEFT), cycle_angles(t, cycle, C_RIGHT)
     air_on_wings(left, right, nu, omega, geometry, load)
@@ -276,7 +280,8 @@ class FlappingWings(WingbeatPlant):
                "load": Param(SIZE, "the generalised forces of (M2)"),
                "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
                "bias": Param(SIZE, "h of (M2), then the solution"),
-               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)")}
+               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)"),
+               "next_break": Param((), "the next reversal, s (where the loop stops its steps)")}
     update = flapping_motion
 
     @classmethod
