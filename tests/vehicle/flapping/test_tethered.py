@@ -73,3 +73,23 @@ def test_the_last_wingbeat_is_sampled_over_one_period():
     assert result.means.shape == (3, 6) and result.wrench.shape == (50, 6)
     assert result.t[0] == pytest.approx(2 / F) and result.t[-1] == pytest.approx(3 / F - 1 / (50 * F))
     np.testing.assert_allclose(result.wrench.mean(0)[2], result.means[-1][2], rtol=1e-3)
+
+
+def test_the_air_takes_power_from_the_stroke_as_the_cube_of_its_amplitude():
+    from fwmav.vehicle.flapping.allocation import identify
+    from fwmav.vehicle.flapping.tethered import aerodynamic_power
+    a = identify(VEHICLE)
+
+    def power(amplitude):
+        return aerodynamic_power(VEHICLE, cycle_from_commands(
+            0.0, F, amplitude, a.pitch_amplitude, a.sharpness, phase=a.phase), samples=2000)
+
+    stroke, rotation = power(a.hover_amplitude)
+    assert stroke > 0 and rotation > 0
+    # on a still body the angle of attack follows ψ alone: the stroke's drag torque goes as
+    # φ̇², its power as φ̇³ ∝ Φ³. On the rotation the normal force's chordwise moment, even
+    # about mid-stroke against an odd ψ̇, does no net work: what is left is the rotational
+    # damping's, which the amplitude does not change
+    wider, wider_rotation = power(1.1 * a.hover_amplitude)
+    assert wider / stroke == pytest.approx(1.1 ** 3, rel=1e-9)
+    assert wider_rotation == pytest.approx(rotation, rel=1e-9)

@@ -149,3 +149,28 @@ def free_mean(vehicle, cycle, samples=2000):
         total[:3] += r @ w[:3]
         total[3:] += w[3:]
     return total / samples
+
+
+def aerodynamic_power(vehicle, cycle, samples=4000):
+    """The mean power the wings of ``vehicle`` spend on the air over the wingbeat ``cycle``
+    on a held body, W, as ``(stroke, rotation)``: −⟨Q_φ φ̇⟩ and −⟨Q_ψ ψ̇⟩ over both wings, the
+    air's torques about the hinges on the joints against their rates (midpoint rule over
+    ``samples`` instants). Their sum is the aerodynamic power."""
+    from .aerodynamics import wing_aerodynamics
+    from .frames import wing_axes
+    from .multibody import hinge_of, joint_torques
+    from .wrench import cycle_angles
+    geometry = pack_geometry(vehicle)
+    f = cycle[C_FREQUENCY]
+    zero = np.zeros(3)
+    stroke = rotation = 0.0
+    for t in cycle[C_START] + (np.arange(samples) + 0.5) / (samples * f):
+        for side, base in ((-1.0, C_LEFT), (1.0, C_RIGHT)):
+            angles = cycle_angles(t, cycle, base)
+            axes = wing_axes(side, angles[0], angles[3])
+            force, torque = wing_aerodynamics(side, angles, axes, hinge_of(side, geometry),
+                                              zero, zero, geometry)
+            q_phi, q_psi = joint_torques(side, axes, force, torque, geometry)
+            stroke -= q_phi * angles[1]
+            rotation -= q_psi * angles[4]
+    return stroke / samples, rotation / samples
