@@ -1,12 +1,13 @@
 """Free flapping flight: fwmav's compiled plant against a NumPy + SciPy reference of the same plant.
 
-The plant is the rigid body of ``flapping-hummingbird`` under the instantaneous wrench of its two
-beating wings (docs/flapping-model.md), flying the hover kinematics open loop from the offset of
-``flapping-hover`` (1 cm, 0.05 rad). Both sides fly the same wing: one whose chord is a known
-polynomial, so that the reference can integrate the blade elements over span stations
-(:func:`fwmav.vehicle.flapping.reference.reference_wrench`, NumPy, vectorised over the stations)
-while fwmav uses that wing's radius moments in closed form (one compiled call,
-:func:`fwmav.vehicle.flapping.wrench.body_wrench`, inside the composed loop's right-hand side).
+The plant is ``flapping-hummingbird`` in free flight, torso and beating wings one multibody
+system under the instantaneous air's wrench on the wings (docs/flapping-model.md), flying the
+hover kinematics open loop from the offset of ``flapping-hover`` (1 cm, 0.05 rad). Both sides
+fly the same wing: one whose chord is a known polynomial, so that the reference can integrate
+the blade elements over span stations and move the body by Newton and Euler for each part
+(:func:`fwmav.vehicle.flapping.reference.free_body_motion`, NumPy, vectorised over the
+stations) while fwmav uses that wing's radius moments in closed form and its equations of
+motion (M2) (one compiled call inside the composed loop's right-hand side).
 
 In one run, on one machine:
 
@@ -41,14 +42,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_startup import FLOOR, wall  # noqa: E402
 from reference_numpy import R_BI, T, Tdot  # noqa: E402
 
-from fwmav.closed_loop.layout import P_HOLD, P_PLANT, PLANT_SIZE  # noqa: E402
+from fwmav.closed_loop.layout import P_HOLD, P_PLANT, P_WORK, PLANT_SIZE  # noqa: E402
 from fwmav.components.base import views  # noqa: E402
 from fwmav.engine.explicit import WORK_ROWS, dopri5_interval_work  # noqa: E402
 from fwmav.scenarios.model import load_scenario  # noqa: E402
 from fwmav.simulation import build_run  # noqa: E402
 from fwmav.vehicle.flapping.layout import C_START, pack_geometry  # noqa: E402
 from fwmav.vehicle.flapping.plant import FlappingWings, _wingbeat  # noqa: E402
-from fwmav.vehicle.flapping.reference import reference_wrench, wing_moments  # noqa: E402
+from fwmav.vehicle.flapping.reference import free_body_motion, wing_moments  # noqa: E402
 from fwmav.vehicle.model import load_vehicle  # noqa: E402
 
 SCENARIOS = ("flapping-hover", "flapping-model-based", "flapping-nn-full-state",
@@ -75,7 +76,7 @@ def setup():
     p = run.p.copy()
     p[P_HOLD:P_HOLD + 6] = [0, 0, 0, 0, 0, -vehicle.mass * vehicle.gravity]
     plant = views(FlappingWings, p, int(p[P_PLANT]), run.x0.copy(), run.x0.copy(),
-                  np.empty(max(1, run.x0.size)))
+                  np.empty(int(p[P_WORK])))
     plant["geometry"][:] = pack_geometry(table)
     return vehicle, table, run, p, plant
 
@@ -91,10 +92,11 @@ def fwmav_solve(run, p, horizon, rtol):
 
 
 class ReferencePlant:
-    """The same plant as plain NumPy: kinematics of the held command, span-station wrench."""
+    """The same plant as plain NumPy: kinematics of the held command, span-station wrench,
+    Newton and Euler for the torso and each part."""
 
     def __init__(self, vehicle, table, plant, u):
-        self.ip, self.m, self.g = vehicle.inertia, vehicle.mass, vehicle.gravity
+        self.g = vehicle.gravity
         self.table, self.f = table, plant["rotation"][3]
         self.cycle = np.empty(plant["cycle"].size)
         _wingbeat(0.0, u, np.asarray(plant["rotation"]), np.asarray(plant["hover"]),
@@ -106,15 +108,13 @@ class ReferencePlant:
         omega = tq @ dq
         cycle = self.cycle.copy()
         cycle[C_START] = np.floor(t * self.f) / self.f
-        w = reference_wrench(np.array([t]), cycle, r_ib.T @ v, omega, self.table,
-                             lambda r: chord(r, self.table.wing.length))[0]
-        force, torque = w[0:3], w[3:6]
-        m_r = self.ip @ tq
-        c = self.ip @ Tdot(q, dq) @ dq + np.cross(omega, self.ip @ omega)
+        angular, linear = free_body_motion(
+            np.array([t]), cycle, r_ib.T @ v, omega, r_ib.T @ [0.0, 0.0, self.g], self.table,
+            lambda r: chord(r, self.table.wing.length))
         dx = np.empty(12)
         dx[0:3], dx[6:9] = dq, v
-        dx[3:6] = np.linalg.solve(m_r, torque - c)                               # (5)
-        dx[9:12] = (r_ib @ force - np.array([0.0, 0.0, -self.m * self.g])) / self.m   # (63)
+        dx[3:6] = np.linalg.solve(tq, angular[0] - Tdot(q, dq) @ dq)       # ω = T q̇ (1)
+        dx[9:12] = r_ib @ linear[0]
         return dx
 
 

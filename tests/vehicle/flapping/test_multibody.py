@@ -134,3 +134,25 @@ def test_an_inertia_that_is_not_the_parts_total_is_refused_with_the_total(tmp_pa
 from importlib.resources import files  # noqa: E402
 
 VEHICLE_FILE = files("fwmav.vehicle") / "data" / "flapping-hummingbird.toml"
+
+
+def test_the_body_s_accelerations_are_those_of_newton_and_euler_for_each_part():
+    # the independent NumPy reference: each part's motion from rotation matrices and their
+    # derivatives, Newton and Euler summed over torso and parts, gravity on every part
+    vacuum = TABLE.model_copy(update={"air_density": 0.0})
+    g = pack_geometry(vacuum)
+    rng = np.random.default_rng(7)
+    m_sys, h = np.empty((10, 10)), np.empty(10)
+    chord = lambda r: np.full_like(r, TABLE.wing.mean_chord)      # noqa: E731
+    for t in rng.uniform(0.0, 1.0 / F, 6):
+        omega, nu, gravity = rng.normal(0, 20.0, 3), rng.normal(0, 1.0, 3), rng.normal(0, 9.81, 3)
+        wings, accel = joints(t)
+        angular, relative, _ = multibody.prescribed_motion(omega, wings, accel, np.zeros(6),
+                                                           g, m_sys, h)
+        ref_angular, ref_linear = reference.free_body_motion(t, CYCLE, nu, omega, gravity,
+                                                             vacuum, chord)
+        np.testing.assert_allclose(angular, ref_angular[0], rtol=0,
+                                   atol=1e-9 * np.abs(ref_angular).max())
+        # (M2) is solved without gravity: its acceleration is the reference's less g
+        np.testing.assert_allclose(np.add(relative, gravity), ref_linear[0], rtol=0,
+                                   atol=1e-9 * np.abs(ref_linear).max())

@@ -91,8 +91,11 @@ def wing_moments(chord, length, points=64):
             "damping_moment": moment(4, 0)}
 
 
-def _part(side, rz, ry, dphi, ddphi, dpsi, ddpsi, hinge, part, membrane):
-    """Force and torque (n, 3) of one moving part on the body, from the matrix derivatives."""
+def _part_motion(side, rz, ry, dphi, ddphi, dpsi, ddpsi, hinge, part, membrane):
+    """One moving part relative to the body, from the rotation matrices and their
+    derivatives: its centre from the centre of mass, that centre's velocity and acceleration,
+    its angular velocity and that velocity's rate, and its inertia about its centre, body
+    frame (n, 3) and (n, 3, 3)."""
     base = np.array([[0.0, side, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])  # span, chord, normal
     rho = np.asarray(part.centre) @ base
     inertia = base.T @ local_inertia(part.inertia) @ base
@@ -104,6 +107,7 @@ def _part(side, rz, ry, dphi, ddphi, dpsi, ddpsi, hinge, part, membrane):
     p_phiphi = rz @ _KZ @ _KZ @ ry @ rho
     p_phipsi = -side * rz @ _KZ @ ry_ky @ rho
     p_psipsi = rz @ ry_ky @ _KY @ rho
+    velocity = p_phi * dphi[:, None] + p_psi * dpsi[:, None]
     a = (p_phiphi * dphi[:, None] ** 2 + 2 * p_phipsi * (dphi * dpsi)[:, None]
          + p_psipsi * dpsi[:, None] ** 2 + p_phi * ddphi[:, None] + p_psi * ddpsi[:, None])
     a_mat = np.swapaxes(ry, -1, -2) @ _KZ @ ry                 # R_yᵀ K_z R_y
@@ -112,11 +116,20 @@ def _part(side, rz, ry, dphi, ddphi, dpsi, ddpsi, hinge, part, membrane):
               - side * (dphi * dpsi)[:, None, None] * (a_mat @ _KY - _KY @ a_mat))
     w = np.stack([w_hat[:, 2, 1], w_hat[:, 0, 2], w_hat[:, 1, 0]], -1)     # part axes
     dw = np.stack([dw_hat[:, 2, 1], dw_hat[:, 0, 2], dw_hat[:, 1, 0]], -1)
-    h_dot = dw @ inertia.T + np.cross(w, w @ inertia.T)
     rot = rz @ ry
     position = hinge + (rot @ rho)
+    return (position, velocity, a, np.einsum("nij,nj->ni", rot, w),
+            np.einsum("nij,nj->ni", rot, dw), rot @ inertia @ np.swapaxes(rot, -1, -2))
+
+
+def _part(side, rz, ry, dphi, ddphi, dpsi, ddpsi, hinge, part, membrane):
+    """Force and torque (n, 3) of one moving part on a body held still."""
+    position, _, a, w, dw, inertia = _part_motion(side, rz, ry, dphi, ddphi, dpsi, ddpsi,
+                                                  hinge, part, membrane)
+    h_dot = np.einsum("nij,nj->ni", inertia, dw) + np.cross(
+        w, np.einsum("nij,nj->ni", inertia, w))
     force = -part.mass * a
-    torque = np.cross(position, force) - np.einsum("nij,nj->ni", rot, h_dot)
+    torque = np.cross(position, force) - h_dot
     return force, torque
 
 
@@ -187,3 +200,56 @@ def reference_wrench(t, cycle, nu, omega, table, chord, stations=32):
         f, m = _wing(side, kin, hinge, nu, omega, table, chord, stations)
         total += np.hstack([f, m])
     return total
+
+
+def free_body_motion(t, cycle, nu, omega, gravity, table, chord, stations=32):
+    """The body's angular acceleration ω̇ and the inertial acceleration of its centre of mass
+    at rest (body frame, (n, 3) each) at the times ``t`` of the wingbeat ``cycle``, the body
+    moving at ``nu``, ``omega`` and feeling ``gravity`` (3,: g in body axes), by Newton and
+    Euler for the torso and each moving part: Σ m_k a_k = F, Σ (ρ_k × m_k a_k + I_k α_k +
+    w_k × I_k w_k) = M about that point, with a_k = a + ω̇ × ρ_k + ω × (ω × ρ_k) + 2 ω × ρ̇_k
+    + ρ̈_k and α_k = ω̇ + Ω̇_k + ω × Ω_k, solved for (ω̇, a); F and M the air's on the wings
+    and gravity on every part."""
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    n = len(t)
+    nu, omega, g = (np.asarray(v, dtype=float) for v in (nu, omega, gravity))
+    still = table.model_copy(update={"wing_inertia": False})
+    air = reference_wrench(t, cycle, nu, omega, still, chord, stations)
+    com = np.asarray(table.centre_of_mass, dtype=float)
+    torso = table.torso
+    bodies = [(torso.mass, np.broadcast_to(np.asarray(torso.centre) - com, (n, 3)),
+               np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)),
+               np.broadcast_to(local_inertia(torso.inertia), (n, 3, 3)))]
+    for side, base in ((-1.0, C_LEFT), (1.0, C_RIGHT)):
+        p = [cycle[base + k] for k in (W_AMPLITUDE, W_BIAS, W_FRACTION, W_PITCH, W_SHARPNESS,
+                                      W_PHASE)]
+        phi, dphi, ddphi, psi, dpsi, ddpsi = angles(t - cycle[C_START], cycle[C_FREQUENCY], *p)
+        hinge = np.asarray(table.wing.hinge, dtype=float) * [1.0, side, 1.0] - com
+        for part, membrane in ((table.leading_edge, False), (table.membrane, True)):
+            bodies.append((part.mass, *_part_motion(side, _rz(-side * phi), _ry(psi), dphi,
+                                                    ddphi, dpsi, ddpsi, hinge, part,
+                                                    membrane)))
+
+    def skew(v):
+        z = np.zeros(len(v))
+        return np.stack([np.stack([z, -v[:, 2], v[:, 1]], -1),
+                         np.stack([v[:, 2], z, -v[:, 0]], -1),
+                         np.stack([-v[:, 1], v[:, 0], z], -1)], -2)
+
+    a_mat = np.zeros((n, 6, 6))
+    rhs = np.concatenate([air[:, 3:6], air[:, 0:3]], axis=1)      # moment, then force
+    w = np.broadcast_to(omega, (n, 3))
+    for mass, rho, rho_dot, rho_ddot, rate, rate_dot, inertia in bodies:
+        k = skew(rho)
+        c = (np.cross(w, np.cross(w, rho)) + 2 * np.cross(w, rho_dot) + rho_ddot)
+        spin = w + rate
+        a_mat[:, 0:3, 0:3] += inertia - mass * k @ k                 # ω̇ in the moment
+        a_mat[:, 0:3, 3:6] += mass * k                               # a in the moment
+        a_mat[:, 3:6, 0:3] -= mass * k                               # ω̇ in the force
+        a_mat[:, 3:6, 3:6] += mass * np.eye(3)                       # a in the force
+        rhs[:, 0:3] += np.cross(rho, mass * (g - c)) - np.einsum(
+            "nij,nj->ni", inertia, rate_dot + np.cross(w, rate)) - np.cross(
+            spin, np.einsum("nij,nj->ni", inertia, spin))
+        rhs[:, 3:6] += mass * (g - c)
+    z = np.linalg.solve(a_mat, rhs[..., None])[..., 0]
+    return z[:, 0:3], z[:, 3:6]
