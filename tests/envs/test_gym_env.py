@@ -130,6 +130,9 @@ def test_bad_arguments_are_refused_with_a_clear_message():
         FwmavEnv("track", scenario="paper-model-based")
     with pytest.raises(ConfigError, match="whole number of sample periods"):
         FwmavEnv("hover", duration=0.0105)
+    # what simulate would not allocate either (3e5 s of sensor noise at 1 kHz: 26.8 GiB)
+    with pytest.raises(ConfigError, match="would need about 26.8 GiB"):
+        FwmavEnv("hover", duration=3e5)
     with pytest.raises(ConfigError, match="did you mean 'vehicle.mass'"):
         FwmavEnv("hover", randomize={"vehicle.mas": {"uniform": [0.01, 0.02]}})
 

@@ -91,6 +91,13 @@ class FwmavEnv(gymnasium.Env):
             raise ConfigError(f"duration must be a positive whole number of sample periods "
                               f"({self.period:g} s), got {duration!r}")
         self.n_steps = int(round(steps))
+        from ..simulation import MAX_RUN_BYTES
+        need = 8.0 * (self.n_steps + 1) * 12        # the episode's sensor noise, drawn at reset
+        if need > MAX_RUN_BYTES:
+            raise ConfigError(f"an episode of {self.duration:g} s at {base.sample_rate:g} Hz "
+                              f"would need about {need / 1024 ** 3:.3g} GiB for its sensor "
+                              f"noise, more than the {MAX_RUN_BYTES / 1024 ** 3:g} GiB a run may "
+                              f"take: give a shorter duration")
         self.rtol = base.rtol if rtol is None else rtol
         if not (_number(self.rtol) and 1e-13 <= self.rtol < 1):
             raise ConfigError(f"rtol must be in [1e-13, 1), got {rtol!r}")
