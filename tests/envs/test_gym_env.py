@@ -137,6 +137,13 @@ def test_bad_arguments_are_refused_with_a_clear_message():
         FwmavEnv("hover", randomize={"vehicle.mas": {"uniform": [0.01, 0.02]}})
 
 
+def test_reset_refuses_options_it_would_ignore():
+    env = FwmavEnv("hover", duration=SHORT)
+    with pytest.raises(ConfigError, match=r"reset takes no options \(got \['mass'\]\)"):
+        env.reset(seed=0, options={"mass": 0.02})
+    env.reset(seed=0, options={})               # nothing asked, nothing refused
+
+
 def test_a_malformed_or_non_finite_action_is_refused_and_the_episode_goes_on():
     env = FwmavEnv("hover", duration=SHORT)
     env.reset(seed=0)

@@ -114,7 +114,12 @@ class FwmavEnv(gymnasium.Env):
 
     def reset(self, *, seed=None, options=None):
         """Draw the episode's fields and sensor noise from ``np_random``, build its loop and
-        return the first measurement; ``info`` holds the true state and the drawn fields."""
+        return the first measurement; ``info`` holds the true state and the drawn fields.
+        There are no ``options``: an episode's fields are drawn as the environment was made
+        (``randomize``)."""
+        if options:
+            raise ConfigError(f"reset takes no options (got {sorted(map(str, options))}): "
+                              f"an episode's fields are drawn by the environment's randomize")
         super().reset(seed=seed)
         self.scenario, vehicle, run, drawn = self.source.draw(self.np_random)
         from ..simulation import sampled_parameters
