@@ -131,6 +131,7 @@ def test_the_motor_drive_writes_the_settled_wingbeats_and_the_motion_of_each_win
     ([*MOTOR, "--settle", "-1"], "--settle: must be at least 0"),
     ([*MOTOR, "--settle", "10001"], "--settle: must be at most 10000"),
     ([*MOTOR, "--voltage", "0"], "--voltage: must be positive"),
+    ([*MOTOR, "--frequency", "0.1"], "too long for the rotation's stops, which ring at 779 Hz"),
     ([*ARGS, "--drive", "piezo"], "invalid choice: 'piezo'"),
 ])
 def test_an_option_of_the_other_drive_or_a_bad_motor_option_ends_with_exit_2(

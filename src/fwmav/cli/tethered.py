@@ -188,10 +188,25 @@ def _write_csv(path, header, rows):
 
 
 def _check_motor(vehicle, args):
-    """ConfigError if the vehicle has no actuator or ``--voltage-differential`` leaves a wing
-    without its cosine drive."""
-    from ..vehicle.flapping.dynamics import pack_actuator
-    pack_actuator(vehicle)
+    """ConfigError if the vehicle has no actuator, ``--voltage-differential`` leaves a wing
+    without its cosine drive, or the wingbeat is too slow for the fixed Runge–Kutta steps to
+    follow the rotation's stops."""
+    import numpy as np
+
+    from ..vehicle.flapping.dynamics import A_STOP_K, pack_actuator
+    from ..vehicle.flapping.layout import pack_geometry
+    from ..vehicle.flapping.multibody import assemble
+    act = pack_actuator(vehicle)
+    frequency = vehicle.flapping.wingbeat_frequency if args.frequency is None else args.frequency
+    m_sys, h = np.empty((10, 10)), np.empty(10)
+    assemble(np.zeros(3), np.zeros(8), pack_geometry(vehicle), m_sys, h)
+    ring = math.sqrt(act[A_STOP_K] / m_sys[7, 7])          # rad/s, the wing on its stop
+    lowest = ring / (2.0 * MOTOR_STEPS)                 # RK4 wants h ω below about 2.8
+    if frequency < lowest:
+        raise ConfigError(f"--frequency {frequency:g}: a wingbeat's {MOTOR_STEPS} Runge-Kutta "
+                          f"steps are {1 / (frequency * MOTOR_STEPS):.3g} s each, too long for "
+                          f"the rotation's stops, which ring at {ring / (2 * math.pi):.0f} Hz; "
+                          f"give at least {lowest:.2g} Hz")
     if args.voltage - 0.5 * abs(args.voltage_differential) <= 0:
         raise ConfigError(f"--voltage-differential {args.voltage_differential:g} leaves one "
                           f"wing with no drive (its amplitude is voltage - "
