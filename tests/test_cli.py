@@ -275,3 +275,14 @@ def test_simulate_bad_param_ends_with_one_message(tmp_path, capsys, param, messa
     assert main(["simulate", "realistic-pd", "--param", param, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("command", [["simulate", "paper-pd"], ["reproduce"],
+                                     ["sweep", "spec.toml"],
+                                     ["tethered", "flapping-hummingbird", "--amplitude", "120"]])
+def test_an_empty_output_name_is_refused_with_one_line_and_exit_2(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([*command, "--out", ""])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("fwmav: error: argument --out: give a directory")

@@ -49,7 +49,10 @@ def _foreign(directory):
 
 def check_target(path):
     """Check that ``path`` may receive a run (see :func:`_check_target`); a path the
-    system cannot even look at (a name too long, a loop of links) is a ConfigError too."""
+    system cannot even look at (a name too long, a loop of links), or no name at all, is a
+    ConfigError too."""
+    if not str(path).strip():
+        raise ConfigError("output: give a directory to write the run into (got an empty name)")
     try:
         return _check_target(path)
     except OSError as exc:

@@ -61,6 +61,13 @@ def _positive_finite(text):
     return value
 
 
+def directory_name(text):
+    """An output directory's name: not empty."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("give a directory to write into (got an empty name)")
+    return text
+
+
 def whole_number(minimum, maximum=None):
     """An argparse type: a whole number of at least ``minimum`` (and at most ``maximum``)."""
     def parse(text):
@@ -120,7 +127,7 @@ def build_parser():
                              "--param model_error.mass_scale=1.1 (repeatable; VALUE is TOML)")
     p = sub.add_parser("simulate", parents=[common, params], help="run one scenario")
     p.add_argument("scenario", help="shipped scenario name or path to a scenario TOML file")
-    p.add_argument("--out", default=None,
+    p.add_argument("--out", default=None, type=directory_name,
                    help="output directory, replaced whole (default: "
                         "out/simulate/SCENARIO-VEHICLE)")
     p.set_defaults(func=cmd_simulate)
@@ -129,7 +136,7 @@ def build_parser():
     p.add_argument("--set", choices=("paper", "realistic"), default="paper",
                    help="the paper's scenarios (default) or the realistic-* ones, drawn as "
                         "the paper's figures of the same kind")
-    p.add_argument("--out", default=None,
+    p.add_argument("--out", default=None, type=directory_name,
                    help="output directory, replaced whole (default: out/reproduce/SET-VEHICLE)")
     p.add_argument("--jobs", type=_positive_int, default=min(2, os.cpu_count() or 1),
                    help="scenarios simulated in parallel (default: 2)")
@@ -146,7 +153,8 @@ def build_parser():
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        epilog=SWEEP_EPILOG)
     p.add_argument("spec", help="sweep specification TOML file")
-    p.add_argument("--out", default="sweep-out", help="output directory (default: sweep-out)")
+    p.add_argument("--out", default="sweep-out", type=directory_name,
+                   help="output directory (default: sweep-out)")
     p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
                    help="local worker processes, at least 1 (default: 2)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",

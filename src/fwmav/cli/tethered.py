@@ -133,8 +133,9 @@ def add_parser(sub, whole_number):
     p.add_argument("--cycles", type=whole_number(1, MAX_CYCLES), default=10, metavar="N",
                    help=f"wingbeats written (default 10, at most {MAX_CYCLES}; with --drive "
                         f"motor, after the --settle ones)")
-    p.add_argument("--out", required=True, metavar="DIR", help="output directory, replaced "
-                                                              "whole")
+    from . import directory_name
+    p.add_argument("--out", required=True, metavar="DIR", type=directory_name,
+                   help="output directory, replaced whole")
     p.set_defaults(func=cmd_tethered)
     return p
 
