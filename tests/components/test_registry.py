@@ -49,6 +49,7 @@ def test_a_minimal_user_controller_loads(tmp_path):
 
 @pytest.mark.parametrize("controller, source, gains, message", [
     ("nothere.py:P", GOOD, "Kp = 1.0", "does not exist"),
+    ("folder.py:P", GOOD, "Kp = 1.0", "folder.py is a directory, not a Python file"),
     ("ctrl.py:Q", GOOD, "Kp = 1.0", "has no class 'Q'"),
     ("ctrl.py:Gains", GOOD, "Kp = 1.0", "not a subclass"),
     ("ctrl.py:P", GOOD.replace("ref, Kp)", "ref, K)"), "Kp = 1.0", "must take"),
@@ -60,6 +61,7 @@ def test_a_minimal_user_controller_loads(tmp_path):
 ])
 def test_bad_controller_references_are_refused_with_one_message(tmp_path, controller, source,
                                                                 gains, message):
+    (tmp_path / "folder.py").mkdir()
     path = scenario_with(tmp_path, controller, source, gains)
     with pytest.raises(ConfigError, match=message):
         load_scenario(path)

@@ -94,7 +94,9 @@ def import_file(name, path):
 
 def _module_from_file(path):
     if not path.is_file():
-        raise ConfigError(f"component file {path} does not exist")
+        what = ("is a directory, not a Python file" if path.is_dir()
+                else "is not a regular file" if path.exists() else "does not exist")
+        raise ConfigError(f"component file {path} {what}")
     digest = hashlib.sha256(str(path).encode()).hexdigest()[:12]
     try:
         return import_file(f"fwmav_user_{path.stem.replace('-', '_')}_{digest}", path)
