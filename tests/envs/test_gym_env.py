@@ -135,6 +135,8 @@ def test_bad_arguments_are_refused_with_a_clear_message():
         FwmavEnv("hover", duration=3e5)
     with pytest.raises(ConfigError, match="did you mean 'vehicle.mass'"):
         FwmavEnv("hover", randomize={"vehicle.mas": {"uniform": [0.01, 0.02]}})
+    with pytest.raises(ConfigError, match="'vehicle.mass': neither a TOML file nor a mapping"):
+        FwmavEnv("hover", randomize="vehicle.mass")
 
 
 def test_reset_refuses_options_it_would_ignore():

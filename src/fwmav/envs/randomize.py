@@ -31,6 +31,10 @@ def distributions(randomize, scenario_path, defaults=None):
     source = "randomize"
     if isinstance(randomize, (str, os.PathLike)):
         source = str(randomize)
+        if not Path(randomize).exists() and not source.endswith(".toml"):
+            raise ConfigError(f"randomize {source!r}: neither a TOML file nor a mapping; give "
+                              f"{{{source!r}: {{\"uniform\": [low, high]}}}} to draw a field, or the "
+                              f"path of a file of [parameters.\"<field>\"] tables")
         data = read_toml(Path(randomize))
         unknown = sorted(set(data) - {"parameters", "sweep"})
         if unknown:
