@@ -148,3 +148,18 @@ def test_a_damaged_generated_module_is_rewritten(tmp_path, monkeypatch):
             del sys.modules[name]
         sys.modules.update(saved)
 
+
+
+def test_a_run_says_which_user_code_it_runs_and_records_its_digest(tmp_path, capsys):
+    import hashlib
+    import json
+    path = scenario_with(tmp_path, "ctrl.py:P")
+    out = tmp_path / "out"
+    main(["simulate", str(path), "--duration", "0.01", "--out", str(out)])
+    code = tmp_path / "ctrl.py"
+    digest = hashlib.sha256(code.read_bytes()).hexdigest()
+    assert f"runs user code {code} (sha256 {digest[:16]}" in capsys.readouterr().out
+    recorded = json.loads((out / "run.json").read_text())["scenarios"][0]["components"]
+    assert recorded["attitude"]["file"] == str(code)
+    assert recorded["attitude"]["sha256"] == digest
+    assert "file" not in recorded["position"]                 # a built-in

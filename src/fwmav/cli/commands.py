@@ -129,8 +129,11 @@ def _out(args, *parts):
 def cmd_simulate(args):
     from ..analysis.metrics import default_window, metrics_rows, write_metrics
     from ..output import run_directory
+    from ..closed_loop.build import user_files
     [scenario], vehicle, parameters = _prepare([args.scenario], args)
     out = _out(args, "simulate", _run_name(scenario.name, scenario.overrides, vehicle.name))
+    for path, digest in user_files(scenario):
+        print(f"runs user code {path} (sha256 {digest[:16]}…)")
     _warn_if_unstable(scenario, vehicle)
     t0 = time.perf_counter()
     result = _simulate_with_progress(scenario, vehicle, args.rtol)

@@ -99,14 +99,43 @@ def _components(scenario):
 def component_values(scenario, vehicle):
     """``{kind: {"component": reference, "parameters": {name: value}}}`` of each component
     of ``scenario`` on ``vehicle``: what its compiled law receives (gains designed in its
-    ``values()`` included), as plain lists for ``run.json``."""
+    ``values()`` included), as plain lists for ``run.json``; a user's component also with the
+    file of its code and that file's SHA-256 (:func:`user_code`)."""
     out = {}
     for kind, reference, component, table in _components(scenario):
         values = component.values(table, component_context(scenario, vehicle, kind))
         out[kind] = {"component": reference,
                      "parameters": {n: np.asarray(values[n], dtype=float).tolist()
                                     for n in component.parameters}}
+        code = user_code(kind, reference, component)
+        if code is not None:
+            out[kind]["file"], out[kind]["sha256"] = code
     return out
+
+
+def user_code(kind, reference, component):
+    """``(file, sha256 of its content)`` of a user's component (not a built-in), or None:
+    the code a scenario that names it runs."""
+    import hashlib
+    import inspect
+    from pathlib import Path
+    from ..components.registry import BUILT_IN
+    if reference in BUILT_IN[kind]:
+        return None
+    source = inspect.getsourcefile(component)
+    if source is None:
+        return None
+    return source, hashlib.sha256(Path(source).read_bytes()).hexdigest()
+
+
+def user_files(scenario):
+    """``[(file, sha256)]`` of the user's code the components of ``scenario`` run, each once."""
+    seen = {}
+    for kind, reference, component, _ in _components(scenario):
+        code = user_code(kind, reference, component)
+        if code is not None:
+            seen.setdefault(code[0], code)
+    return list(seen.values())
 
 
 def _blocks(scenario, vehicle, n_gusts):
