@@ -5,6 +5,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from fwmav import cache
 
 
@@ -91,3 +93,33 @@ def test_a_flapping_vehicle_s_allocation_is_the_same_computed_or_read_back(tmp_p
     assert read.hover_amplitude == computed.hover_amplitude
     assert np.array_equal(read.sensitivity, computed.sensitivity)
     assert np.array_equal(read.hover_wrench, computed.hover_wrench)
+
+
+PROBE = """
+import numpy as np
+from fwmav.vehicle.kinematics import euler_rate_matrix
+print(repr(euler_rate_matrix(np.array([0.1, 0.2, 0.3]))[1, 2]))
+"""
+
+
+@pytest.mark.parametrize("suffix", [".nbi", ".nbc"])
+def test_an_unreadable_cached_function_is_compiled_again_with_one_warning(tmp_path, suffix):
+    env = {**os.environ, "FWMAV_CACHE_DIR": str(tmp_path)}
+    env.pop("NUMBA_CACHE_DIR", None)
+
+    def probe():
+        done = subprocess.run([sys.executable, "-c", PROBE], env=env, capture_output=True,
+                              text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        return done.stdout.strip(), done.stderr.strip().splitlines()
+
+    value, err = probe()
+    damaged = list(tmp_path.rglob(f"kinematics.euler_rate_matrix-*{suffix}"))
+    assert damaged and not err
+    for path in damaged:                              # truncated, as by a full disk or kill -9
+        path.write_bytes(path.read_bytes()[:20])
+    again, err = probe()
+    assert again == value
+    assert len(err) == 1 and err[0].startswith("fwmav: warning: the cached compiled code of "
+                                               "euler_rate_matrix could not be read")
+    assert probe() == (value, [])                     # healed: read from the cache again

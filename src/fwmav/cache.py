@@ -14,6 +14,7 @@ vehicle's data (a flapping vehicle's identified allocation, :func:`stored`) in
 """
 import functools
 import hashlib
+import importlib.util
 import os
 import shutil
 import sys
@@ -91,9 +92,75 @@ def prune(now=None):
 configured = False
 
 
+#: What unpickling a damaged cache file raises (a truncated or overwritten .nbi or .nbc).
+UNREADABLE = (EOFError, ValueError, TypeError, AttributeError, IndexError, KeyError,
+              ImportError, __import__("pickle").UnpicklingError)
+
+
+def _healing(load_overload):
+    """numba's ``Cache.load_overload`` that takes an unreadable cache entry for a miss: the
+    entry's index is removed (the function is compiled again and saved anew) and one
+    warning line says so."""
+    @functools.wraps(load_overload)
+    def load(self, sig, target_context):
+        try:
+            return load_overload(self, sig, target_context)
+        except UNREADABLE as exc:
+            index = Path(self._cache_file._index_path)
+            try:
+                index.unlink(missing_ok=True)
+            except OSError:
+                pass
+            name = getattr(self._py_func, "__qualname__", self._name)
+            print(f"fwmav: warning: the cached compiled code of {name} could not be read "
+                  f"({type(exc).__name__}); it is compiled again ({index.parent})",
+                  file=sys.stderr)
+            return None
+    load.fwmav_heals = True
+    return load
+
+
+def heal_unreadable_cache():
+    """Make numba take an unreadable cache entry for a miss (:func:`_healing`); applied once
+    numba's caching module is loaded."""
+    from numba.core import caching
+    if not getattr(caching.Cache.load_overload, "fwmav_heals", False):
+        caching.Cache.load_overload = _healing(caching.Cache.load_overload)
+
+
+class _AfterNumbaCaching:
+    """A finder that applies :func:`heal_unreadable_cache` as numba loads its caching module
+    (so that importing fwmav does not import numba)."""
+
+    @staticmethod
+    def find_spec(name, path=None, target=None):
+        if name != "numba.core.caching":
+            return None
+        sys.meta_path.remove(_AfterNumbaCaching)
+        try:
+            spec = importlib.util.find_spec(name)
+        finally:
+            sys.meta_path.insert(0, _AfterNumbaCaching)
+        if spec is None or spec.loader is None:
+            return spec
+        exec_module = spec.loader.exec_module
+
+        def exec_and_heal(module):
+            exec_module(module)
+            if not getattr(module.Cache.load_overload, "fwmav_heals", False):
+                module.Cache.load_overload = _healing(module.Cache.load_overload)
+        spec.loader.exec_module = exec_and_heal
+        return spec
+
+
 def configure_numba():
-    """Point numba's cache at this version's directory, unless the user chose one."""
+    """Point numba's cache at this version's directory, unless the user chose one; and let
+    it recompile what it cannot read there (:func:`heal_unreadable_cache`)."""
     global configured
+    if "numba.core.caching" in sys.modules:
+        heal_unreadable_cache()
+    elif _AfterNumbaCaching not in sys.meta_path:
+        sys.meta_path.insert(0, _AfterNumbaCaching)
     if os.environ.get("NUMBA_CACHE_DIR") and not configured:
         return
     target = str(directory() / "numba")
