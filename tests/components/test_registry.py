@@ -163,3 +163,12 @@ def test_a_run_says_which_user_code_it_runs_and_records_its_digest(tmp_path, cap
     assert recorded["attitude"]["file"] == str(code)
     assert recorded["attitude"]["sha256"] == digest
     assert "file" not in recorded["position"]                 # a built-in
+
+
+def test_a_component_that_calls_sys_exit_fails_the_run_and_writes_nothing(tmp_path, capsys):
+    path = scenario_with(tmp_path, "ctrl.py:P", "import sys\nsys.exit(0)\n")
+    out = tmp_path / "out"
+    assert main(["simulate", str(path), "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "ended by SystemExit(0)" in err[0], err
+    assert not out.exists()

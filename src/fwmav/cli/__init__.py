@@ -186,7 +186,13 @@ def main(argv=None):
     try:
         with handled(final=argv is None):
             args = build_parser().parse_args(argv)
-            return args.func(args)
+            try:
+                return args.func(args)
+            except SystemExit as exc:     # not argparse's: code the command ran called exit
+                print(f"fwmav: error: the run was ended by SystemExit({exc.code!r}), raised by "
+                      f"code it ran (a component calling sys.exit?); nothing of it was "
+                      f"written", file=sys.stderr)
+                return EXIT_RUN_FAILED
     except ConfigError as exc:
         print(f"fwmav: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
