@@ -25,10 +25,15 @@ SETTLED = 5.0       # s: the errors are measured from here to the end
 
 
 def flapping_scenarios():
-    """The shipped scenarios that fly the prescribed flapping wings (the motor-driven wings
-    of ``flapping-motor-hover`` have no averaged counterpart)."""
-    return [name for name in shipped_scenarios()
-            if load_scenario(name).plant_model in dict(PLANTS)]
+    """The shipped scenarios that fly the prescribed flapping wings in closed loop (the
+    motor-driven wings of ``flapping-motor-hover`` have no averaged counterpart, and
+    ``flapping-vacuum`` flies open loop, for less than the settling time)."""
+    out = []
+    for name in shipped_scenarios():
+        scenario = load_scenario(name)
+        if scenario.plant_model in dict(PLANTS) and scenario.duration > SETTLED:
+            out.append(name)
+    return out
 
 
 def errors(run, axis):
