@@ -16,15 +16,14 @@ same declarations give a JSON schema (:func:`json_schema`) for editors and docum
 Models are built on first use (``defer_build``), so importing this package costs little
 more than importing pydantic.
 """
-from .base import (Count, Matrix, NonNegativeVector, Positive, PositiveVector, SPDMatrix, Table,
-                   Vector, matrix, vector)
+from .base import (Count, Matrix, NonNegative, NonNegativeVector, Positive, PositiveVector,
+                   SPDMatrix, Table, Tolerance, Vector, matrix, vector)
 from .fields import (ATTITUDE_CONTROLLERS, scenario_fields, scenario_tables, value_problem,
                      vehicle_fields)
 from .messages import validate
 
-__all__ = ["ATTITUDE_CONTROLLERS", "Count", "Matrix", "NonNegativeVector", "Positive",
-           "PositiveVector", "SPDMatrix",
-           "Table", "Vector", "matrix", "vector", "file_model", "json_schema", "reference_markdown",
+__all__ = ["ATTITUDE_CONTROLLERS", "Count", "Matrix", "NonNegative", "NonNegativeVector",
+           "Positive", "PositiveVector", "SPDMatrix", "Table", "Tolerance", "Vector", "matrix", "vector", "file_model", "json_schema", "reference_markdown",
            "scenario_fields", "scenario_tables", "validate", "value_problem", "vehicle_fields"]
 
 
