@@ -120,10 +120,9 @@ def _healing(load_overload):
     return load
 
 
-def heal_unreadable_cache():
-    """Make numba take an unreadable cache entry for a miss (:func:`_healing`); applied once
-    numba's caching module is loaded."""
-    from numba.core import caching
+def heal_unreadable_cache(caching):
+    """Make numba's caching module ``caching`` take an unreadable cache entry for a miss
+    (:func:`_healing`), once."""
     if not getattr(caching.Cache.load_overload, "fwmav_heals", False):
         caching.Cache.load_overload = _healing(caching.Cache.load_overload)
 
@@ -147,8 +146,7 @@ class _AfterNumbaCaching:
 
         def exec_and_heal(module):
             exec_module(module)
-            if not getattr(module.Cache.load_overload, "fwmav_heals", False):
-                module.Cache.load_overload = _healing(module.Cache.load_overload)
+            heal_unreadable_cache(module)
         spec.loader.exec_module = exec_and_heal
         return spec
 
@@ -158,7 +156,7 @@ def configure_numba():
     it recompile what it cannot read there (:func:`heal_unreadable_cache`)."""
     global configured
     if "numba.core.caching" in sys.modules:
-        heal_unreadable_cache()
+        heal_unreadable_cache(sys.modules["numba.core.caching"])
     elif _AfterNumbaCaching not in sys.meta_path:
         sys.meta_path.insert(0, _AfterNumbaCaching)
     if os.environ.get("NUMBA_CACHE_DIR") and not configured:

@@ -161,28 +161,33 @@ def _gusts(scenario):
             if np.any(extra.gust_std > 0) else None)
 
 
+def _scratch_at(plant, block, name):
+    """Where the plant's scratch ``name`` starts in the scratch of a run, or None if it
+    declares none."""
+    from ..components.base import block_plan
+    slot = next((s for s in block_plan(plant)[0] if s.role == "scratch" and s.name == name),
+                None)
+    return None if slot is None else int(block.header[slot.slot])
+
+
 def plant_outputs(plant, block):
     """(offset in the scratch, count) of the outputs ``plant`` records (``Plant.outputs``,
     written into its scratch ``outputs``), or (0, 0)."""
-    from ..components.base import block_plan
     names = getattr(plant, "outputs", ())
     if not names:
         return 0, 0
-    slot = next((s for s in block_plan(plant)[0] if s.role == "scratch" and s.name == "outputs"),
-                None)
-    if slot is None or plant.scratch["outputs"].shape != len(names):
+    at = _scratch_at(plant, block, "outputs")
+    if at is None or plant.scratch["outputs"].shape != len(names):
         raise ConfigError(f"{plant.__name__} declares outputs {[n for n, _ in names]} but no "
                           f"scratch 'outputs' of {len(names)} floats to write them into")
-    return int(block.header[slot.slot]), len(names)
+    return at, len(names)
 
 
 def plant_break(plant, block):
     """(offset in the scratch, 1) of the plant's scratch ``next_break``, where its ``update``
     writes the next instant its right-hand side jumps; (0, 0) if it declares none."""
-    from ..components.base import block_plan
-    slot = next((s for s in block_plan(plant)[0]
-                 if s.role == "scratch" and s.name == "next_break"), None)
-    return (0, 0) if slot is None else (int(block.header[slot.slot]), 1)
+    at = _scratch_at(plant, block, "next_break")
+    return (0, 0) if at is None else (at, 1)
 
 
 def build_run(scenario, vehicle):

@@ -8,7 +8,7 @@ moments of the wing shape are those of Ellington (1984), ``r̂_k^k = ∫ c r^k d
 from typing import Annotated, Literal, Optional
 
 from annotated_types import Ge, Gt, Le, Len
-from pydantic import Field, model_validator
+from pydantic import AfterValidator, Field, model_validator
 
 from .base import NonNegative, Positive, Table, toml_text
 
@@ -17,8 +17,6 @@ RadiusMoments = Annotated[_List, Len(4, 4)]
 ChordMoments = Annotated[_List, Len(3, 3)]
 CubeMoments = Annotated[_List, Len(2, 2)]
 Triple = Annotated[_List, Len(3, 3)]
-#: A 3×3 tensor as a list of three rows, or its diagonal as a list of 3.
-Tensor = Annotated[list, Len(3, 3)]
 Angle = Annotated[float, Gt(0), Le(3.2)]
 Fraction = Annotated[float, Gt(0), Le(1)]
 
@@ -83,6 +81,18 @@ def _tensor_problem(value):
     return None
 
 
+def _tensor(value):
+    problem = _tensor_problem(value)
+    if problem:
+        raise ValueError(problem)
+    return value
+
+
+#: An inertia tensor as three rows, or its principal moments as a list of 3
+#: (:func:`_tensor_problem` says what it must be).
+Tensor = Annotated[list, Len(3, 3), AfterValidator(_tensor)]
+
+
 class MovingPart(Table):
     """A moving part of a wing (its leading-edge spar moves with the stroke; the membrane
     also rotates): one rigid body of the vehicle's tree (:mod:`fwmav.vehicle.flapping.parts`)."""
@@ -94,13 +104,6 @@ class MovingPart(Table):
         description="kg m^2, inertia about the part's centre of mass in its axes [span, chord, "
                     "normal]: three rows, or the principal moments as a list of 3")
 
-    @model_validator(mode="after")
-    def _inertia_is_a_tensor(self):
-        problem = _tensor_problem(self.inertia)
-        if problem:
-            raise ValueError(f"inertia {problem}")
-        return self
-
 
 class Torso(Table):
     """``[vehicle.flapping.torso]``: the body the wings are hinged to, one rigid body of the
@@ -110,13 +113,6 @@ class Torso(Table):
                                        "origin")
     inertia: Tensor = Field(description="kg m^2, its inertia about its centre in body axes: "
                                         "three rows, or the principal moments as a list of 3")
-
-    @model_validator(mode="after")
-    def _inertia_is_a_tensor(self):
-        problem = _tensor_problem(self.inertia)
-        if problem:
-            raise ValueError(f"inertia {problem}")
-        return self
 
 
 class Kinematics(Table):

@@ -129,20 +129,27 @@ def drive_voltage(t, drive, base):
     return drive[base + 1] + drive[base] * math.cos(theta)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _held_rates(t, x, drive, g, act, dx, m_sys, h):
+    """dx/dt of the wings' state ``x`` on a torso held still into ``dx``; returns the air's
+    wrench on the wings (torque about O, force) and the joints' accelerations."""
+    zero = (0.0, 0.0, 0.0)
+    torque, force = wings_load(t, x, drive, zero, zero, g, act, h)
+    fixed_base_motion(x, (h[0], h[1], h[2], h[3]), armature(act), g, m_sys, h)
+    accel = (h[0], h[1], h[2], h[3])
+    for w in range(2):
+        i = 4 * w
+        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = x[i + 1], accel[2 * w], x[i + 3], accel[2 * w + 1]
+    return torque, force, accel
+
+
 @njit(cache=True, error_model="numpy")
 def wings_motion(t, x, drive, g, act, dx, out, m_sys, h):
     """dx/dt of the wings' state ``x`` (8,) on a torso held still into ``dx``, and the
     wrench (torque about O, force) of the air and of the wings' motion on it into ``out``
     (6: force, then torque, as :func:`~.wrench.body_wrench`); ``m_sys`` (10 × 10) and ``h``
     (10) scratch. Returns ``out``."""
-    zero = (0.0, 0.0, 0.0)
-    torque, force = wings_load(t, x, drive, zero, zero, g, act, h)
-    load = (h[0], h[1], h[2], h[3])
-    fixed_base_motion(x, load, armature(act), g, m_sys, h)
-    accel = (h[0], h[1], h[2], h[3])
-    for w in range(2):
-        i = 4 * w
-        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = x[i + 1], accel[2 * w], x[i + 3], accel[2 * w + 1]
+    torque, force, accel = _held_rates(t, x, drive, g, act, dx, m_sys, h)
     if g[G_INERTIAL] != 0.0:
         m, f = fixed_reaction(x, accel, g, m_sys, h)
         torque, force = add(torque, m), add(force, f)
@@ -156,13 +163,7 @@ def wings_motion(t, x, drive, g, act, dx, out, m_sys, h):
 def wings_rhs(t, x, drive, g, act, dx, m_sys, h):
     """dx/dt of the wings' state ``x`` (8,) = (φ, φ̇, ψ, ψ̇) left then right on a torso held
     still; writes ``dx`` (``m_sys`` and ``h`` scratch, as :func:`wings_motion`)."""
-    zero = (0.0, 0.0, 0.0)
-    wings_load(t, x, drive, zero, zero, g, act, h)
-    load = (h[0], h[1], h[2], h[3])
-    fixed_base_motion(x, load, armature(act), g, m_sys, h)
-    for w in range(2):
-        i = 4 * w
-        dx[i], dx[i + 1], dx[i + 2], dx[i + 3] = x[i + 1], h[2 * w], x[i + 3], h[2 * w + 1]
+    _held_rates(t, x, drive, g, act, dx, m_sys, h)
     return dx
 
 

@@ -14,12 +14,13 @@ angles, the air's wrench and the system's centre of mass.
 """
 from numba import njit
 
+from ...components import Param
 from ...linalg3 import add, mtv, mv
 from ..kinematics import euler_rate_matrix_t, rotation_inertial_from_body_t
 from .aerodynamics import wing_aerodynamics
 from .frames import wing_axes
 from .layout import G_MEMBRANE_MASS, G_SPAR_MASS, G_TORSO_MASS
-from .multibody import hinge_of, joint_torques
+from .multibody import SIZE, hinge_of, joint_torques
 
 #: The outputs a flapping plant records at each output instant, with their units.
 OUTPUTS = (("stroke_left", "rad"), ("stroke_right", "rad"), ("rotation_left", "rad"),
@@ -28,6 +29,13 @@ OUTPUTS = (("stroke_left", "rad"), ("stroke_right", "rad"), ("rotation_left", "r
            ("M_aero_x", "N m"), ("M_aero_y", "N m"), ("M_aero_z", "N m"),
            ("com_x", "m"), ("com_y", "m"), ("com_z", "m"))
 OUTPUT_COUNT = len(OUTPUTS)
+#: The scratch a free-flight plant declares besides its wingbeat's: the arrays of (M2), the
+#: recorded outputs and the next reversal (where the loop stops its steps).
+SCRATCH = {"load": Param(SIZE, "the generalised forces of (M2)"),
+           "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
+           "bias": Param(SIZE, "h of (M2), then the solution"),
+           "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)"),
+           "next_break": Param((), "the next reversal, s (where the loop stops its steps)")}
 _J = njit(cache=True, error_model="numpy", inline="always")
 
 
@@ -53,7 +61,8 @@ def air_on_wings(left, right, nu, omega, g, load):
 
 @_J
 def body_state(x, trig):
-    """The velocity ν of O and the rate ω in body axes, and R_IB, of the plant state ``x``."""
+    """The velocity ν = R_IBᵀ ẋ_t of O and the rate ω = T(q_r) q̇_r (1) in body axes, and
+    R_IB, of the plant state ``x``."""
     r_ib = rotation_inertial_from_body_t(trig)
     nu = mtv(r_ib, (x[9], x[10], x[11]))
     omega = mv(euler_rate_matrix_t(trig), (x[3], x[4], x[5]))

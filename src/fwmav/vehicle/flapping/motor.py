@@ -46,11 +46,11 @@ from ...schema import Table
 from ...errors import ConfigError
 from .dynamics import (ACTUATOR_SIZE, D_FREQUENCY, D_LEFT, D_RIGHT, D_START, DRIVE_SIZE,
                        armature, wings_load)
-from .free_flight import (OUTPUT_COUNT, OUTPUTS, add_disturbance, body_state,
+from .free_flight import (OUTPUTS, SCRATCH, add_disturbance, body_state,
                           inertial_acceleration, next_reversal, record_air, record_centre,
                           total_mass)
 from .layout import G_ADDED_MASS, GEOMETRY_SIZE
-from .multibody import SIZE, free_motion
+from .multibody import free_motion
 from .plant import WingbeatPlant, allocated, allocation_values, within_limits
 
 
@@ -156,12 +156,7 @@ class MotorWings(WingbeatPlant):
         "frequency": Param((), "f, the wingbeat frequency", "Hz"),
         "gravity": Param((), "g", "m/s^2"),
     }
-    scratch = {"drive": Param(DRIVE_SIZE, "the drive of the wingbeat in progress"),
-               "load": Param(SIZE, "the generalised forces of (M2)"),
-               "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
-               "bias": Param(SIZE, "h of (M2), then the solution"),
-               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)"),
-               "next_break": Param((), "the next reversal, s (where the loop stops its steps)")}
+    scratch = {"drive": Param(DRIVE_SIZE, "the drive of the wingbeat in progress"), **SCRATCH}
     update = motor_motion
 
     @classmethod

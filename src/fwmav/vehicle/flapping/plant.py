@@ -38,15 +38,13 @@ from pydantic import Field
 
 from ...components import Param, Plant, compiled
 from ...errors import ConfigError
-from ...linalg3 import mtv, mv
 from ...schema import Table
-from ..kinematics import euler_rate_matrix_t, rotation_inertial_from_body_t
-from .free_flight import (OUTPUT_COUNT, OUTPUTS, add_disturbance, air_on_wings, body_state,
+from .free_flight import (OUTPUTS, SCRATCH, add_disturbance, air_on_wings, body_state,
                           inertial_acceleration, next_reversal, record_air, record_centre,
                           total_mass)
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, CYCLE_SIZE, GEOMETRY_SIZE,
                      W_AMPLITUDE, W_BIAS, W_FRACTION, W_PHASE, W_PITCH, W_SHARPNESS)
-from .multibody import SIZE, prescribed_motion
+from .multibody import prescribed_motion
 from .tethered import _NODES, _WEIGHTS, cycle_mean
 from .wrench import air_wrench, cycle_angles
 
@@ -135,14 +133,6 @@ def _wing(cycle, base, amplitude, bias, fraction, rotation):
 
 
 @compiled
-def _body_motion(x, trig):
-    """The body's velocity and rate in body axes: ``R_IBᵀ ẋ_t`` and ``T(q_r) q̇_r`` (1)."""
-    v = (x[9], x[10], x[11])
-    dq = (x[3], x[4], x[5])
-    return mtv(rotation_inertial_from_body_t(trig), v), mv(euler_rate_matrix_t(trig), dq)
-
-
-@compiled
 def flapping_motion(t, x, trig, u, d, geometry, rotation, hover, inverse, limits, gravity,
                     cycle, load, system, bias, outputs, next_break):
     """The body's accelerations (ω̇, q̈_t) with the wings beating the wingbeat that ``u``
@@ -169,7 +159,7 @@ def flapping_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, c
     """The air's instantaneous wrench on the wings beating the wingbeat that ``u`` commands,
     on a body at ``x`` (``(torque, force)``; what :func:`averaged_wrench` averages)."""
     _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
-    nu, omega = _body_motion(x, trig)
+    nu, omega, _ = body_state(x, trig)
     air_wrench(t, cycle, nu, omega, geometry, wrench)
     return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
 
@@ -179,7 +169,7 @@ def averaged_wrench(t, x, trig, u, geometry, rotation, hover, inverse, limits, c
     """The air's wingbeat-mean wrench of that wingbeat at the body's present velocity and
     rate."""
     _wingbeat(t, u, rotation, hover, inverse, limits, cycle)
-    nu, omega = _body_motion(x, trig)
+    nu, omega, _ = body_state(x, trig)
     cycle_mean(cycle, geometry, int(rotation[4]), _NODES, _WEIGHTS, wrench, nu, omega)
     return (wrench[3], wrench[4], wrench[5]), (wrench[0], wrench[1], wrench[2])
 
@@ -276,12 +266,7 @@ class FlappingWings(WingbeatPlant):
                            "kinematic commands (else 0)"),
         "gravity": Param((), "g", "m/s^2"),
     }
-    scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
-               "load": Param(SIZE, "the generalised forces of (M2)"),
-               "system": Param((SIZE, SIZE), "the mass matrix of (M2)"),
-               "bias": Param(SIZE, "h of (M2), then the solution"),
-               "outputs": Param(OUTPUT_COUNT, "the recorded outputs (free_flight.OUTPUTS)"),
-               "next_break": Param((), "the next reversal, s (where the loop stops its steps)")}
+    scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"), **SCRATCH}
     update = flapping_motion
 
     @classmethod

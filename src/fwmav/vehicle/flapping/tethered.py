@@ -20,7 +20,7 @@ from numba import njit
 
 from .layout import (C_FREQUENCY, C_LEFT, C_RIGHT, C_START, W_FRACTION, W_SHARPNESS,
                      cycle_from_commands, flapping_table, pack_geometry)
-from .wrench import air_wrench, body_wrench
+from .wrench import air_wrench, body_wrench, cycle_angles
 
 PANELS = 64
 _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(4)
@@ -156,21 +156,14 @@ def aerodynamic_power(vehicle, cycle, samples=4000):
     on a held body, W, as ``(stroke, rotation)``: −⟨Q_φ φ̇⟩ and −⟨Q_ψ ψ̇⟩ over both wings, the
     air's torques about the hinges on the joints against their rates (midpoint rule over
     ``samples`` instants). Their sum is the aerodynamic power."""
-    from .aerodynamics import wing_aerodynamics
-    from .frames import wing_axes
-    from .multibody import hinge_of, joint_torques
-    from .wrench import cycle_angles
+    from .free_flight import air_on_wings
     geometry = pack_geometry(vehicle)
     f = cycle[C_FREQUENCY]
-    zero = np.zeros(3)
+    zero, load = np.zeros(3), np.empty(10)
     stroke = rotation = 0.0
     for t in cycle[C_START] + (np.arange(samples) + 0.5) / (samples * f):
-        for side, base in ((-1.0, C_LEFT), (1.0, C_RIGHT)):
-            angles = cycle_angles(t, cycle, base)
-            axes = wing_axes(side, angles[0], angles[3])
-            force, torque = wing_aerodynamics(side, angles, axes, hinge_of(side, geometry),
-                                              zero, zero, geometry)
-            q_phi, q_psi = joint_torques(side, axes, force, torque, geometry)
-            stroke -= q_phi * angles[1]
-            rotation -= q_psi * angles[4]
+        left, right = cycle_angles(t, cycle, C_LEFT), cycle_angles(t, cycle, C_RIGHT)
+        air_on_wings(left, right, zero, zero, geometry, load)       # joint torques in 6:10
+        stroke -= load[6] * left[1] + load[8] * right[1]
+        rotation -= load[7] * left[4] + load[9] * right[4]
     return stroke / samples, rotation / samples
