@@ -194,3 +194,44 @@ def test_once_a_whole_command_has_ended_a_late_ctrl_c_cannot_kill_its_shutdown()
             pass
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+STUCK = '''
+import sys
+from numba import njit
+from fwmav.interrupt import handled
+
+@njit
+def stuck(n):
+    s = 0.0
+    k = 0
+    while s >= 0.0 and n > 0:   # never ends for n > 0: a user's law caught in a loop
+        k += 1
+        s = s * 0.5 + (k % 2) * 0.0
+    return s
+
+stuck(0)                    # compiled before the signal (compilation may be interrupted)
+with handled(final=True):
+    print("looping", flush=True)
+    stuck(2)
+'''
+
+
+def test_a_second_ctrl_c_ends_a_compiled_loop_that_never_returns(tmp_path):
+    script = tmp_path / "stuck.py"
+    script.write_text(STUCK)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        assert proc.stdout.readline().strip() == "looping"
+        time.sleep(0.3)
+        os.killpg(proc.pid, signal.SIGINT)      # the first cannot reach Python ...
+        time.sleep(1.0)
+        assert proc.poll() is None
+        os.killpg(proc.pid, signal.SIGINT)      # ... the second ends it by the signal
+        proc.communicate(timeout=10)
+        assert proc.returncode == -signal.SIGINT    # a shell reports 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()

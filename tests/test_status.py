@@ -20,6 +20,7 @@ def test_guard_reasons_are_the_outcomes():
     assert GUARD_BASE + dynamics.PITCH_SINGULAR == Outcome.PITCH_LIMIT
     assert GUARD_BASE + dynamics.BLOW_UP == Outcome.STATE_LIMIT
     assert GUARD_BASE + dynamics.CONTROLLER_DIVERGED == Outcome.CONTROLLER_DIVERGED
+    assert GUARD_BASE + dynamics.LAW_FAILED == Outcome.COMPONENT_ERROR
     assert GUARD_BASE + dynamics.LOST == Outcome.POSITION_ERROR_LIMIT
 
 

@@ -24,7 +24,16 @@ and is not handling it (cleaning up in ``finally`` or ``except``).
 any time: the interrupt is recorded and raised when the call has returned (an
 integration chunk, a fraction of a second), or at once if numba is still compiling the
 function. :func:`uninterrupted` holds it back over a few calls that belong together.
+
+Compiled code that never returns (a user's law stuck in a loop) never lets Python run the
+handler. So a whole command (``handled(final=True)``) asks the system to restore SIGINT's
+default action once a first SIGINT has been delivered (``SA_RESETHAND``, on Linux): the
+first Ctrl-C ends the command cleanly where it can, and a second ends the process at once,
+by the signal (a shell reports status 130), whatever it runs. Every file a command writes
+is renamed into place whole (:mod:`fwmav.output`), so nothing partial is left.
 """
+import ctypes
+import ctypes.util
 import _thread
 import os
 import signal
@@ -139,6 +148,30 @@ class _Handler:
         signal.signal(signal.SIGINT, self.previous if then is None else then)
 
 
+#: ``struct sigaction`` of glibc on Linux: the handler (a pointer), the mask (1024 bits),
+#: then the flags.
+_SA_FLAGS_AT = ctypes.sizeof(ctypes.c_void_p) + 128
+_SA_RESETHAND = 0x80000000
+
+
+def _second_ends_at_once():
+    """Have the system restore SIGINT's default action when one is delivered (Linux; a no-op
+    elsewhere): the next Ctrl-C then ends the process even inside compiled code. True if
+    done."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or None, use_errno=True)
+        action = (ctypes.c_char * 512)()    # larger than any struct sigaction
+        if libc.sigaction(signal.SIGINT, None, action) != 0:
+            return False
+        flags = ctypes.c_int.from_buffer(action, _SA_FLAGS_AT)
+        flags.value |= ctypes.c_int(_SA_RESETHAND).value
+        return libc.sigaction(signal.SIGINT, action, None) == 0
+    except (OSError, AttributeError, ValueError):
+        return False
+
+
 def _installable():
     return (threading.current_thread() is threading.main_thread()
             and callable(signal.getsignal(signal.SIGINT)))
@@ -150,7 +183,8 @@ def handled(final=False):
 
     Does nothing outside the main thread (Python runs signal handlers there only) or
     when SIGINT is not handled by a Python function (ignored, or the default action).
-    ``final=True`` (a whole command): once the block has ended, SIGINT is ignored, so
+    ``final=True`` (a whole command): a second Ctrl-C ends the process at once, by the
+    signal (:func:`_second_ends_at_once`); once the block has ended, SIGINT is ignored, so
     that a late Ctrl-C cannot kill the interpreter by signal while it reports and shuts
     down; the command's outcome is decided by then.
     """
@@ -159,6 +193,8 @@ def handled(final=False):
         return
     handler = _Handler(signal.getsignal(signal.SIGINT))
     signal.signal(signal.SIGINT, handler)
+    if final:
+        _second_ends_at_once()
     try:
         yield
     finally:

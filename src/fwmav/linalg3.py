@@ -166,3 +166,18 @@ def skew(v):
 def cross(a, b):
     """``a × b`` of 3-vectors."""
     return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def finite3(a):
+    """True if the three entries of ``a`` are finite (neither NaN nor infinite)."""
+    return np.isfinite(a[0]) and np.isfinite(a[1]) and np.isfinite(a[2])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def all_finite(v):
+    """True if every entry of the 1-D array ``v`` is finite."""
+    for i in range(v.size):
+        if not np.isfinite(v[i]):
+            return False
+    return True

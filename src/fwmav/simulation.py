@@ -11,7 +11,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .closed_loop import dynamics
+from .analysis import lost as lost_vehicle
+from .closed_loop import dynamics, faults
 from .closed_loop.build import (STATE_LIMIT, Run, build_run, component_context,  # noqa: F401
                                 python_controllers, state_count)
 from .closed_loop.layout import (DQ, DQT, P_DISTURBANCE, P_GUSTS, P_HOLD_EVERY,
@@ -22,7 +23,7 @@ from .components.registry import load
 from .disturbances import smooth_omega_max, taylor_span
 from .engine import radau as engine
 from .engine.result import SIGNAL_NAMES, SimulationResult
-from .errors import ConfigError
+from .errors import ComponentError, ConfigError
 from .interrupt import compiled_code
 from .closed_loop.control import SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS
 from .scenarios.model import Scenario, load_scenario
@@ -202,18 +203,25 @@ def simulate_sampled(run, rtol, callback=None):
     delay = int(round(sc.sensors.delay * sc.sample_rate))
     atol = absolute_tolerance(run, rtol)
     p = sampled_parameters(run)
+    faults.clear(p)
     loop, noise = run.loop, measurement_noise(sc, n_samples + 1)
     python = python_controllers(sc, p)
+    failed = None
     with compiled_code():
         from .closed_loop import sampled   # not loaded for continuous runs
         args = (loop.control(), loop.sense(), loop.plant(), loop.held_rhs(), dynamics.guard,
                 run.x0, p, 1.0 / sc.sample_rate, n_samples, per_output, noise, delay,
                 run.controller_end, rtol, atol, MAX_STEPS)
-        states, signals, status, t_stop, stats = (
-            sampled.run_sampled_python(python, *args) if python else sampled.run_sampled(*args))
+        try:
+            states, signals, status, t_stop, stats = (
+                sampled.run_sampled_python(python, *args) if python
+                else sampled.run_sampled(*args))
+        except ComponentError as exc:       # a plain-Python law failed: what ran is kept
+            (states, signals, t_stop, stats), failed = exc.partial, exc
+            status = Outcome.COMPONENT_ERROR
     if callback is not None:
         callback(t_stop)
-    return record(run, states, status, t_stop, stats, signals)
+    return record(run, states, status, t_stop, stats, signals, p=p, failed=failed)
 
 
 def sampled_parameters(run):
@@ -259,6 +267,7 @@ def integrate_run(run, rtol, callback=None):
     stats = np.zeros(4, dtype=np.int64)
     status, t_stop = engine.SUCCESS, run.t[0]
     rhs = run.loop.rhs()
+    faults.clear(run.p)
     for start in range(0, run.t.size - 1, CHUNK):
         t_chunk = run.t[start:start + CHUNK + 1]
         with compiled_code():
@@ -281,10 +290,16 @@ def failure_message(status, t_stop):
     why = describe(status)
     if status == Outcome.STATE_LIMIT:
         why += f" ({STATE_LIMIT:g})"
-    return f"diverged at t = {t_stop:.6g} s: {why}"
+    verb = "lost" if status == Outcome.POSITION_ERROR_LIMIT else "diverged"
+    return f"{verb} at t = {t_stop:.6g} s: {why}"
 
 
-def record(run, states, status, t_stop, stats, signals=None):
+#: The ways a run fails that a non-finite output of a component can cause.
+_DIVERGED = (Outcome.NON_FINITE, Outcome.STEP_TOO_SMALL, Outcome.TOO_MANY_STEPS,
+             Outcome.SINGULAR, Outcome.STATE_LIMIT, Outcome.PITCH_LIMIT)
+
+
+def record(run, states, status, t_stop, stats, signals=None, p=None, failed=None):
     """Turn integrated states into a :class:`SimulationResult` with the named signals:
     the plant's, the references, errors, inputs, disturbances and estimates, then every
     component's states under their names (``attitude.observer[0]``, ``plant.wrench[5]``).
@@ -294,7 +309,33 @@ def record(run, states, status, t_stop, stats, signals=None):
     continuous-time loop (:func:`fwmav.closed_loop.dynamics.signals`). The references are
     the ones the controllers tracked: (78)–(79), or the attitude that a position controller
     steering the thrust commanded.
+
+    ``p``: the parameters the run ran with (default ``run.p``), where the loop recorded a
+    law's failure (:mod:`.closed_loop.faults`); ``failed``: the
+    :class:`~fwmav.errors.ComponentError` of a plain-Python law. Either makes the outcome
+    ``component_error`` (or ``non_finite`` for an output that was not finite), with a
+    message that names the component; so does a run that diverged after an output was
+    found not finite at an integrator's trial state. A run whose recorded attitude error exceeds the
+    scenario's ``attitude_error_limit`` is ``attitude_error_limit``; a flapping vehicle
+    whose stroke stayed beyond its limit has a warning as the second line of its message
+    (:mod:`fwmav.analysis.lost`).
     """
+    p = run.p if p is None else p
+    fault = faults.failure(run, p)
+    message = None
+    if failed is not None:
+        status = Outcome.COMPONENT_ERROR
+        message = (f"stopped at t = {failed.time:.6g} s: {failed.what}"
+                   + (f"\n{failed.frames}" if failed.frames else ""))
+    elif fault is not None:
+        status, t_fault, why = fault
+        message = f"stopped at t = {t_fault:.6g} s: {why}"
+    elif status in _DIVERGED and faults.suspect(run, p) is not None:
+        # an output the integrator's trial states found not finite, and then the run failed
+        t_noted, why = faults.suspect(run, p)
+        message = (f"stopped at t = {t_stop:.6g} s: {why} at t = {t_noted:.6g} s, and then "
+                   f"{describe(status)}")
+        status = Outcome.NON_FINITE
     if signals is None:
         with compiled_code():
             signals = dynamics.signals(run.loop.evaluate(), run.t, states, run.p)
@@ -319,9 +360,19 @@ def record(run, states, status, t_stop, stats, signals=None):
     # every other integrated state, by the name its component declares it under
     for j, name in enumerate(run.state_names[PLANT_SIZE:], start=PLANT_SIZE):
         sig[name] = states[:, j]
+    message = message or failure_message(status, t_stop)
+    lost = lost_vehicle.attitude_lost(run.t, sig, run.scenario.attitude_error_limit)
+    if status == Outcome.OK and lost:
+        status = Outcome.ATTITUDE_ERROR_LIMIT
+        message = (f"lost at t = {lost[0]:.6g} s: the attitude error reached {lost[1]:.3g} "
+                   f"rad, beyond the scenario's attitude_error_limit of "
+                   f"{run.scenario.attitude_error_limit:g} rad")
+    warning = lost_vehicle.stroke_warning(run.t, sig, run.vehicle.flapping)
+    if warning:
+        message += "\n" + warning
     return SimulationResult(
         scenario=run.scenario.name, vehicle=run.vehicle.name,
         attitude_controller=run.scenario.controller_name, t=run.t, signals=sig, status=int(status),
-        message=failure_message(status, t_stop), t_stop=float(t_stop),
+        message=message, t_stop=float(t_stop),
         stats=dict(zip(("steps", "rejected", "rhs_evaluations", "jacobians"),
                        (int(s) for s in stats))), label=run.scenario.label)

@@ -21,6 +21,10 @@ name                code   meaning
 diverged``
 ``position_error_   104    the position left its reference (79) by more than the
 limit``                    scenario's ``position_error_limit``: the vehicle is lost
+``component_error`` 105    a component's law raised an error (the run's message names the
+                           component, its exception and where in its file)
+``attitude_error_   106    a recorded attitude error exceeded the scenario's
+limit``                    ``attitude_error_limit``: the vehicle failed its task
 ``invalid_input``   -1     the run's inputs were refused (e.g. a sampled gain < 0)
 ``crashed``         -2     the run raised an unexpected error
 ``worker_lost``     -3     the process running it died (sweeps)
@@ -48,6 +52,8 @@ class Outcome(IntEnum):
     STATE_LIMIT = GUARD_BASE + 2
     CONTROLLER_DIVERGED = GUARD_BASE + 3
     POSITION_ERROR_LIMIT = GUARD_BASE + 4
+    COMPONENT_ERROR = GUARD_BASE + 5
+    ATTITUDE_ERROR_LIMIT = GUARD_BASE + 6
     INVALID_INPUT = -1
     CRASHED = -2
     WORKER_LOST = -3
@@ -76,6 +82,9 @@ _MESSAGES = {
     Outcome.CONTROLLER_DIVERGED: "a controller state became non-finite",
     Outcome.POSITION_ERROR_LIMIT: "the position left its reference by more than the "
                                   "scenario's position_error_limit (the vehicle is lost)",
+    Outcome.COMPONENT_ERROR: "a component's law raised an error",
+    Outcome.ATTITUDE_ERROR_LIMIT: "the attitude left its reference by more than the "
+                                  "scenario's attitude_error_limit",
     Outcome.INVALID_INPUT: "the run's inputs were refused",
     Outcome.CRASHED: "the run raised an unexpected error",
     Outcome.WORKER_LOST: "the process running it died",

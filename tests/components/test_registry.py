@@ -87,13 +87,15 @@ def test_a_disturbance_model_must_be_compiled(tmp_path):
         check_update(Plain, "disturbance")
 
 
-def test_a_law_that_does_not_type_check_in_the_loop_is_one_message(tmp_path, capsys):
+def test_a_law_that_does_not_type_check_in_the_loop_is_one_short_message_with_a_fitting_hint(tmp_path, capsys):
     path = scenario_with(tmp_path, "ctrl.py:P", GOOD.replace(
         "return (-Kp[0, 0] * y[0], -Kp[1, 1] * y[1], -Kp[2, 2] * y[2]), (np.nan, np.nan, np.nan)",
         "return 1.0"))
     assert main(["simulate", str(path), "--duration", "0.1", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "does not compile" in err[0]
+    assert len(err) <= 4 and err[0].endswith("ctrl.py:P' does not compile:")
+    assert "failed to unpack float64" in err
+    assert err[-1].startswith("hint: the attitude controller's update must return two 3-tuples")
     assert not (tmp_path / "o").exists()
 
 

@@ -92,3 +92,17 @@ def test_a_param_value_that_smuggles_in_more_toml_is_refused():
         _parameters(["attitude.Kp=1\n[attitude]\nKd=-1"])
     with pytest.raises(ConfigError, match="is not a TOML value"):
         _parameters(["attitude.Kp=" + "[" * 5000 + "]" * 5000])
+
+
+def test_every_problem_of_a_file_is_listed_at_once(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('[scenario]\nduraton = 3\nrtol = -1\n[attitude]\ncontroller = "pd"\n'
+                    'Kp = "a"\n')
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    first, *problems = str(info.value).splitlines()
+    assert first == f"{path}: 5 problems:"
+    assert "unknown key 'duraton'; did you mean 'duration'?" in problems[0]
+    assert any("rtol" in p for p in problems) and any("Kp" in p for p in problems)
+    assert any("missing field 'Kd'" in p for p in problems)
+    assert any("missing table [position]" in p for p in problems)

@@ -204,8 +204,21 @@ def test_a_sweep_is_not_written_into_a_file_or_a_directory_that_is_not_a_sweeps(
 def test_a_sweep_whose_every_run_is_refused_still_ends_with_its_table(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text('[sweep]\nscenarios = ["paper-pd"]\nduration = 0.1\n'
-                    '[parameters."vehicle.inertia"]\nvalues = [-1.0]\n')
+                    '[parameters."scenario.output_step"]\nvalues = [0.03]\n')
     assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--jobs", "1"]) == 0
     table = pd.read_parquet(tmp_path / "o" / "results.parquet")
     assert len(table) == 1 and table["status"].iloc[0] == -1
+    assert table["outcome"].iloc[0] == "invalid_input"
     assert "1 failed" in capsys.readouterr().out
+
+
+def test_a_sweep_whose_runs_have_invalid_vehicles_is_refused_before_any_run(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nscenarios = ["flapping-hover"]\nmode = "random"\nsamples = 4\n'
+                    'duration = 0.08823529411764706\n'
+                    '[parameters."vehicle.mass"]\nuniform = [0.010, 0.014]\n')
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--jobs", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "4 of 4 runs have a vehicle that is not valid; the first, run 0 (vehicle.mass=" in err
+    assert "must equal mass" in err
+    assert not (tmp_path / "o").exists()

@@ -20,7 +20,7 @@ import math
 import os
 import sys
 
-from ..errors import ConfigError
+from ..errors import ComponentError, ConfigError
 from .commands import (EXIT_INPUT_ERROR, EXIT_INTERRUPTED, EXIT_RUN_FAILED, cmd_check,
                        cmd_list, cmd_reproduce, cmd_simulate, cmd_sweep)
 from .tethered import add_parser as add_tethered
@@ -196,6 +196,9 @@ def main(argv=None):
     except ConfigError as exc:
         print(f"fwmav: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
+    except ComponentError as exc:       # a user's law failed before its run began
+        print(f"fwmav: error: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
     except OSError as exc:
         print(f"fwmav: error: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED

@@ -142,10 +142,20 @@ def cmd_simulate(args):
                                       window)) as tmp:
         result.to_csv(tmp / "timeseries.csv")
         write_metrics(metrics_rows([result], *window), tmp / "metrics.csv")
-    print(f"{result.label} on {result.vehicle}: {result.message} "
+    head, *details = result.message.splitlines()
+    print(f"{result.label} on {result.vehicle}: {head}, {_largest(result)} "
           f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'} and "
           f"{out / 'metrics.csv'}")
+    for line in details:        # e.g. where in the user's file a law raised
+        print(line)
     return 0 if result.succeeded else EXIT_RUN_FAILED
+
+
+def _largest(result):
+    """``largest errors 0.0514 rad, 0.0231 m``: the attitude and position error norms."""
+    from ..analysis.lost import largest_errors
+    attitude, position = largest_errors(result.signals)
+    return f"largest errors {attitude:.3g} rad, {position:.3g} m"
 
 
 def _run_scenario(name, parameters, vehicle, rtol, duration):
@@ -176,7 +186,8 @@ def _simulate_all(scenarios, parameters, vehicle, rtol, duration, jobs, meanwhil
                 name = futures[future]
                 results[name] = future.result()
                 bar.update()
-                _write(f"{results[name].label}: {results[name].message} "
+                _write(f"{results[name].label}: {results[name].message.splitlines()[0]}, "
+                       f"{_largest(results[name])} "
                        f"({results[name].stats.get('steps', 0)} steps)")
     except BaseException:
         stop(pool, now=True)

@@ -6,6 +6,7 @@ states, lays them out from their declarations (:mod:`fwmav.components.base`) aft
 plant's and packs the loop's own constants (:mod:`.layout`); the :class:`Run` it returns
 carries the compiled loop composed for those components (:mod:`.compose`).
 """
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +19,7 @@ from ..errors import ConfigError
 from ..interrupt import compiled_code
 from ..references import sinusoid_samples
 from .compose import checked, compose
+from .faults import call_python
 from .layout import (COMPONENTS, P_ACTUATOR, P_ATTITUDE, P_POSITION, P_WORK, PLANT_SIZE,
                      blocks_start, parameter_vector)
 
@@ -207,7 +209,7 @@ def build_run(scenario, vehicle):
         position_error_limit=scenario.position_error_limit,
         reference=scenario.reference, disturbance=scenario.disturbance, blocks=blocks,
         plant_outputs=plant_outputs(built["plant"][0], blocks["plant"]),
-        plant_break=plant_break(built["plant"][0], blocks["plant"]))
+        plant_break=plant_break(built["plant"][0], blocks["plant"]), states=n)
 
     x0 = np.zeros(n)
     x0[:PLANT_SIZE] = scenario.initial
@@ -262,14 +264,16 @@ def state_count(scenario, vehicle):
 def python_controllers(scenario, p):
     """``(update, views, axis, at)`` of each controller of ``scenario`` written in plain
     Python (:func:`.sampled.run_sampled_python`); ``views(b)`` gives its
-    keyword arguments on the arrays ``b.x``, ``b.dx``, ``b.work`` and ``p``."""
+    keyword arguments on the arrays ``b.x``, ``b.dx``, ``b.work`` and ``p``. ``update`` is
+    the law called through :func:`.faults.call_python`: what it raises or returns amiss is a
+    :class:`~fwmav.errors.ComponentError` naming it."""
     out = []
     for kind, slot, axis, at in (("attitude", P_ATTITUDE, 0, 0), ("position", P_POSITION, 3, 6)):
         reference = scenario.components[0 if kind == "attitude" else 1]
         component = load(reference, kind)
         if not is_compiled(component):
             base = int(p[slot])
-            out.append((component.update,
+            out.append((functools.partial(call_python, component.update, kind, reference),
                         lambda b, c=component, base=base: views(c, p, base, b.x, b.dx, b.work),
                         axis, at))
     return out

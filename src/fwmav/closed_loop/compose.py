@@ -29,7 +29,7 @@ from .. import cache
 from ..components.base import block_plan, is_compiled
 from ..components.registry import BUILT_IN, KINDS, import_file, load
 from ..errors import ConfigError
-from . import templates
+from . import compile_errors, faults, templates
 
 PACKAGE = cache.PACKAGE
 
@@ -84,15 +84,13 @@ def checked(references, function, *args):
     try:
         return function(*args)
     except NumbaError as exc:
-        lines = [line for line in str(exc).splitlines() if line.strip()]
-        why = next((line for line in lines if not line.startswith(("Failed in", "During"))),
-                   lines[0] if lines else type(exc).__name__)
         named = references if isinstance(references, dict) else dict(zip(KINDS, references))
-        references = list(named.values())
-        users = [r for kind, r in named.items() if r not in BUILT_IN[kind]]
-        raise ConfigError(f"the closed loop of {' and '.join(map(repr, users or references))} "
-                          f"does not compile: {why.strip()} (an update must return two "
-                          f"3-tuples; docs/extending.md)") from None
+        users = {kind: r for kind, r in named.items() if r not in BUILT_IN[kind]}
+        laws = [getattr(load(r, kind), law) for kind, r in users.items()
+                for law in ("update", "track") if hasattr(load(r, kind), law)]
+        raise ConfigError(f"the closed loop of "
+                          f"{' and '.join(map(repr, (users or named).values()))} does not "
+                          f"compile:\n{compile_errors.explain(exc, laws)}") from None
 
 
 def component_update(reference, kind, law="update"):
@@ -163,26 +161,34 @@ def _controller(kind, component, ref, external, indent):
     return f"{kind}_update" + _call(fixed, component, "b", indent)
 
 
+def _store(kind, out, at, ref):
+    """A controller's output checked (:mod:`.faults`) and stored into ``sig`` with its
+    estimate and the reference it tracked."""
+    return (f"    if not finite3({out}):\n        if p[P_CHECK_OUTPUTS] != 0.0:\n"
+            f"            raise NonFiniteOutput(\"{kind}\", \"{out}\")\n"
+            f"        note_non_finite(p, t, {faults.OUTPUTS.index((kind, out))})\n"
+            f"    store3(sig, {out}, SIG_U_CMD + {at})\n    store3(sig, d_hat, SIG_D_HAT + {at})\n"
+            f"    store3(sig, {ref}[0], SIG_REF + {at})\n")
+
+
 def _controllers(att, pos):
     """The body of ``control_into``: both controllers, their commands, estimates and the
     references they tracked into ``sig``. A position controller that steers the thrust
     (``steers_attitude``) runs first and gives the attitude controller its reference."""
-    store = ("    store3(sig, {out}, SIG_U_CMD + {at})\n    store3(sig, d_hat, SIG_D_HAT + {at})\n"
-             "    store3(sig, {ref}[0], SIG_REF + {at})\n")
     if getattr(pos, "steers_attitude", False):
         return ("    b = int(p[P_POSITION])\n    position_ref = reference(t, p, 3)\n"
                 "    force, d_hat, attitude_ref = "
                 + _controller("position", pos, ("position_ref", "reference(t, p, 0)"), 6, 8)
-                + "\n" + store.format(out="force", at=3, ref="position_ref")
+                + "\n" + _store("position", "force", 3, "position_ref")
                 + "    b = int(p[P_ATTITUDE])\n    torque, d_hat = "
                 + _controller("attitude", att, ("attitude_ref",), 0, 8)
-                + "\n" + store.format(out="torque", at=0, ref="attitude_ref"))
+                + "\n" + _store("attitude", "torque", 0, "attitude_ref"))
     return ("    b = int(p[P_ATTITUDE])\n    attitude_ref = reference(t, p, 0)\n"
             "    torque, d_hat = " + _controller("attitude", att, ("attitude_ref",), 0, 8)
-            + "\n" + store.format(out="torque", at=0, ref="attitude_ref")
+            + "\n" + _store("attitude", "torque", 0, "attitude_ref")
             + "    b = int(p[P_POSITION])\n    position_ref = reference(t, p, 3)\n"
             "    force, d_hat = " + _controller("position", pos, ("position_ref",), 6, 8)
-            + "\n" + store.format(out="force", at=3, ref="position_ref"))
+            + "\n" + _store("position", "force", 3, "position_ref"))
 
 
 def _digest(references, text):

@@ -20,7 +20,7 @@ from ..vehicle.attitude import attitude_acceleration_t
 from ..vehicle.kinematics import euler_rate_matrix_dot_t, euler_rate_matrix_t
 from ..vehicle.position import position_acceleration_t
 from .control import SIG_D, SIGNALS, control_work_size, reference
-from .layout import (DQ, DQT, P_DISTURBANCE, P_GRAVITY, P_GUSTS, P_PLANT_OUTPUTS,
+from .layout import (DQ, DQT, P_DISTURBANCE, P_FAULT, P_GRAVITY, P_GUSTS, P_PLANT_OUTPUTS,
                      P_INERTIA, P_MASS, P_PITCH_LIMIT, P_POSITION_ERROR_LIMIT, P_STATE_LIMIT,
                      P_STEP_SIZE, P_STEP_TIME, P_TAYLOR, P_TAYLOR_ORDER, P_TAYLOR_T0,
                      PLANT_SIZE, Q, QT, gust_offset)
@@ -32,6 +32,7 @@ BLOW_UP = Outcome.STATE_LIMIT - GUARD_BASE          # a plant state left the pla
 CONTROLLER_DIVERGED = Outcome.CONTROLLER_DIVERGED - GUARD_BASE   # a controller state became
                                                    # non-finite (sampled-data runs)
 LOST = Outcome.POSITION_ERROR_LIMIT - GUARD_BASE   # the position left its reference (79)
+LAW_FAILED = Outcome.COMPONENT_ERROR - GUARD_BASE   # a component's law raised (.faults)
 
 
 @njit(cache=True, error_model="numpy")
@@ -118,8 +119,11 @@ def body_motion_into(x, trig, dx, angular, linear):
 
 @cfunc(GUARD_SIGNATURE, cache=True)
 def guard(t, x, p):
-    """Stop a run whose pitch nears the singularity of ``T``, whose plant state blows up, or
-    whose position leaves its reference (79) by more than the scenario's limit."""
+    """Stop a run in which a component's law failed (:mod:`.faults`), whose pitch nears the
+    singularity of ``T``, whose plant state blows up, or whose position leaves its
+    reference (79) by more than the scenario's limit."""
+    if p[P_FAULT + 1] != 0.0:
+        return LAW_FAILED
     if abs(x[Q + 1]) >= p[P_PITCH_LIMIT]:
         return PITCH_SINGULAR
     for i in range(PLANT_SIZE):

@@ -79,6 +79,12 @@ LOOP_PARAMETERS = (
                        "(its scratch next_break), and 1 if it does (0 0: it does not)"),
     ("EXTERNAL", 12, "torques and their estimates, forces and their estimates, of "
                      "controllers written in plain Python (sampled-data runs)"),
+    ("FAULT", 6, "the first error of a component's law: its time, where it was called "
+                 "(closed_loop.faults; 0: no error) and the index in p of the arguments it "
+                 "was called with (written by the loop, :mod:`.faults`); 1 while the loop "
+                 "checks its components' outputs for finiteness (0: it does not); the first "
+                 "output found not finite where it does not check (1 + its index in "
+                 "faults.OUTPUTS; 0: none) and its time"),
 )
 
 
@@ -88,7 +94,16 @@ _OFFSET, P_FIXED_SIZE = offsets(LOOP_PARAMETERS)
  P_REFERENCE, P_DISTURBANCE, P_STEP_TIME, P_STEP_SIZE, P_GUSTS, P_HOLD, P_TAYLOR_ORDER,
  P_TAYLOR_T0, P_TAYLOR, P_TAYLOR_EVERY, P_HOLD_EVERY, P_ATTITUDE, P_POSITION,
  P_DISTURBANCE_MODEL, P_PLANT, P_ACTUATOR, P_SENSOR, P_WORK, P_PLANT_OUTPUTS, P_PLANT_BREAK,
- P_EXTERNAL) = _OFFSET.values()
+ P_EXTERNAL, P_FAULT) = _OFFSET.values()
+#: 1 while the loop checks that its components' outputs are finite: only where it is called
+#: at a state the run has reached (a sample), not at an integrator's trial states, which a
+#: step rejects if they give a non-finite derivative (:mod:`.faults`).
+P_CHECK_OUTPUTS = P_FAULT + 3
+#: The first output found not finite at a trial state (faults.note_non_finite): code, time.
+P_SUSPECT = P_FAULT + 4
+#: Floats recorded besides the state when a component's law fails (:mod:`.faults`): a
+#: measurement, and the sensors' noise draws or the command (12 each).
+FAULT_EXTRA = 24
 P_GUST_TABLE = P_FIXED_SIZE     # (G, 3, 6): amplitude, ω, phase per axis
 
 
@@ -106,7 +121,8 @@ _BLOCK_SLOT = {"attitude": "ATTITUDE", "position": "POSITION", "disturbance": "D
 
 def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, reference,
                      disturbance, blocks, step_time=np.inf, step_size=0.0, gusts=None,
-                     position_error_limit=np.inf, plant_outputs=(0, 0), plant_break=(0, 0)):
+                     position_error_limit=np.inf, plant_outputs=(0, 0), plant_break=(0, 0),
+                     states=0):
     """Pack the constants of one run into the flat vector ``p`` (see the layout above).
 
     ``blocks`` maps each kind of :data:`COMPONENTS` to its laid-out block
@@ -114,6 +130,8 @@ def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, refere
     order). The realism entries default to "off": no step or gust. ``plant_outputs``:
     (offset in the scratch, count) of the plant's recorded outputs; ``plant_break``: (offset
     in the scratch, 1) of the next instant the plant's right-hand side jumps, if it says.
+    ``states``: the length of the closed-loop state, for which ``p`` ends with room to
+    record the arguments of a law that fails (:mod:`.faults`; 0: none).
     """
     gusts = np.zeros((0, 3, 6)) if gusts is None else np.asarray(gusts, dtype=float)
     at = blocks_start(gusts.shape[0])
@@ -132,12 +150,14 @@ def parameter_vector(*, inertia, mass, gravity, pitch_limit, state_limit, refere
         values[_BLOCK_SLOT[kind]] = at
         parts += [blocks[kind].header, blocks[kind].data]
         at += blocks[kind].header.size + blocks[kind].data.size
-    p = np.zeros(at)
+    if states:
+        values["FAULT"] = (0.0, 0.0, at, 0.0, 0.0, 0.0)
+    p = np.zeros(at + (states + FAULT_EXTRA if states else 0))
     for name, value in values.items():
         value = np.asarray(value, dtype=float).ravel()
         p[_OFFSET[name]:_OFFSET[name] + value.size] = value
     p[P_GUST_TABLE:P_GUST_TABLE + gusts.size] = gusts.ravel()
-    p[blocks_start(gusts.shape[0]):] = np.concatenate(parts)
+    p[blocks_start(gusts.shape[0]):at] = np.concatenate(parts)
     return p
 
 

@@ -27,6 +27,7 @@ from ..disturbances import taylor_coefficients_into
 from ..engine.common import GUARD_BASE, SUCCESS, copy_into
 from ..engine.explicit import WORK_ROWS, dopri5_interval_work
 from ..engine.steps import EPS
+from ..errors import ComponentError
 from .control import SIG_U_CMD, SIGNALS
 from .dynamics import CONTROLLER_DIVERGED, record_plant_outputs, work_size
 from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P_PLANT_BREAK,
@@ -244,7 +245,9 @@ def run_sampled_python(controllers, control, sense, plant, rhs_held, guard, x0, 
     its ``update``, its keyword arguments (:func:`fwmav.components.base.views` of this
     run's state, rates, parameters and scratch), the first axis of its reference (0:
     attitude, 3: position) and where its outputs go in ``p[P_EXTERNAL:]``. The loop's
-    ``control`` then reads them there; every other step is the compiled one.
+    ``control`` then reads them there; every other step is the compiled one. A law that
+    fails raises :class:`~fwmav.errors.ComponentError`, with the run up to that sample as
+    its ``partial``: ``(X, S, t, stats)``.
     """
     b = _buffers(x0, p, n_samples, per_output, delay)
     bound = [(update, build(b), axis, at) for update, build, axis, at in controllers]
@@ -252,7 +255,11 @@ def run_sampled_python(controllers, control, sense, plant, rhs_held, guard, x0, 
     for k in range(n_samples + 1):
         args = (k, period, x0, p, noise, delay, sense, b)
         t = measure(*args)
-        python_outputs(bound, t, b.y, p)
+        try:
+            python_outputs(bound, t, b.y, p)
+        except ComponentError as exc:       # the law failed: the run so far goes with it
+            exc.partial = (b.X, b.S, t, b.stats)
+            raise
         more = (k, t, period, n_samples, per_output, control, plant, rhs_held, guard, p,
                 controller_end, rtol, atol, max_steps, b)
         status, t_stop = control_advance(*more)

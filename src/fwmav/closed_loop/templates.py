@@ -28,13 +28,17 @@ from numba import cfunc, njit
 from fwmav.closed_loop.compose import checked, component_update, part
 from fwmav.closed_loop.control import (SIG_D, SIG_D_HAT, SIG_REF, SIG_U, SIG_U_CMD, SIGNALS,
                                        reference)
+from fwmav.closed_loop.faults import CONTROL, HELD, LOOP, PLANT, SENSE
+from fwmav.closed_loop.faults import note_non_finite, record as record_fault
 from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, SENSE_SIGNATURE,
                                         body_into, body_motion_into,
                                         disturbance_total_into, work_size)
-from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_DISTURBANCE_MODEL, P_EXTERNAL,
-                                      P_HOLD, P_PLANT, P_POSITION, P_SENSOR, Q)
+from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_CHECK_OUTPUTS,
+                                      P_DISTURBANCE_MODEL, P_EXTERNAL, P_HOLD, P_PLANT,
+                                      P_POSITION, P_SENSOR, Q)
 from fwmav.engine.common import RHS_SIGNATURE
-from fwmav.linalg3 import load3, store3, view2
+from fwmav.errors import NonFiniteOutput
+from fwmav.linalg3 import all_finite, finite3, load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
 
 REFERENCES = {references!r}
@@ -51,7 +55,14 @@ def control_into(t, y, x, p, trig, dx, sig, work):
 
 
 def _control(t, y, x, p, dx, sig, work):
-    control_into(t, y, x, p, euler_trig(y[Q:Q + 3]), dx, sig, work)
+    p[P_CHECK_OUTPUTS] = 1.0      # called at a sample: the outputs must be finite
+    try:
+        control_into(t, y, x, p, euler_trig(y[Q:Q + 3]), dx, sig, work)
+    except Exception:       # a law failed: the run stops (fwmav.closed_loop.faults)
+        sig[SIG_U_CMD:SIG_U_CMD + 6] = np.nan
+        dx[:] = np.nan
+        record_fault(p, CONTROL, t, x, y, y[:0])
+    p[P_CHECK_OUTPUTS] = 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -84,10 +95,18 @@ def vehicle_into(t, x, trig, cmd, p, dx, sig, work):
     given as a constant would be typed by its value.)"""
     b = int(p[P_ACTUATOR])
     torque, force = {actuator}
+    if not (finite3(torque) and finite3(force)):
+        if p[P_CHECK_OUTPUTS] != 0.0:
+            raise NonFiniteOutput("actuator", "applied input")
+        note_non_finite(p, t, 2)
     store3(sig, torque, SIG_U)
     store3(sig, force, SIG_U + 3)
     b = int(p[P_DISTURBANCE_MODEL])
     added = {disturbance}
+    if not (finite3(added[0]) and finite3(added[1])):
+        if p[P_CHECK_OUTPUTS] != 0.0:
+            raise NonFiniteOutput("disturbance", "disturbance")
+        note_non_finite(p, t, 3)
 {body}
 {track}
 
@@ -102,21 +121,49 @@ def vehicle_values(t, x, u_cmd, p, dx):
     return sig[SIG_U:SIG_U + 6].copy(), sig[SIG_D:SIG_D + 6].copy()
 
 
-def _sense(t, x, state, noise, p, y):
+@njit(cache=True, error_model="numpy")
+def sense_into(t, x, state, noise, p, y):
+    """The sensors on the plant state ``x`` (their own states in ``state``): ``y``."""
     b = int(p[P_SENSOR])
     sensor_update{sensor}
+    if not all_finite(y):
+        if p[P_CHECK_OUTPUTS] != 0.0:
+            raise NonFiniteOutput("sensor", "measurement")
+        note_non_finite(p, t, 6)
+
+
+def _sense(t, x, state, noise, p, y):
+    p[P_CHECK_OUTPUTS] = 1.0
+    try:
+        sense_into(t, x, state, noise, p, y)
+    except Exception:       # a law failed: the run stops (fwmav.closed_loop.faults)
+        y[:] = np.nan
+        record_fault(p, SENSE, t, state, x, noise)
+    p[P_CHECK_OUTPUTS] = 0.0
 
 
 def _rhs_held(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
-    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), p[P_HOLD:P_HOLD + 6], p, dx, buf,
-                 buf[SIGNALS:])
+    try:
+        vehicle_into(t, x, euler_trig(x[Q:Q + 3]), p[P_HOLD:P_HOLD + 6], p, dx, buf,
+                     buf[SIGNALS:])
+    except Exception:
+        dx[:] = np.nan
+        record_fault(p, HELD, t, x, p[P_HOLD:P_HOLD + 6], x[:0])
     return dx
 
 
 def _plant(t, x, p, dx, sig, work):
-    vehicle_into(t, x, euler_trig(x[Q:Q + 3]), sig[SIG_U_CMD:SIG_U_CMD + 6], p, dx, sig, work)
+    p[P_CHECK_OUTPUTS] = 1.0      # called at a state the run has reached
+    try:
+        vehicle_into(t, x, euler_trig(x[Q:Q + 3]), sig[SIG_U_CMD:SIG_U_CMD + 6], p, dx, sig,
+                     work)
+    except Exception:
+        dx[:] = np.nan
+        record_fault(p, PLANT, t, x, sig[SIG_U_CMD:SIG_U_CMD + 6], x[:0])
+        sig[:] = np.nan
+    p[P_CHECK_OUTPUTS] = 0.0
 
 
 @functools.cache
@@ -145,7 +192,7 @@ _vehicle = part("vehicle", REFERENCES)
 control_into, vehicle_into = _controllers.control_into, _vehicle.vehicle_into
 control, control_values = _controllers.control, _controllers.control_values
 held_rhs, plant, sense = _vehicle.held_rhs, _vehicle.plant, _vehicle.sense
-vehicle_values = _vehicle.vehicle_values
+vehicle_values, sense_into = _vehicle.vehicle_values, _vehicle.sense_into
 
 
 @njit(cache=True, error_model="numpy")
@@ -159,12 +206,21 @@ def evaluate_into(t, x, p, dx, sig, work):
 def _rhs(t, x, p):
     dx = np.zeros_like(x)
     buf = np.empty(SIGNALS + work_size(p))
-    evaluate_into(t, x, p, dx, buf, buf[SIGNALS:])
+    try:
+        evaluate_into(t, x, p, dx, buf, buf[SIGNALS:])
+    except Exception:       # a law failed: the run stops (fwmav.closed_loop.faults)
+        dx[:] = np.nan
+        record_fault(p, LOOP, t, x, x[:0], x[:0])
     return dx
 
 
 def _evaluate(t, x, p, dx, sig, work):
-    evaluate_into(t, x, p, dx, sig, work)
+    try:
+        evaluate_into(t, x, p, dx, sig, work)
+    except Exception:
+        dx[:] = np.nan
+        sig[:] = np.nan
+        record_fault(p, LOOP, t, x, x[:0], x[:0])
 
 
 @njit(cache=True, error_model="numpy")
@@ -192,6 +248,10 @@ def evaluate():
 #: The body under a plant's wrench: the rigid body of (5) and (63).
 RIGID_BODY = '''    b = int(p[P_PLANT])
     torque, force = {plant}
+    if not (finite3(torque) and finite3(force)):
+        if p[P_CHECK_OUTPUTS] != 0.0:
+            raise NonFiniteOutput("plant", "wrench")
+        note_non_finite(p, t, 4)
     body_into(t, x, trig, p, dx, sig, work, added, torque, force)'''
 
 #: The body moved by its plant (``Plant.moves_body``): the plant receives the disturbance
@@ -199,6 +259,10 @@ RIGID_BODY = '''    b = int(p[P_PLANT])
 MOVED_BODY = '''    disturbance_total_into(t, p, sig, work, added)
     b = int(p[P_PLANT])
     angular, linear = {plant}
+    if not (finite3(angular) and finite3(linear)):
+        if p[P_CHECK_OUTPUTS] != 0.0:
+            raise NonFiniteOutput("plant", "acceleration")
+        note_non_finite(p, t, 5)
     body_motion_into(x, trig, dx, angular, linear)'''
 
 #: The kinds of component each module names (the loop names them all).

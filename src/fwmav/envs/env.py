@@ -7,6 +7,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from ..closed_loop import faults
 from ..errors import ConfigError
 from ..status import Outcome
 from .episode import OBSERVATION_NAMES, OBSERVATION_SIZE, Episode
@@ -122,6 +123,7 @@ class FwmavEnv(gymnasium.Env):
                               f"an episode's fields are drawn by the environment's randomize")
         super().reset(seed=seed)
         self.scenario, vehicle, run, drawn = self.source.draw(self.np_random)
+        self._run = run
         from ..simulation import sampled_parameters
         noise = self.np_random.standard_normal((self.n_steps + 1, 12))
         self._episode = Episode(run, sampled_parameters(run), noise, self.n_steps,
@@ -152,6 +154,9 @@ class FwmavEnv(gymnasium.Env):
         info = {"t": t, "state": ep.state.copy(), "error": ep.err.copy()}
         if status != 0:
             reward, terminated, outcome = 0.0, True, Outcome(status).label
+            fault = faults.failure(self._run, ep.p)     # a component's law that failed
+            if fault is not None:
+                outcome, info["message"] = fault[0].label, fault[2]
         else:
             reward = self.reward_spec.of(eq2, ep2, effort)
             terminated = self.reward_spec.outside(eq2, ep2)

@@ -94,6 +94,9 @@ class Scenario:
     position_error_limit : float
         Distance (m) from the position reference at which the run is stopped as lost
         (``inf``: never).
+    attitude_error_limit : float
+        Norm (rad) of the attitude error beyond which the run has failed (``inf``: never),
+        checked on the recorded samples.
     sample_rate : float or None
         Sampled-data controller rate (Hz); None for the paper's continuous-time loop.
     sensors, actuators, model_error, disturbance_extras
@@ -127,6 +130,7 @@ class Scenario:
     pitch_limit: float
     sample_rate: float | None = None
     position_error_limit: float = np.inf
+    attitude_error_limit: float = np.inf
     sensors: Sensors = field(default_factory=Sensors)
     actuators: Actuators = field(default_factory=Actuators)
     model_error: ModelError = field(default_factory=ModelError)
@@ -252,6 +256,8 @@ def scenario_from_dict(data, source="scenario"):
         pitch_limit=np.deg2rad(float(meta.pitch_limit_deg)),
         position_error_limit=(np.inf if meta.position_error_limit is None
                               else float(meta.position_error_limit)),
+        attitude_error_limit=(np.inf if meta.attitude_error_limit is None
+                              else float(meta.attitude_error_limit)),
         sample_rate=None if rate is None else float(rate),
         sensors=_sensors(file.sensors),
         actuators=(actuators_from(file.actuators)

@@ -28,7 +28,7 @@ def validate(model, data, source):
 
 
 def describe(errors, model, source):
-    """One line for the first error (and how many more there are).
+    """Every error, one line each, the likeliest cause first.
 
     Unknown keys come first, and among them those close to a valid name: a misspelt key
     is reported as the misspelling (with the name it is close to), not as the missing field
@@ -37,9 +37,10 @@ def describe(errors, model, source):
     """
     lines = [(e["type"] != "extra_forbidden", _one(e, model)) for e in errors]
     lines.sort(key=lambda item: (item[0], "did you mean" not in item[1]))
-    text = f"{source}: {lines[0][1]}"
-    more = len(errors) - 1
-    return text if not more else f"{text} (and {more} more problem{'s' if more > 1 else ''})"
+    seen = list(dict.fromkeys(line for _, line in lines))
+    if len(seen) == 1:
+        return f"{source}: {seen[0]}"
+    return f"{source}: {len(seen)} problems:\n" + "\n".join(f"  {line}" for line in seen)
 
 
 def table_name(path):

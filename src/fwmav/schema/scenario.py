@@ -30,6 +30,10 @@ class ScenarioMeta(Table):
     position_error_limit: Optional[Positive] = Field(
         None, description="m, distance from the position reference (79) at which the run is "
                           "stopped as lost; none: never")
+    attitude_error_limit: Optional[Positive] = Field(
+        None, description="rad, norm of the attitude error (roll, pitch, yaw) beyond which the "
+                          "run has failed its task (checked on the recorded samples); none: "
+                          "never")
 
 
 E1_WEIGHT = ("N m/rad, weight P of -P e_1 in the control law; the paper's laws have P = I "

@@ -54,7 +54,8 @@ def _metrics(result):
     return row
 
 
-def _vehicle(run):
+def run_vehicle(run):
+    """The vehicle of ``run``: its file with the run's ``vehicle.*`` fields set."""
     from ..config import read_toml, resolve_data_file
     from ..scenarios.model import apply_overrides
     from ..vehicle.model import DATA_DIR, load_vehicle, vehicle_from_dict
@@ -74,7 +75,7 @@ def run_one(run):
     nan_metrics = {}
     try:
         scenario = load_scenario(run.scenario, run.scenario_overrides())
-        result = simulate(scenario, _vehicle(run), rtol=run.rtol, duration=run.duration)
+        result = simulate(scenario, run_vehicle(run), rtol=run.rtol, duration=run.duration)
         row.update(_metrics(result))
         row.update(status=int(result.status), reason="" if result.succeeded else result.message,
                    t_stop=float(result.t_stop), steps=int(result.stats.get("steps", 0)))
@@ -84,6 +85,7 @@ def run_one(run):
     except Exception as exc:       # a crash is a failed run, not a failed sweep
         last = traceback.format_exception_only(type(exc), exc)[-1].strip()
         row.update(nan_metrics, status=CRASHED, reason=f"error: {last}", t_stop=0.0, steps=0)
+    row["outcome"] = Outcome(row["status"]).label      # as metrics.csv names it
     row["wall_time"] = time.perf_counter() - start
     return row
 
@@ -100,7 +102,7 @@ def batches(runs, size):
 def lost_row(run, why):
     """The row of a run whose process died (``worker_lost``), with ``why``."""
     return {"run_id": run.run_id, "scenario": run.scenario, **flatten(run.overrides),
-            "status": WORKER_LOST, "reason": f"{Outcome.WORKER_LOST.message} ({why})",
+            "status": WORKER_LOST, "outcome": Outcome.WORKER_LOST.label, "reason": f"{Outcome.WORKER_LOST.message} ({why})",
             "t_stop": 0.0, "steps": 0, "wall_time": 0.0}
 
 

@@ -246,6 +246,34 @@ def check_pairs(spec):
             raise ConfigError(f"{spec.source}: {scenario} on {vehicle}: {exc}") from None
 
 
+def check_vehicles(spec):
+    """Refuse a sweep in which a run's vehicle is not a valid vehicle (a swept
+    ``vehicle.mass`` that no longer equals the flapping vehicle's parts, say), before any
+    run is made: every distinct vehicle the runs draw is built and checked."""
+    from .runner import run_vehicle
+    runs = [r for r in spec.runs() if r.vehicle_overrides()]
+    bad, first = 0, None
+    for key, group in _by_vehicle(runs).items():
+        try:
+            run_vehicle(group[0])
+        except ConfigError as exc:
+            bad += len(group)
+            first = first or (group[0], exc)
+    if first:
+        run, exc = first
+        values = ", ".join(f"{k}={v!r}" for k, v in run.vehicle_overrides().items())
+        raise ConfigError(f"{spec.source}: {bad} of {len(spec.runs())} runs have a vehicle "
+                          f"that is not valid; the first, run {run.run_id} ({values}): {exc}")
+
+
+def _by_vehicle(runs):
+    groups = {}
+    for run in runs:
+        key = (run.vehicle, repr(sorted(run.vehicle_overrides().items())))
+        groups.setdefault(key, []).append(run)
+    return groups
+
+
 def load_spec(path):
     """Read and validate a sweep file: its parameter names, and each scenario on its
     vehicle."""
@@ -254,5 +282,6 @@ def load_spec(path):
     path = Path(path)
     spec = spec_from_dict(read_toml(path), source=str(path))
     check_fields(spec)
+    check_vehicles(spec)
     check_pairs(spec)
     return spec

@@ -80,7 +80,7 @@ def _consistent(frames):
     """Make a column that holds text in one part text in every part (as :func:`text`)."""
     textual = {c for f in frames for c in f.columns
                if not _plain(f[c]) and any(isinstance(v, str) for v in f[c])}
-    textual -= {"scenario", "reason"}
+    textual -= {"scenario", "reason", "outcome"}
     for f in frames:
         for c in textual & set(f.columns):
             f[c] = pd.Series([text(v) for v in f[c]], dtype=object, index=f.index)

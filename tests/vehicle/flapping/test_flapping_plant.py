@@ -161,3 +161,10 @@ def test_at_four_samples_a_wingbeat_the_command_of_each_reversal_holds_for_the_w
     assert np.array_equal(beats[:, 0], commanded.reshape(12, n, len(axes))[:, 0])
     assert np.all(np.ptp(commanded.reshape(12, n, len(axes)), axis=1).max(0) > 0)
     assert np.all(np.ptp(beats[:, 0], axis=0) > 0)       # and changes from one to the next
+
+
+def test_a_field_of_the_wingbeat_mean_is_refused_on_the_beating_wings():
+    with pytest.raises(ConfigError, match="no field 'plant.panels'"):
+        load_scenario("flapping-hover", {"plant.panels": 4})
+    assert load_scenario("flapping-hover", {"plant.model": "flapping-averaged",
+                                            "plant.panels": 4}).plant_table.panels == 4

@@ -59,14 +59,22 @@ class FlappingTable(Table):
                               "the allocation turns into kinematics; kinematics, the "
                               "amplitude, differential, bias and split cycle (Φ, ΔΦ, φ0, s) "
                               "in the first four inputs")
+
+
+class WingsTable(FlappingTable):
+    """``[plant]`` of the beating wings (``model = "flapping"``)."""
     start: Literal["hover", "rest"] = Field(
-        "hover", description="flapping: hover, the body starts on the periodic motion the "
-                             "hover wingbeat shakes it with; rest, at the scenario's initial "
+        "hover", description="hover, the body starts on the periodic motion the hover "
+                             "wingbeat shakes it with; rest, at the scenario's initial "
                              "state (the wings' momentum at t = 0 then sets the body "
                              "drifting)")
+
+
+class AveragedTable(FlappingTable):
+    """``[plant]`` of the wingbeat mean (``model = "flapping-averaged"``)."""
     panels: int = Field(8, ge=1, le=256,
-                        description="flapping-averaged: Gauss-Legendre panels (4 nodes) per "
-                                    "piece of the wingbeat for its mean")
+                        description="Gauss-Legendre panels (4 nodes) per piece of the "
+                                    "wingbeat for its mean")
 
 
 @compiled
@@ -234,17 +242,19 @@ def prescribed_values(cls, table, context):
     vehicle, wings = cls.wings(table, context)
     f = wings.wingbeat_frequency
     geometry = pack_geometry(vehicle)
+    # the wingbeat mean's quadrature (the beating wings do not read it)
+    panels = getattr(table, "panels", AveragedTable.model_fields["panels"].default)
     if table.commands == "kinematics":
         k = wings.kinematics
         return {"geometry": geometry,
                 "rotation": [k.pitch_amplitude, k.rotation_sharpness, k.rotation_phase, f,
-                             table.panels],
+                             panels],
                 "hover": np.zeros(8), "inverse": np.eye(4),
                 "limits": [wings.stroke_limit, table.split_cycle_limit, 1.0]}
     from .allocation import identify
     alloc = identify(vehicle)
     return {"geometry": geometry,
-            "rotation": [alloc.pitch_amplitude, alloc.sharpness, alloc.phase, f, table.panels],
+            "rotation": [alloc.pitch_amplitude, alloc.sharpness, alloc.phase, f, panels],
             **allocation_values(vehicle, table, alloc.hover_amplitude, alloc,
                                 wings.stroke_limit)}
 
@@ -253,7 +263,7 @@ class FlappingWings(WingbeatPlant):
     """Two flapping wings on the torso, one multibody system: allocation, prescribed
     kinematics, blade-element wrench, (M3)."""
     name = "flapping"
-    Table = FlappingTable
+    Table = WingsTable
     moves_body = True
     outputs = OUTPUTS
     parameters = {
@@ -301,7 +311,7 @@ class AveragedFlapping(WingbeatPlant):
     same allocation, a command held for a wingbeat as on the wings where the sample rate
     allows (a whole multiple of the wingbeat frequency), else for a sample."""
     name = "flapping-averaged"
-    Table = FlappingTable
+    Table = AveragedTable
     parameters = {k: v for k, v in FlappingWings.parameters.items() if k != "gravity"}
     scratch = {"cycle": Param(CYCLE_SIZE, "the wingbeat in progress"),
                "wrench": Param(6, "the wings' wrench")}

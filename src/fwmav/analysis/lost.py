@@ -1,0 +1,68 @@
+"""A run that loses its vehicle, or asks its wings for more than they can give.
+
+The closed loop's guard stops a run whose position leaves its reference by more than the
+scenario's ``position_error_limit`` (:func:`fwmav.closed_loop.dynamics.guard`). The
+attitude reference is known only to the controllers where a position controller steers
+the thrust (the flapping scenarios), so the attitude's limit is checked here, on the
+recorded samples (:func:`attitude_lost`). :func:`largest_errors` is what a run's summary
+line states; :func:`stroke_warning` what it adds when a flapping vehicle's stroke stays
+beyond its mechanical limit (the motor-driven wings have no stop: a command they cannot
+meet drives them past it).
+"""
+import math
+
+import numpy as np
+
+ATTITUDE = ("e_roll", "e_pitch", "e_yaw")
+POSITION = ("e_x", "e_y", "e_z")
+#: Wingbeats beyond the stroke limit, in all, that make a warning.
+WINGBEATS_BEYOND = 2.0
+
+
+def error_norms(signals, names):
+    """The norm of the errors ``names`` at each sample."""
+    return np.sqrt(sum(np.asarray(signals[n], dtype=float) ** 2 for n in names))
+
+
+def largest_errors(signals):
+    """``(attitude, position)``: the largest norms of the attitude (rad) and position (m)
+    errors over the recorded samples (NaN if none is finite)."""
+    out = []
+    for names in (ATTITUDE, POSITION):
+        norms = error_norms(signals, names)
+        finite = norms[np.isfinite(norms)]
+        out.append(float(finite.max()) if finite.size else math.nan)
+    return tuple(out)
+
+
+def attitude_lost(t, signals, limit):
+    """``(time, error)`` of the first recorded sample whose attitude error norm exceeds
+    ``limit`` (rad), or None."""
+    if not limit < math.inf:
+        return None
+    norms = error_norms(signals, ATTITUDE)
+    beyond = np.flatnonzero(norms > limit)
+    if beyond.size == 0:
+        return None
+    return float(t[beyond[0]]), float(norms[beyond[0]])
+
+
+def stroke_warning(t, signals, flapping):
+    """A sentence if the recorded stroke of either wing stayed beyond the vehicle's
+    ``stroke_limit`` for more than :data:`WINGBEATS_BEYOND` wingbeats in all, else None.
+    ``flapping``: the vehicle's ``[vehicle.flapping]`` table (None: no wings)."""
+    if flapping is None or "stroke_left" not in signals or len(t) < 2:
+        return None
+    limit = float(flapping.stroke_limit)
+    step = float(np.median(np.diff(t)))
+    worst = 0.0
+    for name in ("stroke_left", "stroke_right"):
+        stroke = np.abs(np.asarray(signals[name], dtype=float))
+        worst = max(worst, float(np.nanmax(stroke, initial=0.0)))
+        beyond = np.count_nonzero(stroke > limit * (1 + 1e-9)) * step
+        if beyond * flapping.wingbeat_frequency > WINGBEATS_BEYOND:
+            return (f"warning: the {name.split('_')[1]} wing's stroke was beyond its "
+                    f"{math.degrees(limit):.1f} deg limit for {beyond:.3g} s (reaching "
+                    f"{math.degrees(worst):.0f} deg): the wings cannot give what the "
+                    f"controllers command")
+    return None
