@@ -203,7 +203,6 @@ def simulate_sampled(run, rtol, callback=None):
     delay = int(round(sc.sensors.delay * sc.sample_rate))
     atol = absolute_tolerance(run, rtol)
     p = sampled_parameters(run)
-    faults.clear(p)
     loop, noise = run.loop, measurement_noise(sc, n_samples + 1)
     python = python_controllers(sc, p)
     failed = None
@@ -230,6 +229,7 @@ def sampled_parameters(run):
     Taylor polynomial of its smooth disturbance at its sample rate
     (:func:`fwmav.disturbances.taylor_span`)."""
     p = run.p.copy()
+    faults.clear(p)         # what a call from Python (settling the actuators) noted
     scenario = run.scenario
     plant = load(scenario.plant_model, "plant")
     p[P_HOLD_EVERY] = plant.hold_samples(scenario.plant_table,

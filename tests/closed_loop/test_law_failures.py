@@ -26,7 +26,7 @@ from fwmav.schema import SPDMatrix, Table
 class Gains(Table):
     Kp: SPDMatrix = Field(description="N m/rad")
     Kd: SPDMatrix = Field(description="N m s/rad")
-    mode: float = Field(0.0, description="how the law fails after 0.05 s")
+    mode: float = Field(0.0, description="how the law fails (after 0.05 s but for 6)")
 
 
 PARAMETERS = {"Kp": Param((3, 3), "proportional gain", "N m/rad"),
@@ -38,6 +38,8 @@ PARAMETERS = {"Kp": Param((3, 3), "proportional gain", "N m/rad"),
 def failing(t, y, trig, ref, Kp, Kd, mode):
     qd, dqd, _ = ref
     torque = sub(neg(mv(rows(Kp), sub(load3(y, 0), qd))), mv(rows(Kd), sub(load3(y, 3), dqd)))
+    if mode == 6.0:
+        raise ValueError("never works")
     if t > 0.05:
         if mode == 1.0:
             raise ValueError("gain schedule out of range")
@@ -242,3 +244,17 @@ def test_each_check_of_the_generated_loops_notes_the_output_it_names():
     assert sorted((int(code), (kind, out)) for kind, out, code in found) == \
         list(enumerate(faults.OUTPUTS))
     assert all(faults.NAMES[kind] for kind, _ in faults.OUTPUTS)
+
+
+def test_a_compiled_law_that_raises_before_the_run_begins_is_one_message_and_exit_1(
+        laws, tmp_path, capsys):
+    from fwmav.errors import ComponentError
+    with pytest.raises(ComponentError, match="at t = 0 s, the attitude controller .*laws.py:"
+                                             "Failing raised ValueError: never works"):
+        simulate(_sampled(laws, "Failing", 6.0), duration=0.2)
+    assert main(["simulate", "realistic-pd", "--param", f'attitude.controller="{laws}:Failing"',
+                 "--param", "attitude.mode=6.0", "--duration", "0.2",
+                 "--out", str(tmp_path / "run")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("fwmav: error: at t = 0 s, the attitude controller")
+    assert "Traceback" not in err and 'laws.py", line' in err

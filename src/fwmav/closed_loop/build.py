@@ -71,7 +71,7 @@ class Run:
         ``(u_cmd, u_applied, D, D̂)``, NaN in ``D̂`` where a controller has no observer."""
         with compiled_code():
             return checked(self.scenario.components, self.loop.evaluate_values, float(t), x,
-                           self.p, dx)
+                           self.p, dx, at=float(t))
 
 
 _LOOP_AXES = {"position": slice(3, 6), "attitude": slice(0, 3), "disturbance": slice(0, 3),
@@ -246,7 +246,7 @@ def _settle_actuators(scenario, built, p, x0):
                        x0[:PLANT_SIZE].copy(), p)
     with compiled_code():
         u0, _ = checked(scenario.components, compose(*scenario.components).control_values,
-                        0.0, x0, x0, p, np.zeros(x0.size))
+                        0.0, x0, x0, p, np.zeros(x0.size), at=0.0)
     settled = component.settle(table, context, values, u0)
     if settled:
         named = views(component, p, int(p[P_ACTUATOR]), x0, np.zeros(x0.size),

@@ -75,22 +75,30 @@ def _call(fixed, component, base, indent, **views):
     return ("(" + f",\n{pad}".join(args) + ")") if args else "()"
 
 
-def checked(references, function, *args):
+def checked(references, function, *args, at=None):
     """``function(*args)`` (a compiled function, or a decorator compiling its argument);
     components whose laws do not compile in the loop are a :class:`ConfigError` naming
     them, with numba's reason, instead of numba's traceback. ``references``: the
-    components, ``{kind: reference}`` or in the order of ``KINDS``."""
+    components, ``{kind: reference}`` or in the order of ``KINDS``. A law that raises
+    when the loop is called from Python at time ``at`` (not None) is a
+    :class:`~fwmav.errors.ComponentError` naming it (:mod:`.faults`)."""
     from numba.core.errors import NumbaError
+    named = references if isinstance(references, dict) else dict(zip(KINDS, references))
     try:
         return function(*args)
     except NumbaError as exc:
-        named = references if isinstance(references, dict) else dict(zip(KINDS, references))
         users = {kind: r for kind, r in named.items() if r not in BUILT_IN[kind]}
         laws = [getattr(load(r, kind), law) for kind, r in users.items()
                 for law in ("update", "track") if hasattr(load(r, kind), law)]
         raise ConfigError(f"the closed loop of "
                           f"{' and '.join(map(repr, (users or named).values()))} does not "
                           f"compile:\n{compile_errors.explain(exc, laws)}") from None
+    except ConfigError:
+        raise
+    except Exception as exc:        # a law raised (KeyboardInterrupt is not an Exception)
+        if at is None:
+            raise
+        raise faults.component_error(tuple(named.get(k) for k in KINDS), at, exc) from None
 
 
 def component_update(reference, kind, law="update"):

@@ -133,7 +133,7 @@ def failure(run, p):
         return (Outcome.NON_FINITE, t, f"the {NAMES[kind]} {_reference(run, kind)} returned "
                                        f"a non-finite {output}")
     except Exception as exc:       # the law's own exception
-        kind = _blame(run, exc)
+        kind = blame(run.scenario.components, exc)
         frames = user_frames(exc)
         who = (f"the {NAMES[kind]} {_reference(run, kind)}" if kind
                else "a component's law")
@@ -177,13 +177,14 @@ def _reference(run, kind):
     return dict(zip(KINDS, run.scenario.components))[kind]
 
 
-def _blame(run, exc):
-    """The kind of the component whose source file is innermost in ``exc``'s traceback."""
+def blame(components, exc):
+    """The kind of the component (of ``components``, in the order of ``KINDS``) whose
+    source file is innermost in ``exc``'s traceback, or None."""
     import inspect
 
     from ..components.registry import KINDS, load
     files = {}
-    for kind, reference in zip(KINDS, run.scenario.components):
+    for kind, reference in zip(KINDS, components):
         source = inspect.getsourcefile(load(reference, kind))
         if source:
             files.setdefault(str(Path(source).resolve()), kind)
@@ -192,6 +193,16 @@ def _blame(run, exc):
         if kind:
             return kind
     return None
+
+
+def component_error(components, time, exc):
+    """The :class:`ComponentError` of ``exc``, raised by the law of one of ``components``
+    (in the order of ``KINDS``) called from Python at ``time``."""
+    from ..components.registry import KINDS
+    kind = blame(components, exc)
+    reference = dict(zip(KINDS, components))[kind] if kind else "(unknown)"
+    return ComponentError(NAMES[kind] if kind else "component", reference, time, exc,
+                          user_frames(exc))
 
 
 def library_file(filename):
@@ -211,5 +222,5 @@ def user_frames(exc):
 
 
 __all__ = ["LOOP", "CONTROL", "SENSE", "HELD", "PLANT", "OUTPUTS", "record", "clear",
-           "failure", "note_non_finite", "suspect",
+           "failure", "note_non_finite", "suspect", "blame", "component_error",
            "call_python", "user_frames", "NAMES"]
