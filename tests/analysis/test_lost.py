@@ -65,3 +65,11 @@ def test_a_run_beyond_its_position_error_limit_is_lost():
                  duration=0.5)
     assert r.status == Outcome.POSITION_ERROR_LIMIT
     assert r.message.startswith("lost at t = 0 s: the position left its reference")
+
+
+def test_the_summary_line_of_a_run_states_its_largest_errors(tmp_path, capsys):
+    from fwmav.cli import main
+    assert main(["simulate", "paper-model-based", "--duration", "1", "--out",
+                 str(tmp_path)]) == 0
+    line = capsys.readouterr().out.strip().splitlines()[-1]
+    assert "ok, largest errors 0.0173 rad, 0.0173 m, in [0.5, 1] s " in line

@@ -24,12 +24,15 @@ def error_norms(signals, names):
     return np.sqrt(sum(np.asarray(signals[n], dtype=float) ** 2 for n in names))
 
 
-def largest_errors(signals):
+def largest_errors(signals, where=None):
     """``(attitude, position)``: the largest norms of the attitude (rad) and position (m)
-    errors over the recorded samples (NaN if none is finite)."""
+    errors over the recorded samples (those where ``where`` is True, if given; NaN if none
+    is finite)."""
     out = []
     for names in (ATTITUDE, POSITION):
         norms = error_norms(signals, names)
+        if where is not None:
+            norms = norms[where]
         finite = norms[np.isfinite(norms)]
         out.append(float(finite.max()) if finite.size else math.nan)
     return tuple(out)

@@ -1,4 +1,5 @@
 """The commands of ``fwmav``: what each sub-command does with its parsed arguments."""
+import math
 import re
 import sys
 import time
@@ -152,10 +153,18 @@ def cmd_simulate(args):
 
 
 def _largest(result):
-    """``largest errors 0.0514 rad, 0.0231 m``: the attitude and position error norms."""
+    """``largest errors 0.0173 rad, 0.0173 m, in [5, 20] s 0.00058 rad, 8.6e-08 m``: the
+    attitude and position error norms over the run and over its metrics window."""
     from ..analysis.lost import largest_errors
+    from ..analysis.metrics import default_window
     attitude, position = largest_errors(result.signals)
-    return f"largest errors {attitude:.3g} rad, {position:.3g} m"
+    text = f"largest errors {attitude:.3g} rad, {position:.3g} m"
+    if result.t.size:
+        start, end = default_window(float(result.t[-1]))
+        a, p = largest_errors(result.signals, (result.t >= start) & (result.t <= end))
+        if math.isfinite(a) or math.isfinite(p):
+            text += f", in [{start:g}, {end:g}] s {a:.2g} rad, {p:.2g} m"
+    return text
 
 
 def _run_scenario(name, parameters, vehicle, rtol, duration):
