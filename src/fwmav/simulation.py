@@ -111,9 +111,9 @@ def check_run(scenario, vehicle, *, rtol=None, duration=None, callback=None):
         raise ConfigError(
             f"duration {scenario.duration:g} s of {scenario.name} is not a whole number of "
             f"output steps ({scenario.output_step:g} s): the run would end at "
-            f"{round(steps) * scenario.output_step:g} s (give a duration of "
-            f"{math.floor(steps) * scenario.output_step:g} or "
-            f"{math.ceil(steps) * scenario.output_step:g} s)")
+            f"{round(steps) * scenario.output_step:.12g} s (give a duration of "
+            f"{math.floor(steps) * scenario.output_step:.12g} or "
+            f"{math.ceil(steps) * scenario.output_step:.12g} s)")
     periods = None if scenario.sample_rate is None else scenario.duration * scenario.sample_rate
     if periods is not None and abs(periods - round(periods)) > 1e-9 * max(1.0, periods):
         raise ConfigError(

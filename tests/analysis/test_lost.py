@@ -43,6 +43,16 @@ def test_a_stroke_beyond_its_limit_for_more_than_two_wingbeats_is_warned_of():
     assert stroke_warning(t, sig, None) is None
 
 
+def test_the_motor_wings_stroke_is_judged_by_its_peak_not_by_its_phase_at_the_samples():
+    t = np.arange(0.0, 1.0, 0.1)            # once a wingbeat (10 Hz), at the mid-stroke
+    omega = 2 * math.pi * _Wings.wingbeat_frequency
+    amplitude = math.radians(120.0)
+    wings = {f"plant.wings[{i}]": np.zeros_like(t) for i in range(8)}
+    wings["plant.wings[1]"] = np.full_like(t, amplitude * omega)     # φ = 0, φ̇ at its peak
+    sig = {"stroke_left": np.zeros_like(t), "stroke_right": np.zeros_like(t), **wings}
+    assert "reaching 120 deg" in stroke_warning(t, sig, _Wings)
+
+
 def test_every_shipped_scenario_declares_when_it_has_lost_its_vehicle():
     for name in shipped_scenarios():
         s = load_scenario(name)

@@ -7,7 +7,8 @@ the thrust (the flapping scenarios), so the attitude's limit is checked here, on
 recorded samples (:func:`attitude_lost`). :func:`largest_errors` is what a run's summary
 line states; :func:`stroke_warning` what it adds when a flapping vehicle's stroke stays
 beyond its mechanical limit (the motor-driven wings have no stop: a command they cannot
-meet drives them past it).
+meet drives them past it; a motor that cannot hover within the limit is refused before the
+run, :func:`fwmav.vehicle.flapping.motor_allocation.identify_motor`).
 """
 import math
 
@@ -60,7 +61,7 @@ def stroke_warning(t, signals, flapping):
     step = float(np.median(np.diff(t)))
     worst = 0.0
     for name in ("stroke_left", "stroke_right"):
-        stroke = np.abs(np.asarray(signals[name], dtype=float))
+        stroke = _stroke_reach(signals, name, 2 * math.pi * flapping.wingbeat_frequency)
         worst = max(worst, float(np.nanmax(stroke, initial=0.0)))
         beyond = np.count_nonzero(stroke > limit * (1 + 1e-9)) * step
         if beyond * flapping.wingbeat_frequency > WINGBEATS_BEYOND:
@@ -69,3 +70,16 @@ def stroke_warning(t, signals, flapping):
                     f"{math.degrees(worst):.0f} deg): the wings cannot give what the "
                     f"controllers command")
     return None
+
+
+def _stroke_reach(signals, name, omega):
+    """How far the stroke of wing ``name`` reaches at each sample: ``|φ|``, or where the
+    wings' stroke is a state of the plant (the motor's ``plant.wings``: φ, φ̇, ψ, ψ̇ per wing)
+    ``sqrt(φ² + (φ̇/ω)²)``, the peak of the sinusoid through that state -- which a sample taken
+    once a wingbeat, at one phase, would not see."""
+    first = 0 if name.endswith("left") else 4
+    angle, rate = f"plant.wings[{first}]", f"plant.wings[{first + 1}]"
+    if angle in signals and rate in signals:
+        phi = np.asarray(signals[angle], dtype=float)
+        return np.sqrt(phi ** 2 + (np.asarray(signals[rate], dtype=float) / omega) ** 2)
+    return np.abs(np.asarray(signals[name], dtype=float))

@@ -65,6 +65,16 @@ def test_a_vehicle_that_needs_more_than_the_voltage_limit_is_refused():
         identify_motor(VEHICLE, 8.0)
 
 
+def test_wings_the_motor_would_drive_past_their_stroke_limit_to_hover_are_refused(tmp_path):
+    from fwmav.vehicle.model import DATA_DIR, load_vehicle
+    text = (DATA_DIR / "flapping-hummingbird.toml").read_text()
+    path = tmp_path / "short-wings.toml"
+    path.write_text(text.replace("length = 0.07 ", "length = 0.031 ", 1))
+    with pytest.raises(ConfigError, match=r"only with a stroke of ±2\d\d deg, beyond the stroke "
+                                          r"limit ±93\.4 deg"):
+        identify_motor(load_vehicle(path), LIMIT)
+
+
 def test_the_body_s_periodic_motion_integrates_a_sinusoidal_wrench():
     f, m, n = 34.0, 0.012, 400
     inertia = np.diag([4e-6, 3e-6, 2e-6])

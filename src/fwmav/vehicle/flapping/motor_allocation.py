@@ -165,6 +165,13 @@ def _identify(vehicle, f, voltage_limit):
     wings = _Periodic(vehicle, f)
     hover = _hover_voltage(wings, weight, voltage_limit)
     result, state = wings.wingbeat(hover, keep=True)
+    reach = float(np.abs(result.state[:, [0, 4]]).max())
+    limit = flapping_table(vehicle).stroke_limit
+    if reach > limit:           # the motor has no stop: it would drive the wings past it
+        raise ConfigError(f"vehicle {vehicle.name}: the motor holds the weight {weight:.4g} N "
+                          f"only with a stroke of ±{np.degrees(reach):.0f} deg, beyond the "
+                          f"stroke limit ±{np.degrees(limit):.1f} deg: the wings are too "
+                          f"small for it")
     full = np.empty((6, 4))
     for j, h in enumerate(STEPS):
         sides = []
