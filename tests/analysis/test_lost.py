@@ -37,7 +37,10 @@ def test_a_stroke_beyond_its_limit_for_more_than_two_wingbeats_is_warned_of():
     t = np.arange(0.0, 1.0, 0.01)
     beyond = np.where(t < 0.3, math.radians(120.0), 0.0)       # 3 wingbeats beyond
     sig = {"stroke_left": beyond, "stroke_right": np.zeros_like(t)}
-    assert "left wing's stroke was beyond its 90.0 deg limit" in stroke_warning(t, sig, _Wings)
+    assert "left wing's stroke was at or beyond its 90.0 deg limit" in stroke_warning(t, sig,
+                                                                                  _Wings)
+    held = np.where(t < 0.3, math.radians(90.0), 0.0)        # clipped at the limit
+    assert stroke_warning(t, {**sig, "stroke_left": held}, _Wings) is not None
     sig["stroke_left"] = np.where(t < 0.1, math.radians(120.0), 0.0)   # one wingbeat
     assert stroke_warning(t, sig, _Wings) is None
     assert stroke_warning(t, sig, None) is None

@@ -52,8 +52,10 @@ def attitude_lost(t, signals, limit):
 
 
 def stroke_warning(t, signals, flapping):
-    """A sentence if the recorded stroke of either wing stayed beyond the vehicle's
-    ``stroke_limit`` for more than :data:`WINGBEATS_BEYOND` wingbeats in all, else None.
+    """A sentence if the recorded stroke of either wing stayed at or beyond the vehicle's
+    ``stroke_limit`` for more than :data:`WINGBEATS_BEYOND` wingbeats in all, else None (the
+    prescribed wings' samples fall on their stroke reversals, where a clipped command puts
+    the stroke at the limit).
     ``flapping``: the vehicle's ``[vehicle.flapping]`` table (None: no wings)."""
     if flapping is None or "stroke_left" not in signals or len(t) < 2:
         return None
@@ -63,9 +65,10 @@ def stroke_warning(t, signals, flapping):
     for name in ("stroke_left", "stroke_right"):
         stroke = _stroke_reach(signals, name, 2 * math.pi * flapping.wingbeat_frequency)
         worst = max(worst, float(np.nanmax(stroke, initial=0.0)))
-        beyond = np.count_nonzero(stroke > limit * (1 + 1e-9)) * step
+        # at the limit counts: the prescribed wings' allocation clips a command there
+        beyond = np.count_nonzero(stroke >= limit * (1 - 1e-9)) * step
         if beyond * flapping.wingbeat_frequency > WINGBEATS_BEYOND:
-            return (f"warning: the {name.split('_')[1]} wing's stroke was beyond its "
+            return (f"warning: the {name.split('_')[1]} wing's stroke was at or beyond its "
                     f"{math.degrees(limit):.1f} deg limit for {beyond:.3g} s (reaching "
                     f"{math.degrees(worst):.0f} deg): the wings cannot give what the "
                     f"controllers command")
