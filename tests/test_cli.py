@@ -286,3 +286,25 @@ def test_an_empty_output_name_is_refused_with_one_line_and_exit_2(command, capsy
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("fwmav: error: argument --out: give a directory")
+
+
+def test_list_names_every_built_in_component_under_its_kind(capsys):
+    from fwmav.components.registry import BUILT_IN
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    components = out[out.index("components"):].splitlines()
+    for kind, names in BUILT_IN.items():
+        at = components.index(f"  {kind}:")
+        listed = [line.split()[0] for line in components[at + 1:at + 1 + len(names)]]
+        assert listed == list(names)
+
+
+def test_show_prints_a_shipped_file_that_runs_as_a_copy(tmp_path, capsys):
+    from fwmav.scenarios.model import DATA_DIR, load_scenario
+    assert main(["show", "paper-pd"]) == 0
+    text = capsys.readouterr().out
+    assert text == (DATA_DIR / "paper-pd.toml").read_text()
+    (tmp_path / "mine.toml").write_text(text)
+    assert load_scenario(tmp_path / "mine.toml").attitude_controller == "pd"
+    assert main(["show", "papr-pd"]) == 2
+    assert "did you mean 'paper-pd'?" in capsys.readouterr().err

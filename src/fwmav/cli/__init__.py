@@ -22,7 +22,7 @@ import sys
 
 from ..errors import ComponentError, ConfigError
 from .commands import (EXIT_INPUT_ERROR, EXIT_INTERRUPTED, EXIT_RUN_FAILED, cmd_check,
-                       cmd_list, cmd_reproduce, cmd_simulate, cmd_sweep)
+                       cmd_list, cmd_reproduce, cmd_show, cmd_simulate, cmd_sweep)
 from .tethered import add_parser as add_tethered
 
 SWEEP_EPILOG = """\
@@ -164,8 +164,12 @@ def build_parser():
                    help="runs per task, at least 1 (default: 2)")
     p.set_defaults(func=cmd_sweep)
     add_tethered(sub, whole_number)
-    p = sub.add_parser("list", help="list shipped scenarios and vehicles")
+    p = sub.add_parser("list", help="list shipped scenarios, vehicles and components")
     p.set_defaults(func=cmd_list)
+    p = sub.add_parser("show", help="print a shipped scenario or vehicle file "
+                                    "(fwmav show paper-pd > my-scenario.toml)")
+    p.add_argument("name", help="a name that fwmav list shows")
+    p.set_defaults(func=cmd_show)
     return parser
 
 

@@ -278,12 +278,40 @@ def cmd_sweep(args):
 
 
 def cmd_list(args):
+    from ..components.registry import BUILT_IN, load
     from ..scenarios.model import load_scenario, shipped_scenarios
     from ..vehicle.model import load_vehicle, shipped_vehicles
-    for title, names, load in (("scenarios", shipped_scenarios(), load_scenario),
-                               ("vehicles", shipped_vehicles(), load_vehicle)):
+    for title, names, load_file in (("scenarios", shipped_scenarios(), load_scenario),
+                                    ("vehicles", shipped_vehicles(), load_vehicle)):
         print(f"{title}:")
         width = max(map(len, names), default=0)
         for name in names:
-            print(f"  {name:<{width}}  {load(name).description}".rstrip())
+            print(f"  {name:<{width}}  {load_file(name).description}".rstrip())
+    print("components (the names a scenario gives; docs/extending.md for your own):")
+    width = max(len(name) for names in BUILT_IN.values() for name in names)
+    for kind, names in BUILT_IN.items():
+        print(f"  {kind}:")
+        for name in names:
+            print(f"    {name:<{width}}  {_summary(load(name, kind).__doc__)}".rstrip())
     return 0
+
+
+def _summary(doc, width=76):
+    """The first sentence of a docstring, cut to ``width`` characters."""
+    paragraph = " ".join((doc or "").strip().split("\n\n")[0].split())
+    sentence = paragraph.split(". ")[0].rstrip(".") + "." if paragraph else ""
+    return sentence if len(sentence) <= width else sentence[:width - 1].rstrip() + "…"
+
+
+def cmd_show(args):
+    """Print a shipped scenario or vehicle file, to start one's own from."""
+    from ..scenarios.model import DATA_DIR as SCENARIOS, shipped_scenarios
+    from ..vehicle.model import DATA_DIR as VEHICLES, shipped_vehicles
+    for names, directory in ((shipped_scenarios(), SCENARIOS), (shipped_vehicles(), VEHICLES)):
+        if args.name in names:
+            sys.stdout.write((directory / f"{args.name}.toml").read_text(encoding="utf-8"))
+            return 0
+    from ..schema.messages import suggestion
+    known = shipped_scenarios() + shipped_vehicles()
+    raise ConfigError(f"no shipped scenario or vehicle named {args.name!r}"
+                      f"{suggestion(args.name, known)} (fwmav list shows them)")
