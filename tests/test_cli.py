@@ -308,3 +308,16 @@ def test_show_prints_a_shipped_file_that_runs_as_a_copy(tmp_path, capsys):
     assert load_scenario(tmp_path / "mine.toml").attitude_controller == "pd"
     assert main(["show", "papr-pd"]) == 2
     assert "did you mean 'paper-pd'?" in capsys.readouterr().err
+
+
+def test_fields_lists_every_param_name_with_the_value_the_file_gives(capsys):
+    from fwmav.schema import scenario_fields
+    from fwmav.scenarios.model import load_scenario
+    assert main(["fields", "paper-pd"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    names = [line.split()[0] for line in lines]
+    assert names == list(scenario_fields(*load_scenario("paper-pd").components))
+    kp = next(line for line in lines if line.startswith("attitude.Kp "))
+    assert kp.split()[1] == "30000.0" and "N m/rad" in kp
+    step = next(line for line in lines if line.startswith("disturbance.attitude.step.time "))
+    assert "default 0.0" in step

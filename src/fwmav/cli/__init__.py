@@ -23,6 +23,7 @@ import sys
 from ..errors import ComponentError, ConfigError
 from .commands import (EXIT_INPUT_ERROR, EXIT_INTERRUPTED, EXIT_RUN_FAILED, cmd_check,
                        cmd_list, cmd_reproduce, cmd_show, cmd_simulate, cmd_sweep)
+from .fields import add_parser as add_fields
 from .tethered import add_parser as add_tethered
 
 SWEEP_EPILOG = """\
@@ -170,6 +171,7 @@ def build_parser():
                                     "(fwmav show paper-pd > my-scenario.toml)")
     p.add_argument("name", help="a name that fwmav list shows")
     p.set_defaults(func=cmd_show)
+    add_fields(sub)
     return parser
 
 
@@ -203,6 +205,9 @@ def main(argv=None):
     except ComponentError as exc:       # a user's law failed before its run began
         print(f"fwmav: error: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
+    except BrokenPipeError:             # the reader of stdout went away (fwmav fields … | head)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except OSError as exc:
         print(f"fwmav: error: {exc}", file=sys.stderr)
         return EXIT_RUN_FAILED
