@@ -258,3 +258,4 @@ def test_a_compiled_law_that_raises_before_the_run_begins_is_one_message_and_exi
     err = capsys.readouterr().err
     assert err.startswith("fwmav: error: at t = 0 s, the attitude controller")
     assert "Traceback" not in err and 'laws.py", line' in err
+

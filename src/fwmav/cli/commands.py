@@ -21,7 +21,9 @@ def _progress(desc, total):
 
 
 def _simulate_with_progress(scenario, vehicle, rtol, duration=None):
+    from ..closed_loop import compose
     from ..simulation import simulate
+    compose.announce = _write       # "compiling … (first run … only)"
     from ..scenarios.model import Scenario, load_scenario
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     horizon = sc.duration if duration is None else duration

@@ -216,6 +216,21 @@ def _damaged(path, text):
         return True
 
 
+#: Called with a line of text when a loop of components not yet compiled is written (the
+#: command line prints it: numba then compiles for a while, once).
+announce = None
+
+
+def _announce(references):
+    if announce is None:
+        return
+    first = not any((cache.directory() / "numba").glob("*/*.nbi"))
+    what = "fwmav and " if first else ""
+    announce(f"compiling {what}the closed loop of {_title(references)} (first run "
+             f"{'after installing' if first else 'of these components'} only: about "
+             f"{'a minute' if first else '20-50 s'} on 2 cores)")
+
+
 @functools.cache
 def _module(name, items):
     # items: the components the module names (all for the loop, its kinds for a part)
@@ -225,6 +240,8 @@ def _module(name, items):
     if module in sys.modules:
         return sys.modules[module]
     path = cache_dir() / f"{module}.py"
+    if name == "loop" and not path.exists():
+        _announce(references)
     if not path.exists() or _damaged(path, text):
         # Written aside and linked into place: an existing good file is never replaced
         # (its time stamp keys numba's cache), and a reader never sees half a file. One
