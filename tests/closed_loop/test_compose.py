@@ -1,4 +1,6 @@
 """The generated loops: a loop not yet compiled is announced before numba compiles it."""
+
+
 def test_a_loop_not_yet_compiled_is_announced_and_the_first_run_after_installing_said(
         tmp_path, monkeypatch):
     from fwmav.closed_loop import compose
