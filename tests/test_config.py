@@ -42,3 +42,18 @@ def test_a_file_nested_too_deeply_for_the_parser_is_one_config_error(tmp_path):
     path.write_text("[vehicle]\nmass = 1\ninertia = " + "[" * 5000 + "]" * 5000 + "\n")
     with pytest.raises(ConfigError, match="nested too deeply"):
         read_toml(path)
+
+
+def test_a_copy_of_a_shipped_file_is_named_by_its_own_file(tmp_path):
+    from fwmav.scenarios.model import DATA_DIR as SCENARIOS, load_scenario
+    from fwmav.vehicle.model import DATA_DIR as VEHICLES, load_vehicle
+    (tmp_path / "mine.toml").write_text((SCENARIOS / "paper-pd.toml").read_text())
+    (tmp_path / "my-robot.toml").write_text((VEHICLES / "hummingbird-robot.toml").read_text())
+    assert load_scenario(tmp_path / "mine.toml").name == "mine"
+    assert load_vehicle(tmp_path / "my-robot.toml").name == "my-robot"
+    assert load_scenario("paper-pd").name == "paper-pd"
+    assert load_vehicle("hummingbird-robot").name == "hummingbird-robot"
+    text = (SCENARIOS / "paper-pd.toml").read_text().replace('name = "paper-pd"',
+                                                             'name = "my-pd"')
+    (tmp_path / "renamed.toml").write_text(text)
+    assert load_scenario(tmp_path / "renamed.toml").name == "my-pd"   # a name of its own

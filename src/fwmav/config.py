@@ -44,6 +44,23 @@ def read_toml(path):
                           f"{getattr(exc, 'strerror', None) or exc}") from None
 
 
+def file_name(declared, source, data_dir):
+    """The name of a file's scenario or vehicle: the ``name`` it declares, else its file's
+    stem. A file outside ``data_dir`` that declares a shipped name (a copy of a shipped file,
+    ``fwmav show NAME > mine.toml``) is named by its own file: a shipped name is the shipped
+    file's, so that a copy's runs neither replace the shipped one's directories nor go under
+    its name in ``run.json``."""
+    path = Path(str(source))
+    if declared is None:
+        return path.stem
+    try:
+        copied = ((data_dir / f"{declared}.toml").is_file()
+                  and path.resolve().parent != Path(data_dir).resolve())
+    except (OSError, ValueError):
+        copied = False
+    return path.stem if copied else declared
+
+
 def resolve_data_file(name_or_path, data_dir, kind):
     """Find a shipped data file by name (``data_dir/NAME.toml``) or use a path to a file.
 

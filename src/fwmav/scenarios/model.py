@@ -15,7 +15,7 @@ from types import MappingProxyType
 import numpy as np
 
 from ..components.registry import BUILT_IN, component_name, is_reference, load
-from ..config import read_toml, resolve_data_file
+from ..config import file_name, read_toml, resolve_data_file
 from ..errors import ConfigError
 from ..schema import scenario as schema
 from ..schema.base import matrix, vector
@@ -233,7 +233,7 @@ def scenario_from_dict(data, source="scenario"):
     hgo = getattr(att, "high_gain_observer", None) or schema.HighGainObserver()
     rate = file.control.sample_rate
     return Scenario(
-        name=meta.name if meta.name is not None else Path(str(source)).stem,
+        name=file_name(meta.name, source, DATA_DIR),
         description=meta.description, vehicle=meta.vehicle,
         duration=float(meta.duration), output_step=float(meta.output_step),
         rtol=float(meta.rtol),

@@ -16,8 +16,9 @@ from .realism import Actuators, Control, Gust, ModelError, Sensors, Step
 
 class ScenarioMeta(Table):
     """``[scenario]``: name, horizon and integration."""
-    name: Optional[str] = Field(None, description="name in tables and figures; "
-                                                  "none: the file name without .toml")
+    name: Optional[str] = Field(None, description="name in tables and figures; none, or a "
+                                                  "shipped scenario's name in a copy of its "
+                                                  "file: the file name without .toml")
     description: str = Field("", description="one line shown by `fwmav list`")
     vehicle: str = Field("hummingbird-robot",
                          description="the vehicle it is flown on unless one is named "

@@ -17,8 +17,9 @@ class Wing(Table):
 
 class VehicleTable(Table):
     """``[vehicle]``: mass and inertia of the rigid body."""
-    name: Optional[str] = Field(None, description="identifier; none: the file name without "
-                                                  ".toml")
+    name: Optional[str] = Field(None, description="identifier; none, or a shipped vehicle's "
+                                                  "name in a copy of its file: the file name "
+                                                  "without .toml")
     description: str = Field("", description="where the numbers come from")
     mass: Positive = Field(description="kg, mass m, the diagonal of M_t (2)")
     gravity: NonNegative = Field(9.81, description="m/s^2, gravitational acceleration g")

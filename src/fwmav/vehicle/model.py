@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import read_toml, resolve_data_file
+from ..config import file_name, read_toml, resolve_data_file
 from ..schema.base import matrix
 from ..schema.messages import validate
 from ..schema.vehicle import VehicleFile
@@ -62,7 +62,7 @@ def vehicle_from_dict(data, source="vehicle"):
     table = validate(VehicleFile, data, source).vehicle
     wing = {k: float(v) for k, v in table.wing.model_dump().items() if v is not None}
     return Vehicle(
-        name=table.name if table.name is not None else Path(str(source)).stem,
+        name=file_name(table.name, source, DATA_DIR),
         mass=float(table.mass),
         gravity=float(table.gravity),
         inertia=matrix(table.inertia) * float(table.inertia_scale),
