@@ -19,7 +19,7 @@ In one run, on one machine:
    loosest rtol of a ladder whose error is no larger than the reference's (equal accuracy).
 
 Prints both times and the ratio. Then, unless ``--no-processes``, it times whole processes with
-numba's cache warm: ``fwmav simulate SCENARIO --duration 10`` for each flapping scenario (10 s of
+numba's cache warm: ``fwmav simulate SCENARIO --duration 10 --no-figures`` for each flapping scenario (10 s of
 controlled flight, 340 wingbeats, against a budget of 2 s for the prescribed kinematics),
 beside the process that only imports numba and calls one cached function
 (:data:`bench_startup.FLOOR`, the least any process using compiled code pays), and prints each
@@ -132,7 +132,8 @@ def whole_processes(repeat):
         with open(floor, "w") as f:
             f.write(FLOOR)
         commands = {name: [sys.executable, "-m", "fwmav.cli", "simulate", name, "--duration",
-                           "10", "--out", os.path.join(tmp, name)] for name in SCENARIOS}
+                           "10", "--no-figures", "--out", os.path.join(tmp, name)]
+                    for name in SCENARIOS}
         commands["numba floor"] = [sys.executable, floor]
         for cmd in commands.values():
             wall(cmd, env)

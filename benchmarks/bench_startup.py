@@ -4,7 +4,7 @@ A user who runs one scenario pays for the whole process: interpreter start, impo
 compiled core from numba's cache, reading the files, the stability check, the solve and writing the
 outputs. This benchmark times, in one run on one machine and interleaved, the wall time of
 
-1. ``fwmav simulate SCENARIO --rtol RTOL --out DIR`` (a new process each time, numba's cache warm);
+1. ``fwmav simulate SCENARIO --rtol RTOL --no-figures --out DIR`` (a new process each time, numba's cache warm);
 2. the reference process (``benchmarks/reference_numpy.py``): the same closed loop as a NumPy
    right-hand side integrated by ``scipy.integrate.solve_ivp(method="Radau")`` at the same rtol,
    writing its states as CSV. It imports only NumPy and SciPy; the run's arrays are prepared
@@ -71,7 +71,8 @@ def main():
         np.savez(arrays, **Reference(load_scenario(args.scenario),
                                      load_vehicle(args.vehicle)).to_arrays())
         fwmav_cmd = [sys.executable, "-m", "fwmav.cli", "simulate", args.scenario, "--vehicle",
-                     args.vehicle, "--rtol", str(args.rtol), "--out", str(Path(tmp) / "fwmav")]
+                     args.vehicle, "--rtol", str(args.rtol), "--no-figures",   # as the
+                     "--out", str(Path(tmp) / "fwmav")]             # reference draws none
         ref_cmd = [sys.executable, str(HERE / "reference_numpy.py"), str(arrays),
                    str(Path(tmp) / "reference.csv"), str(args.rtol)]
         floor = Path(tmp) / "numba_floor.py"

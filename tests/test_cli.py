@@ -81,14 +81,15 @@ def test_an_interrupted_rerun_leaves_the_previous_run_whole(tmp_path, monkeypatc
     out = tmp_path / "run"
     args = ["simulate", "paper-pd", "--vehicle", "unit", "--out", str(out)]
     assert main([*args, "--duration", "0.2"]) == 0
-    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert any(p.parts[0] == "figures" for p in before)
 
     def interrupted(*_):
         raise KeyboardInterrupt
     monkeypatch.setattr("fwmav.analysis.metrics.write_metrics", interrupted)
     assert main([*args, "--duration", "0.3"]) == 130       # after writing timeseries.csv
     assert capsys.readouterr().err.strip().endswith("fwmav: interrupted")
-    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
     assert [p.name for p in tmp_path.iterdir()] == ["run"]   # no temporary directory left
 
 

@@ -3,9 +3,10 @@ import subprocess
 import sys
 
 
-def test_fwmav_simulate_imports_neither_pandas_nor_tqdm_nor_matplotlib(tmp_path):
+def test_fwmav_simulate_without_figures_imports_neither_pandas_nor_tqdm_nor_matplotlib(tmp_path):
     code = ("import sys\nfrom fwmav.cli import main\n"
-            f"code = main(['simulate', 'paper-pd', '--duration', '0.1', '--out', {str(tmp_path / 'o')!r}])\n"
+            f"code = main(['simulate', 'paper-pd', '--duration', '0.1', '--no-figures', '--out', "
+            f"{str(tmp_path / 'o')!r}])\n"
             "print(code, sorted(m for m in ('pandas', 'tqdm', 'matplotlib') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
     assert out.stdout.splitlines()[-1].split() == ["0", "[]"], out.stderr

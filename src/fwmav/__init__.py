@@ -5,9 +5,11 @@ Neural Network Control of a Flapping Wing Micro Aerial Vehicle With Disturbance
 Observer", IEEE Trans. Cybernetics 47(10), 2017.
 
 >>> import fwmav
->>> result = fwmav.simulate("paper-model-based", "hummingbird-robot")  # doctest: +SKIP
+>>> result = fwmav.simulate("paper-model-based", params={"attitude.K1": 300.0})  # doctest: +SKIP
+>>> fwmav.load("out/simulate/paper-model-based-hummingbird-robot")               # doctest: +SKIP
 """
-__all__ = ["simulate", "load_scenario", "load_vehicle", "__version__"]
+__all__ = ["simulate", "reproduce", "check", "sweep", "load", "load_scenario", "load_vehicle",
+           "__version__"]
 
 from . import cache as _cache
 
@@ -27,9 +29,12 @@ def __getattr__(name):
     if name == "__version__":
         return _version()
     # Imported lazily: the compiled core loads (or compiles) on first use only.
-    if name == "simulate":
-        from .simulation import simulate
-        return simulate
+    if name in ("simulate", "reproduce", "check", "sweep"):
+        from . import api
+        return getattr(api, name)
+    if name == "load":
+        from .output import load
+        return load
     if name == "load_scenario":
         from .scenarios.model import load_scenario
         return load_scenario

@@ -21,6 +21,8 @@ from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
 
+import numpy as np
+
 from .engine.result import atomic_output, remove_stale_temporaries
 from .errors import ConfigError
 from .interrupt import uninterrupted
@@ -146,3 +148,89 @@ def run_directory(path, manifest):
             except OSError:
                 break
         raise
+
+
+def outcome_record(result):
+    """How a run ended, as ``run.json`` records it beside its scenario: the attitude
+    controller, the outcome's code and label (:class:`fwmav.status.Outcome`), its message,
+    the time reached and the solver's counters."""
+    from .status import Outcome
+    try:
+        outcome = Outcome(result.status).label
+    except ValueError:
+        outcome = f"status_{result.status}"
+    return {"attitude_controller": result.attitude_controller, "status": result.status,
+            "outcome": outcome, "message": result.message,
+            "t_stop": result.t_stop if np.isfinite(result.t_stop) else None,
+            "stats": {k: int(v) for k, v in result.stats.items()}}
+
+
+def read_manifest(directory):
+    """The ``run.json`` of a run directory, as a dict; a ConfigError naming the directory
+    when there is none or it cannot be read."""
+    path = Path(directory) / MANIFEST
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"{directory}: no {MANIFEST} here; give a directory that "
+                          f"fwmav simulate wrote") from None
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise ConfigError(f"{path}: not a run manifest fwmav can read ({exc})") from None
+    if not isinstance(record, dict) or not isinstance(record.get("scenarios"), list):
+        raise ConfigError(f"{path}: not a run manifest of fwmav (no list of scenarios)")
+    return record
+
+
+def load(directory):
+    """The run that ``fwmav simulate`` wrote into ``directory``, with its metadata.
+
+    Parameters
+    ----------
+    directory : str or os.PathLike
+        A run directory: ``timeseries.csv`` beside its ``run.json``.
+
+    Returns
+    -------
+    SimulationResult
+        Its signals, named as the run named them (scenario, vehicle, label, attitude
+        controller), its outcome (status, message, time reached) and, as ``metadata``, the
+        whole of ``run.json`` (command, parameters, components, version, ...).
+
+    Raises
+    ------
+    ConfigError
+        If the directory holds no run of ``fwmav simulate`` (a reproduce or sweep
+        directory, a missing or unreadable ``run.json`` or ``timeseries.csv``).
+    """
+    from .engine.result import SimulationResult
+    directory = Path(directory)
+    if (directory / "sweep.json").exists():
+        raise ConfigError(f"{directory}: a sweep's results, not one run; its rows are in "
+                          f"{directory / 'results.parquet'}")
+    record = read_manifest(directory)
+    series = directory / "timeseries.csv"
+    if not series.is_file():
+        raise ConfigError(f"{directory}: no timeseries.csv (fwmav {record.get('command')} "
+                          f"writes none); fwmav simulate SCENARIO --out DIR writes one")
+    try:
+        return SimulationResult.from_csv(series)
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise ConfigError(f"{series}: {exc}") from None
+
+
+def result_metadata(record):
+    """The keywords of :class:`~fwmav.engine.result.SimulationResult` that a one-run
+    ``run.json`` gives (empty if it records several runs)."""
+    if len(record.get("scenarios", ())) != 1:
+        return {}
+    entry = record["scenarios"][0]
+    t_stop = entry.get("t_stop")
+    # a run.json of an earlier version has no outcome: its attitude component names it
+    attitude = entry.get("attitude_controller") or (
+        (entry.get("components") or {}).get("attitude") or {}).get("component", "")
+    return {"scenario": str(entry.get("name", "")), "vehicle": str(record.get("vehicle", "")),
+            "attitude_controller": str(attitude),
+            "label": str(entry.get("label", "")), "status": int(entry.get("status", 0)),
+            "message": str(entry.get("message", "ok")),
+            "t_stop": None if t_stop is None else float(t_stop),
+            "stats": dict(entry.get("stats", {})), "metadata": record}

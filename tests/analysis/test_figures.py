@@ -115,13 +115,13 @@ def test_files_are_valid_pngs_of_sensible_size(all_figures):
 def test_failed_run_still_draws_with_its_message(tmp_path, monkeypatch):
     result = synthetic_result("nn-full-state", stopped_at=0.5)
     pages = []
-    original_save = figures._save
+    original_save = figures.save_figure
 
     def capture(figure, path):
         pages.append([text.get_text() for text in figure.texts])
         return original_save(figure, path)
 
-    monkeypatch.setattr(figures, "_save", capture)
+    monkeypatch.setattr(figures, "save_figure", capture)
     paths = scenario_figures(result, tmp_path)
     assert len(paths) == len(pages) == 6
     for path, texts in zip(paths, pages):
@@ -214,7 +214,7 @@ def paper_like_result(stop=None):
 def drawn_pages(result, tmp_path, monkeypatch, draw=scenario_figures):
     """What each written figure shows: per file name, per axes its limits, lines and texts."""
     pages = {}
-    original_save = figures._save
+    original_save = figures.save_figure
 
     def capture(figure, path):
         pages[path.name] = {
@@ -232,7 +232,7 @@ def drawn_pages(result, tmp_path, monkeypatch, draw=scenario_figures):
         }
         return original_save(figure, path)
 
-    monkeypatch.setattr(figures, "_save", capture)
+    monkeypatch.setattr(figures, "save_figure", capture)
     draw(result, tmp_path)
     return pages
 

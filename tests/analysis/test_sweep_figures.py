@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 import fwmav.analysis.sweep_figures as sweep_figures
-from fwmav.analysis.sweep_figures import error_distributions, failure_map
+from fwmav.analysis.sweep_figures import error_distributions, failure_counts, metric_figure
 
 LOOPS = ("attitude", "position")
 
@@ -92,7 +92,8 @@ def test_a_scenario_whose_runs_all_failed_still_draws(tmp_path, saved):
 def test_a_table_without_positive_errors_still_draws(tmp_path):
     table = sweep_table({"sweep-a": []}, failed={"sweep-a": 2})
     assert error_distributions(table, tmp_path).stat().st_size > 5000
-    assert failure_map(table, tmp_path).stat().st_size > 5000
+    assert failure_counts(table, tmp_path).stat().st_size > 5000
+    assert metric_figure(table, tmp_path).stat().st_size > 5000
 
 
 def test_errors_within_a_decade_get_distinct_axis_labels(tmp_path, monkeypatch):
@@ -110,3 +111,54 @@ def test_errors_within_a_decade_get_distinct_axis_labels(tmp_path, monkeypatch):
         labels = [t.get_text() for t in panel.get_xticklabels() if t.get_text()]
         if labels:
             assert len(set(labels)) == len(labels), labels
+
+
+def grid_table():
+    """Two scenarios over a 3 x 2 grid of (gain, scale); scenario b's error is 10 x a's."""
+    rows = []
+    for scenario, factor in (("a", 1.0), ("b", 10.0)):
+        for gain in (1.0, 2.0, 3.0):
+            for scale in (0.5, 1.5):
+                rows.append(dict(run_id=len(rows), scenario=scenario, status=0, outcome="ok",
+                                 gain=gain, scale=scale,
+                                 attitude_rms_error=factor * 1e-3 * gain * scale,
+                                 position_rms_error=factor * 1e-4 * gain))
+    rows[0].update(status=101, outcome="pitch_limit", attitude_rms_error=np.nan,
+                   position_rms_error=np.nan)
+    return pd.DataFrame(rows)
+
+
+def test_a_grid_draws_a_line_per_scenario_through_the_median_of_each_value(tmp_path, saved):
+    metric_figure(grid_table(), tmp_path)
+    figure = saved["metrics.png"]
+    top_left = figure.axes[0]                   # attitude error against gain
+    assert top_left.get_xlabel() == "" and figure.axes[2].get_xlabel() == "gain"
+    lines = [line for line in top_left.lines if line.get_label() in ("a (1 failed)", "b")]
+    assert len(lines) == 2
+    medians = {line.get_label(): line.get_ydata() for line in lines}
+    # b at gain 2: the median of 10e-3 * 2 * {0.5, 1.5}; a at gain 1 has one run left
+    np.testing.assert_allclose(medians["b"][1], 10e-3 * 2 * 1.0)
+    np.testing.assert_allclose(medians["a (1 failed)"][0], 1e-3 * 1 * 1.5)
+
+
+def test_a_random_sample_draws_every_run_as_a_point(tmp_path, saved):
+    rng = np.random.default_rng(0)
+    table = pd.DataFrame(dict(run_id=range(30), scenario="s", status=0, outcome="ok",
+                              gain=rng.uniform(0, 1, 30),
+                              attitude_rms_error=rng.uniform(1e-3, 2e-3, 30),
+                              position_rms_error=rng.uniform(1e-4, 2e-4, 30)))
+    metric_figure(table, tmp_path)
+    [points] = saved["metrics.png"].axes[0].lines
+    assert points.get_linestyle() == "None" and len(points.get_xdata()) == 30
+
+
+def test_failures_are_counted_by_reason_per_scenario(tmp_path, saved):
+    table = grid_table()
+    table.loc[7, ["status", "outcome"]] = (-1, "invalid_input")
+    failure_counts(table, tmp_path)
+    panel = saved["failures.png"].axes[0]
+    counts = {text.get_text() for text in panel.texts}
+    assert counts == {"5", "1"}     # a: 5 ok, 1 pitch_limit; b: 5 ok, 1 invalid_input
+    assert [t.get_text() for t in panel.get_legend().get_texts()] == [
+        "ok", "invalid_input", "pitch_limit"]
+    assert "2 of 12 failed" in panel.get_title()

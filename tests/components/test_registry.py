@@ -92,7 +92,8 @@ def test_a_law_that_does_not_type_check_in_the_loop_is_one_short_message_with_a_
         "return (-Kp[0, 0] * y[0], -Kp[1, 1] * y[1], -Kp[2, 2] * y[2]), (np.nan, np.nan, np.nan)",
         "return 1.0"))
     assert main(["simulate", str(path), "--duration", "0.1", "--out", str(tmp_path / "o")]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
+    err = [line for line in capsys.readouterr().err.strip().splitlines()
+           if not line.startswith("compiling the closed loop")]     # the announcement
     assert len(err) <= 4 and err[0].endswith("ctrl.py:P' does not compile:")
     assert "failed to unpack float64" in err
     assert err[-1].startswith("hint: the attitude controller's update must return two 3-tuples")

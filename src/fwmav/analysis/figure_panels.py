@@ -24,6 +24,7 @@ INPUT_UNITS = {"attitude": "N m", "position": "N"}
 _MARGIN = 0.05  # fraction of the data range left free above and below a signal
 _LINE = dict(color="red", lw=1.0)
 _REFERENCE = dict(color="blue", ls="--", lw=1.0)
+_APPLIED = dict(color="black", ls="--", lw=0.8)
 
 
 def signal_window(result: SimulationResult) -> tuple[float, float]:
@@ -107,11 +108,14 @@ def draw_tracking(panel, result: SimulationResult, loop: str, axis: str) -> list
     return artists
 
 
-def draw_signal(pair, result: SimulationResult, name: str, ylabel: str) -> list:
+def draw_signal(pair, result: SimulationResult, name: str, ylabel: str,
+                applied: str | None = None) -> list:
     """Draw one error or input signal on a (transient, steady-state) pair of panels.
 
     Each panel gets only its own samples and a y-range fitted to them. A panel without
-    finite samples says why instead (e.g. the run stopped before the window).
+    finite samples says why instead (e.g. the run stopped before the window). An input's
+    ``applied`` signal (after the actuators) is drawn dashed over the commanded one where
+    the two differ anywhere in the run, and the y-range then holds both.
 
     Parameters
     ----------
@@ -122,6 +126,8 @@ def draw_signal(pair, result: SimulationResult, name: str, ylabel: str) -> list:
         The signal, e.g. ``"e_roll"`` (errors get a power-of-ten factor on their axis).
     ylabel : str
         Label of the row, e.g. ``"e_roll (rad)"``.
+    applied : str, optional
+        The input after the actuators, e.g. ``"u_applied_roll"``.
 
     Returns
     -------
@@ -129,6 +135,11 @@ def draw_signal(pair, result: SimulationResult, name: str, ylabel: str) -> list:
         The new artists, to be removed before the next figure is drawn on the panels.
     """
     t, values = result.t, finite(result[name])
+    second = None
+    if applied is not None and not differs(result[name], result[applied]):
+        applied = None
+    if applied is not None:
+        second = finite(result[applied])
     t_start, t_end = signal_window(result)
     first = int(np.searchsorted(t, t_start, side="left"))
     last = int(np.searchsorted(t, t_end, side="right"))
@@ -138,7 +149,11 @@ def draw_signal(pair, result: SimulationResult, name: str, ylabel: str) -> list:
     artists = []
     for column, (panel, part) in enumerate(zip(pair, parts)):
         artists += panel.plot(t[part], values[part], **_LINE)
-        limits = data_limits(values[part])
+        shown = values[part]
+        if second is not None:
+            artists += panel.plot(t[part], second[part], **_APPLIED)
+            shown = np.concatenate((shown, second[part]))
+        limits = data_limits(shown)
         panel.tick_params(axis="y", labelleft=limits is not None)
         if limits is None:
             panel.set_ylim(-1.0, 1.0)
@@ -150,6 +165,18 @@ def draw_signal(pair, result: SimulationResult, name: str, ylabel: str) -> list:
         panel.ticklabel_format(axis="y", style="sci", scilimits=scilimits, useOffset=False)
     pair[0].set_ylabel(ylabel)
     return artists
+
+
+def differs(a: np.ndarray, b: np.ndarray) -> bool:
+    """True if two signals differ at some sample (NaN equal to NaN)."""
+    return not np.array_equal(a, b, equal_nan=True)
+
+
+def input_legend(figure: Figure) -> object:
+    """The legend of an input figure whose applied inputs differ from the commanded."""
+    return figure.legend([Line2D([], [], **_LINE), Line2D([], [], **_APPLIED)],
+                         ["commanded", "applied (after the actuators)"], loc="lower right",
+                         bbox_to_anchor=(0.99, 0.0), ncol=2, fontsize="small", frameon=False)
 
 
 def data_limits(values: np.ndarray) -> tuple[float, float] | None:

@@ -42,7 +42,9 @@ from fwmav.analysis.figure_panels import (
     INPUT_UNITS,
     UNITS,
     draw_signal,
+    differs,
     draw_tracking,
+    input_legend,
     new_signal_figure,
     new_tracking_figure,
 )
@@ -185,9 +187,57 @@ def scenario_figures(result: SimulationResult, outdir: str | os.PathLike) -> lis
                                              f"e_{axis} ({UNITS[loop]})")
             else:
                 drawn[layout] += draw_signal(panels[row], result, f"u_{axis}",
-                                             f"u_{axis} ({INPUT_UNITS[loop]})")
-        paths.append(_save(figure, outdir / figure_filename(result.attitude_controller, kind)))
+                                             f"u_{axis} ({INPUT_UNITS[loop]})",
+                                             applied=f"u_applied_{axis}")
+        if what == "inputs" and any(differs(result[f"u_{a}"], result[f"u_applied_{a}"])
+                                    for a in (ATTITUDE_AXES if loop == "attitude"
+                                              else POSITION_AXES)):
+            drawn[layout].append(input_legend(figure))
+        paths.append(save_figure(figure, outdir / figure_filename(result.attitude_controller, kind)))
     return paths
+
+
+#: The span of a run that the wings figure shows, s: its last wingbeats (3.4 at 34 Hz).
+WINGS_SPAN = 0.1
+
+
+def run_figures(result: SimulationResult, outdir: str | os.PathLike) -> list[Path]:
+    """Every figure of one run (``fwmav simulate``): the six of :func:`scenario_figures`
+    and, for a flapping plant, :func:`wings_figure`."""
+    paths = scenario_figures(result, outdir)
+    if "stroke_left" in result.names:
+        paths.append(wings_figure(result, outdir))
+    return paths
+
+
+def wings_figure(result: SimulationResult, outdir: str | os.PathLike) -> Path:
+    """Write ``outdir/wings.png``: the stroke and rotation angles of both wings over the
+    last :data:`WINGS_SPAN` seconds of a flapping run (its last wingbeats), in degrees."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    figure = Figure(figsize=(7.0, 5.0), dpi=DPI)
+    FigureCanvasAgg(figure)
+    panels = figure.subplots(2, 1, sharex=True)
+    t = result.t
+    end = float(np.nanmax(t[np.isfinite(result["stroke_left"])], initial=t[0] if t.size else 0))
+    shown = (t >= end - WINGS_SPAN) & (t <= end)
+    for panel, angle in zip(panels, ("stroke", "rotation")):
+        for side, style in (("left", dict(color="tab:blue")),
+                            ("right", dict(color="tab:orange", ls="--"))):
+            panel.plot(t[shown], np.degrees(result[f"{angle}_{side}"][shown]), lw=1.0,
+                       label=f"{side} wing", **style)
+        panel.set_ylabel(f"{angle} (deg)")
+        panel.grid(True, alpha=0.3)
+    panels[0].legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=2, frameon=False,
+                     fontsize="small", borderaxespad=0.1)
+    panels[1].set_xlabel("time (s)")
+    figure.suptitle(f"The wings over the last {WINGS_SPAN:g} s\n"
+                    f"vehicle: {result.vehicle}, run: {result.label}", fontsize="medium")
+    figure.subplots_adjust(left=0.12, right=0.97, top=0.86, bottom=0.11, hspace=0.15)
+    if not result.succeeded:
+        figure.text(0.01, 0.01, f"run stopped early: {result.message.splitlines()[0]}",
+                    color="tab:red", fontsize="small")
+    return save_figure(figure, outdir / "wings.png")
 
 
 def comparison_figure(
@@ -249,7 +299,7 @@ def comparison_figure(
     if notes:
         figure.text(0.01, 0.01, "\n".join(notes), color="tab:red", fontsize="x-small",
                     va="bottom", ha="left")
-    return _save(figure, outdir / "comparison.png")
+    return save_figure(figure, outdir / "comparison.png")
 
 
 def run_styles(results: Sequence[SimulationResult]) -> list[tuple[str, str]]:
@@ -305,7 +355,8 @@ def _positive(values: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(values) & (values > 0), values, np.nan)
 
 
-def _save(figure: Figure, path: Path) -> Path:
+def save_figure(figure: Figure, path: Path) -> Path:
+    """Write ``figure`` to ``path`` as PNG, atomically (complete or absent)."""
     with atomic_output(path) as tmp:
         # Fast zlib level: encoding at the default level costs as much as drawing.
         figure.savefig(tmp, format="png", dpi=DPI, pil_kwargs={"compress_level": 1})

@@ -1,4 +1,5 @@
-"""Summary figures of a sweep: error distributions per scenario and a map of the failures.
+"""Summary figures of a sweep: the errors against each swept parameter, their distributions
+per scenario, and the runs counted by outcome.
 
 The error distributions are small multiples: one row of panels per scenario, the attitude
 and position errors side by side, every panel of a column on the same bins and log axis.
@@ -108,22 +109,108 @@ def _positive(values):
     return values[np.isfinite(values) & (values > 0)]
 
 
-def failure_map(table, outdir):
-    """``failures.png``: the runs over the first two swept parameters, failures marked."""
-    params = parameter_columns(table)
-    scenarios = sorted(table["scenario"].unique())
-    figure = Figure(figsize=(4.5 * len(scenarios), 4.0))
-    panels = np.atleast_1d(figure.subplots(1, len(scenarios), squeeze=False)[0])
-    for panel, name in zip(panels, scenarios):
-        group = table[table["scenario"] == name]
-        x = group[params[0]] if params else group["run_id"]
-        y = group[params[1]] if len(params) > 1 else np.zeros(len(group))
-        ok = group["status"] == 0
-        panel.scatter(x[ok], np.asarray(y)[ok], s=12, c="tab:blue", label="ok")
-        panel.scatter(x[~ok], np.asarray(y)[~ok], s=24, c="tab:red", marker="x", label="failed")
-        panel.set_title(f"{name}: {int((~ok).sum())} of {len(group)} failed", fontsize="medium")
-        panel.set_xlabel(params[0] if params else "run_id")
-        panel.set_ylabel(params[1] if len(params) > 1 else "")
-        panel.legend(fontsize="small")
+def scenario_name(name):
+    """How a figure names a scenario: a shipped one by its name, a file by its stem."""
+    text = str(name)
+    return Path(text).stem if text.endswith(".toml") or "/" in text else text
+
+
+def is_grid(table, params):
+    """True if every scenario's runs are the product of a few values of each parameter."""
+    if not params:
+        return False
+    for _, group in table.groupby("scenario"):
+        counts = [group[p].nunique() for p in params]
+        if max(counts) > 12 or int(np.prod(counts)) != len(group):
+            return False
+    return True
+
+
+def metric_figure(table, outdir):
+    """``metrics.png``: the attitude and position RMS errors against each swept parameter
+    (a column each, at most four), a colour per scenario: for a grid, a line through the
+    median over the other parameters at each value, its runs as dots; for a random sample,
+    its runs as points. Failed runs have no error and are counted in the legend."""
+    params = parameter_columns(table)[:4] or ["run_id"]
+    grid = is_grid(table, params)
+    scenarios = sorted(table["scenario"].unique()) if "scenario" in table else []
+    width = 1.4 + 3.6 * len(params)
+    figure = Figure(figsize=(width, 6.4))
+    panels = figure.subplots(2, len(params), squeeze=False, sharex="col")
+    for column, param in enumerate(params):
+        for row, (loop, unit) in enumerate((("attitude", "rad"), ("position", "m"))):
+            panel = panels[row, column]
+            name = f"{loop}_rms_error"
+            for k, scenario in enumerate(scenarios):
+                group = table[(table["scenario"] == scenario) & (table["status"] == 0)]
+                if name not in group or group.empty:
+                    continue
+                color = f"C{k % 10}"
+                x, y = group[param].to_numpy(float), group[name].to_numpy(float)
+                failed = int(((table["scenario"] == scenario) & (table["status"] != 0)).sum())
+                label = (f"{scenario_name(scenario)}"
+                         + (f" ({failed} failed)" if failed else ""))
+                if grid:
+                    values = np.unique(x)
+                    medians = [np.nanmedian(y[x == v]) for v in values]
+                    panel.plot(values, medians, "-o", color=color, ms=4, lw=1.3, label=label)
+                    panel.plot(x, y, ".", color=color, alpha=0.35, ms=4)
+                else:
+                    panel.plot(x, y, "o", color=color, ms=3.5, alpha=0.7, label=label)
+            shown = _positive(np.concatenate([line.get_ydata() for line in panel.lines]
+                                             or [np.array([])]))
+            if shown.size and shown.max() > 10.0 * shown.min():    # more than a decade
+                panel.set_yscale("log")
+            else:
+                panel.ticklabel_format(axis="y", style="sci", scilimits=(0, 0),
+                                       useOffset=False)
+            panel.grid(True, alpha=0.3)
+            if column == 0:
+                panel.set_ylabel(f"RMS {loop} error ({unit})")
+            if row == 1:
+                panel.set_xlabel(param)
+    handles, labels = panels[0, 0].get_legend_handles_labels()
+    if handles:
+        figure.legend(handles, labels, loc="upper center", ncol=min(3, len(handles)),
+                      fontsize="small", frameon=False, bbox_to_anchor=(0.5, 0.95))
+    kind = "grid: median over the other parameters" if grid else "random sample: every run"
+    figure.suptitle(f"Errors in the metrics window against each swept parameter ({kind})",
+                    fontsize="medium", y=0.99)
+    figure.subplots_adjust(left=1.1 / width, right=1 - 0.2 / width, bottom=0.1,
+                           top=0.84, hspace=0.2, wspace=0.28)
+    return _save(figure, Path(outdir) / "metrics.png")
+
+
+def failure_counts(table, outdir):
+    """``failures.png``: the runs of each scenario counted by outcome (``ok`` and each
+    reason a run failed), a horizontal bar per scenario, each count written on it."""
+    scenarios = sorted(table["scenario"].unique()) if "scenario" in table else []
+    outcome = table["outcome"] if "outcome" in table else \
+        np.where(table["status"] == 0, "ok", "failed")
+    kinds = sorted(set(outcome), key=lambda o: (o != "ok", str(o)))
+    figure = Figure(figsize=(8.0, 1.6 + 0.55 * max(1, len(scenarios))))
+    panel = figure.subplots()
+    left = np.zeros(len(scenarios))
+    colors = {"ok": "tab:green"}
+    spare = iter(["tab:red", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:gray",
+                  "tab:olive", "tab:cyan", "tab:blue"] * 4)
+    for kind in kinds:
+        counts = np.array([int(((table["scenario"] == s) & (outcome == kind)).sum())
+                           for s in scenarios])
+        color = colors.get(kind) or next(spare)
+        bars = panel.barh(range(len(scenarios)), counts, left=left, color=color, label=kind,
+                          height=0.6)
+        for bar, count in zip(bars, counts):
+            if count:
+                panel.text(bar.get_x() + bar.get_width() / 2, bar.get_y() + 0.3, str(count),
+                           ha="center", va="center", fontsize="small", color="white")
+        left += counts
+    panel.set_yticks(range(len(scenarios)), [scenario_name(s) for s in scenarios])
+    panel.invert_yaxis()
+    panel.set_xlabel("runs")
+    failed = int((table["status"] != 0).sum()) if "status" in table else 0
+    panel.set_title(f"Runs by outcome: {failed} of {len(table)} failed", fontsize="medium")
+    panel.legend(loc="lower center", bbox_to_anchor=(0.5, 1.08), ncol=min(4, len(kinds)),
+                 fontsize="small", frameon=False)
     figure.tight_layout()
     return _save(figure, Path(outdir) / "failures.png")

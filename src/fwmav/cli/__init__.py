@@ -1,5 +1,5 @@
-"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep``, ``tethered``
-and ``list``.
+"""The ``fwmav`` command line: ``simulate``, ``reproduce``, ``check``, ``sweep``, ``tethered``,
+``list``, ``show`` and ``fields``; ``plot``, ``animate`` and ``report`` for runs already made.
 
 Exit codes: 0 success; 1 a run failed or diverged (``simulate``, ``reproduce``,
 ``tethered``), a stability condition is violated (``check``), or an output could not be
@@ -25,6 +25,7 @@ from .commands import (EXIT_INPUT_ERROR, EXIT_INTERRUPTED, EXIT_RUN_FAILED, cmd_
                        cmd_list, cmd_reproduce, cmd_show, cmd_simulate, cmd_sweep)
 from .fields import add_parser as add_fields
 from .tethered import add_parser as add_tethered
+from .views import add_parsers as add_views
 
 SWEEP_EPILOG = """\
 a sweep specification, for example:
@@ -131,6 +132,8 @@ def build_parser():
     p.add_argument("--out", default=None, type=directory_name,
                    help="output directory, replaced whole (default: "
                         "out/simulate/SCENARIO-VEHICLE)")
+    p.add_argument("--no-figures", action="store_true",
+                   help="write the time series and metrics only, no figures")
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", parents=[common, params],
                        help="run the paper's four scenarios; write Figures 4-27 and metrics")
@@ -172,6 +175,7 @@ def build_parser():
     p.add_argument("name", help="a name that fwmav list shows")
     p.set_defaults(func=cmd_show)
     add_fields(sub)
+    add_views(sub, directory_name, _positive_finite)
     return parser
 
 

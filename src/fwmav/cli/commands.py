@@ -94,15 +94,21 @@ def _run_name(base, overrides, vehicle):
     return slug
 
 
-def _manifest(command, scenarios, vehicle, parameters, rtol, window):
+def _manifest(command, scenarios, results, vehicle, parameters, rtol, window):
     """What ``run.json`` records of a run (:func:`fwmav.output.run_directory`): also, per
-    scenario, its components and the parameters their compiled laws received."""
+    scenario, how its run ended (:func:`fwmav.output.outcome_record`, what
+    :func:`fwmav.load` reads back), its components and the parameters their compiled laws
+    received."""
+    from ..analysis.scene import geometry
     from ..closed_loop.build import component_values
+    from ..output import outcome_record
     return {"command": command, "vehicle": vehicle.name, "parameters": parameters,
-            "window": list(window),
+            "window": list(window), "geometry": geometry(vehicle),
             "scenarios": [{"name": s.name, "label": s.label, "duration": s.duration,
                            "rtol": s.rtol if rtol is None else rtol,
-                           "components": component_values(s, vehicle)} for s in scenarios]}
+                           **outcome_record(r),
+                           "components": component_values(s, vehicle)}
+                          for s, r in zip(scenarios, results, strict=True)]}
 
 
 def _prepare(names, args):
@@ -141,14 +147,20 @@ def cmd_simulate(args):
     t0 = time.perf_counter()
     result = _simulate_with_progress(scenario, vehicle, args.rtol)
     window = default_window(result.t[-1])
-    with run_directory(out, _manifest("simulate", [scenario], vehicle, parameters, args.rtol,
-                                      window)) as tmp:
+    manifest = _manifest("simulate", [scenario], [result], vehicle, parameters, args.rtol,
+                         window)
+    with run_directory(out, manifest) as tmp:
         result.to_csv(tmp / "timeseries.csv")
         write_metrics(metrics_rows([result], *window), tmp / "metrics.csv")
+        figures = []
+        if not args.no_figures:             # matplotlib is loaded only to draw them
+            from ..analysis.figures import run_figures
+            figures = run_figures(result, tmp / "figures")
     head, *details = result.message.splitlines()
+    drawn = f", {len(figures)} figures in {out / 'figures'}" if figures else ""
     print(f"{result.label} on {result.vehicle}: {head}, {_largest(result)} "
-          f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'} and "
-          f"{out / 'metrics.csv'}")
+          f"({time.perf_counter() - t0:.1f} s); wrote {out / 'timeseries.csv'}, "
+          f"{out / 'metrics.csv'}{drawn}")
     for line in details:        # e.g. where in the user's file a law raised
         print(line)
     return 0 if result.succeeded else EXIT_RUN_FAILED
@@ -220,7 +232,7 @@ def cmd_reproduce(args):
     results = _simulate_all(scenarios, parameters, vehicle, args.rtol, args.duration, args.jobs,
                             lambda: [_warn_if_unstable(s, vehicle) for s in scenarios])
     window = default_window(results[0].t[-1])
-    with run_directory(out, _manifest("reproduce", scenarios, vehicle, parameters,
+    with run_directory(out, _manifest("reproduce", scenarios, results, vehicle, parameters,
                                       args.rtol, window)) as tmp:
         figdir = tmp / "figures"
         figdir.mkdir()
@@ -238,7 +250,7 @@ def cmd_reproduce(args):
 
 
 def cmd_sweep(args):
-    from ..analysis.sweep_figures import error_distributions, failure_map
+    from ..analysis.sweep_figures import error_distributions, failure_counts, metric_figure
     from ..engine.result import remove_stale_temporaries
     from ..sweep.fingerprint import sweep_inputs
     from ..sweep.runner import check_options, execute, summary
@@ -270,12 +282,13 @@ def cmd_sweep(args):
     figdir.mkdir(exist_ok=True)
     for directory in (out, figdir):        # what a sweep killed while writing left there
         remove_stale_temporaries(directory)
+    metric_figure(table, figdir)
     error_distributions(table, figdir)
-    failure_map(table, figdir)
+    failure_counts(table, figdir)
     print(summary(table).to_string())
     print(f"{executed} runs now, {done} resumed, {int((table['status'] != 0).sum())} failed "
           f"({time.perf_counter() - t0:.1f} s); wrote {out / 'results.parquet'} and "
-          f"{figdir}/errors.png, failures.png")
+          f"{figdir}/metrics.png, errors.png, failures.png")
     return 0
 
 

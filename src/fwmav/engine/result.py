@@ -146,6 +146,9 @@ class SimulationResult:
     label : str, optional
         How figures and tables name the run: the scenario and the fields set on it
         (:attr:`fwmav.scenarios.model.Scenario.label`); defaults to ``scenario``.
+    metadata : Mapping, optional
+        What else is known of the run: the ``run.json`` of the directory it was read from
+        (:func:`fwmav.load`), empty for a run just simulated.
 
     Raises
     ------
@@ -168,12 +171,13 @@ class SimulationResult:
     t_stop: float | None = None
     stats: Mapping[str, int] = field(default_factory=dict)
     label: str = ""
+    metadata: Mapping[str, object] = field(default_factory=dict)
 
     def __reduce__(self):
         # Read-only mappings do not pickle; rebuild from plain dicts (results cross processes).
         return (type(self), (self.scenario, self.vehicle, self.attitude_controller, self.t,
                              dict(self.signals), self.status, self.message, self.t_stop,
-                             dict(self.stats), self.label))
+                             dict(self.stats), self.label, dict(self.metadata)))
 
     def __post_init__(self) -> None:
         t = _frozen_array(self.t, "t")
@@ -202,6 +206,7 @@ class SimulationResult:
         object.__setattr__(self, "t_stop", float(t_stop))
         object.__setattr__(self, "stats", MappingProxyType(dict(self.stats)))
         object.__setattr__(self, "label", str(self.label or self.scenario))
+        object.__setattr__(self, "metadata", MappingProxyType(dict(self.metadata)))
 
     def __getitem__(self, name: str) -> np.ndarray:
         """Return the signal ``name`` (``"t"`` gives the sample times)."""
@@ -263,25 +268,21 @@ class SimulationResult:
     def from_csv(
         cls,
         path: str | os.PathLike,
-        *,
-        scenario: str = "",
-        vehicle: str = "",
-        attitude_controller: str = "",
-        status: int = 0,
-        message: str = "ok",
-        t_stop: float | None = None,
-        stats: Mapping[str, int] | None = None,
+        **metadata,
     ) -> SimulationResult:
         """Read a result written by :meth:`to_csv`.
 
-        The CSV holds only the signals; the metadata are given as keywords.
+        The CSV holds only the signals. The run's metadata (scenario, vehicle, label,
+        attitude controller, outcome, ...) come from the ``run.json`` beside it where a
+        command wrote one (:func:`fwmav.load`); keywords replace them.
 
         Parameters
         ----------
         path : str or os.PathLike
             File written by :meth:`to_csv` (first column ``t``; empty fields are NaN).
-        scenario, vehicle, attitude_controller, status, message, t_stop, stats
-            As in :class:`SimulationResult`.
+        **metadata
+            Any of ``scenario, vehicle, attitude_controller, status, message, t_stop,
+            stats, label, metadata``, as in :class:`SimulationResult`.
 
         Returns
         -------
@@ -300,17 +301,19 @@ class SimulationResult:
             data = np.empty((0, len(header)))
         if data.shape[1] != len(header):
             raise ValueError(f"{path}: {data.shape[1]} columns but {len(header)} names")
-        return cls(
-            scenario=scenario,
-            vehicle=vehicle,
-            attitude_controller=attitude_controller,
-            t=data[:, 0],
-            signals={name: data[:, i] for i, name in enumerate(header) if i > 0},
-            status=status,
-            message=message,
-            t_stop=t_stop,
-            stats={} if stats is None else stats,
-        )
+        known = {"scenario": "", "vehicle": "", "attitude_controller": "", "status": 0,
+                 "message": "ok", "t_stop": None, "stats": {}, "label": "", "metadata": {}}
+        unknown = sorted(set(metadata) - set(known))
+        if unknown:
+            raise TypeError(f"from_csv() got unexpected keywords: {', '.join(unknown)}")
+        beside = Path(path).with_name("run.json")
+        if beside.is_file():
+            from fwmav.output import read_manifest, result_metadata
+            known.update(result_metadata(read_manifest(beside.parent)))
+        known.update(metadata)
+        return cls(t=data[:, 0],
+                   signals={name: data[:, i] for i, name in enumerate(header) if i > 0},
+                   **known)
 
 
 def _frozen_array(values, name: str) -> np.ndarray:

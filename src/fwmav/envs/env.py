@@ -56,9 +56,13 @@ class FwmavEnv(gymnasium.Env):
         the weight).
     rtol : float, optional
         Tolerance of the plant's integration over a period (default: the scenario's).
+    render_mode : {None, "rgb_array"}
+        ``"rgb_array"``: :meth:`render` returns the 3-D view of ``fwmav animate``
+        (:mod:`fwmav.analysis.scene`) of the true state, its path in the episode and the
+        reference, 480 x 360 pixels (:mod:`fwmav.envs.render`).
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, task="hover", plant="rigid", *, scenario=None, vehicle=None,
                  overrides=None, randomize=None, duration=None, reward=None,
@@ -68,9 +72,11 @@ class FwmavEnv(gymnasium.Env):
             raise ConfigError(f"unknown task {task!r}: give one of {', '.join(TASKS)}")
         if plant not in PLANTS:
             raise ConfigError(f"unknown plant {plant!r}: give one of {', '.join(PLANTS)}")
-        if render_mode is not None:
-            raise ConfigError(f"FwmavEnv renders nothing; got render_mode={render_mode!r}")
-        self.task, self.plant, self.render_mode = TASKS[task], plant, None
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f"render_mode: FwmavEnv renders 'rgb_array' frames (or none), "
+                              f"got {render_mode!r}")
+        self.task, self.plant, self.render_mode = TASKS[task], plant, render_mode
+        self._view = None
         self.source = EpisodeSource(self.task, plant, scenario, vehicle, overrides, randomize)
         base = self.source.base
         self.vehicle = self.source.nominal
@@ -132,6 +138,9 @@ class FwmavEnv(gymnasium.Env):
         self.flown_vehicle = vehicle
         self._episode.start()
         self._done = False
+        if self._view is not None:
+            self._view.reset()
+            self._view.record(self._episode.state, self._episode.obs)
         return self._episode.obs.copy(), {"t": 0.0, "state": self._episode.state.copy(),
                                           "error": self._episode.err.copy(),
                                           "parameters": drawn}
@@ -161,11 +170,31 @@ class FwmavEnv(gymnasium.Env):
             reward = self.reward_spec.of(eq2, ep2, effort)
             terminated = self.reward_spec.outside(eq2, ep2)
             outcome = "error_limit" if terminated else "ok"
+        if self._view is not None:
+            self._view.record(ep.state, ep.obs)
         truncated = not terminated and ep.k >= self.n_steps
         if terminated or truncated:
             self._done = True
             info["outcome"] = outcome
         return ep.obs.copy(), reward, terminated, truncated, info
+
+    def render(self):
+        """The view of the vehicle now, an RGB array (height, width, 3), with
+        ``render_mode="rgb_array"``; None without a render mode."""
+        if self.render_mode is None:
+            return None
+        if self._episode is None:
+            raise gymnasium.error.ResetNeeded("call reset() before render()")
+        if self._view is None:
+            from .render import View
+            self._view = View(self.vehicle, self.period)
+            self._view.record(self._episode.state, self._episode.obs)
+        return self._view.frame(self._episode.state, self._episode.obs,
+                                self._episode.k * self.period)
+
+    def close(self):
+        self._view = None
+        super().close()
 
 
 def _number(value):
