@@ -39,7 +39,7 @@ def test_record_video_writes_an_episode(tmp_path):
     pytest.importorskip("moviepy")
     from gymnasium.wrappers import RecordVideo
     env = RecordVideo(gymnasium.make("fwmav/Track-v0", render_mode="rgb_array",
-                                     duration=0.1), str(tmp_path), disable_logger=True,
+                                     duration=0.1), str(tmp_path / "videos"), disable_logger=True,
                       episode_trigger=lambda episode: True)
     env.reset(seed=1)
     done = False
@@ -48,7 +48,7 @@ def test_record_video_writes_an_episode(tmp_path):
                                                            dtype=np.float32))
         done = terminated or truncated
     env.close()
-    videos = list(tmp_path.glob("*.mp4"))
+    videos = list((tmp_path / "videos").glob("*.mp4"))
     assert len(videos) == 1 and videos[0].stat().st_size > 10_000
 
 

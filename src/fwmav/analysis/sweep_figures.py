@@ -97,7 +97,9 @@ def error_distributions(table, outdir):
                 axis.set_major_locator(LogLocator(subs=subs, numticks=7))
                 axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.0e}"))
                 axis.set_minor_formatter(NullFormatter())
-        panels[-1, column].set_xlabel(f"RMS {loop} error norm in the metrics window ({unit})")
+        # on the left: a linear axis puts its power of ten at the right end, below the ticks
+        panels[-1, column].set_xlabel(f"RMS {loop} error norm in the metrics window ({unit})",
+                                      loc="left")
     figure.suptitle("Error distributions per scenario")
     figure.tight_layout()
     return _save(figure, Path(outdir) / "errors.png")
