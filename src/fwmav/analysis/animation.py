@@ -154,6 +154,7 @@ def animate(result: SimulationResult, path, *, speed=None, fps=30.0, start=None,
             if progress is not None:
                 progress(k + 1, times.size)
 
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     with atomic_output(path) as tmp:
         if kind == "mp4":
             _write_mp4(frames(), tmp, scene.size, fps)

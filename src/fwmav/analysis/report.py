@@ -80,6 +80,7 @@ def write_report(directory, out, animation=None):
             f"<script>{get_plotlyjs()}</script></head><body>\n{body}\n"
             f"<script>{_SORT}</script></body></html>\n")
     out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     with atomic_output(out) as tmp:
         tmp.write_text(page, encoding="utf-8")
     return out
