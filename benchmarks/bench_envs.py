@@ -18,7 +18,16 @@ noise, holding the same command; the ratio is what stepping from Python costs. C
    voltage.
 
 CPU time of this process (one core), best of ``--repeat``; resets are outside the timed
-steps and timed on their own. Usage::
+steps and timed on their own.
+
+Beside them, in the same run, a peer where it is installed (``pip install rotorpy``):
+RotorPy's ``Environment.run`` at 1 kHz, its Crazyflie (``quad_params``) hovering under its
+``SE3Control``, ``--seconds`` of flight, steps per second of CPU time. The caveats: another
+vehicle (a 32 g quadrotor, its four rotors' thrust and drag, rotor speeds as states, a
+first-order motor model) and another integrator (``scipy.integrate.solve_ivp`` RK45 over
+each step, from Python), against fwmav's 12 g flapping-wing robot averaged as a rigid body
+with actuator lag, noise and delay (Dormand–Prince, compiled). Both are one core's steps of
+a closed loop at 1 kHz; neither is the other's model. Usage::
 
     python benchmarks/bench_envs.py [--seconds 2] [--repeat 5]
 """
@@ -41,6 +50,10 @@ from fwmav.simulation import absolute_tolerance, build_run, measurement_noise, s
 AT_REST = {"disturbance.attitude.amplitude": 0.0, "disturbance.position.amplitude": 0.0,
            "disturbance.attitude.step.size": 0.0, "disturbance.attitude.gust.std": 0.0,
            "disturbance.position.gust.std": 0.0}
+#: The run is not stopped as lost: an open-loop hover of the motor-driven wings drifts out of
+#: the shipped scenario's 0.25 m within the 2 s timed (the env's own limit ends its episode,
+#: and the driver is timed over the same number of samples).
+NOT_LOST = {"scenario.position_error_limit": 1e3, "scenario.attitude_error_limit": 1e3}
 ORIGIN = {"initial.attitude": {"values": [[0.0, 0.0, 0.0]]},
           "initial.position": {"values": [[0.0, 0.0, 0.0]]}}
 
@@ -85,8 +98,8 @@ def driver(run, p, noise, n, rtol, repeat):
 
 def at_rest(plant, seconds, repeat):
     """Case 1, 3 or 4: the env holding hover against the driver holding the same command."""
-    kwargs = dict(overrides=AT_REST if plant == "rigid" else None, randomize=ORIGIN,
-                  duration=seconds)
+    kwargs = dict(overrides={**(AT_REST if plant == "rigid" else {}), **NOT_LOST},
+                  randomize=ORIGIN, duration=seconds)
     env = FwmavEnv("hover", plant, **kwargs)
     zero = np.zeros(len(env.action_names), dtype=np.float32)
     per_step, per_reset, steps, info = env_steps(env, lambda obs: zero, repeat)
@@ -115,6 +128,28 @@ def with_policy(seconds, repeat):
     return per_step, per_reset, per_sample, steps
 
 
+def rotorpy_steps(seconds, repeat):
+    """RotorPy's Environment.run: (best CPU s per step, steps), or None without rotorpy."""
+    try:
+        from rotorpy.controllers.quadrotor_control import SE3Control
+        from rotorpy.environments import Environment
+        from rotorpy.trajectories.hover_traj import HoverTraj
+        from rotorpy.vehicles.crazyflie_params import quad_params
+        from rotorpy.vehicles.multirotor import Multirotor
+    except ImportError:
+        return None
+    best, steps = np.inf, int(round(seconds * 1000))
+    for _ in range(repeat):
+        sim = Environment(vehicle=Multirotor(quad_params), controller=SE3Control(quad_params),
+                          trajectory=HoverTraj(), sim_rate=1000)
+        t0 = time.process_time()
+        result = sim.run(t_final=seconds, use_mocap=False, terminate=False, plot=False,
+                         animate_bool=False, verbose=False)
+        best = min(best, time.process_time() - t0)
+        steps = len(result["time"])
+    return best / steps, steps
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated s per episode")
@@ -137,6 +172,13 @@ def main():
     for name, n, step, sample, reset in rows:
         print(f"{name:34}{n:7d}{1 / step:13.0f}{1 / sample:18.0f}{step / sample:8.2f}"
               f"{reset * 1e3:10.2f}")
+    peer = rotorpy_steps(args.seconds, max(1, args.repeat // 2))
+    if peer is None:
+        print("RotorPy: not installed (pip install rotorpy), not timed")
+    else:
+        per, n = peer
+        print(f"{'RotorPy Environment.run, Crazyflie':34}{n:7d}{1 / per:13.0f}"
+              f"   (fwmav's rigid raw env steps {per / rows[0][2]:.0f}x as many)")
 
 
 if __name__ == "__main__":

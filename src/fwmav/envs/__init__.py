@@ -23,6 +23,7 @@ except ImportError as exc:          # pragma: no cover - the base install has no
     raise ImportError("fwmav.envs needs gymnasium: pip install 'fwmav[gym]'") from exc
 
 from .env import FwmavEnv, make_env
+from .policy import load_policy
 from .tasks import Reward
 
 #: The registered ids and the task of each.
@@ -39,4 +40,4 @@ def register():
 
 register()
 
-__all__ = ["FwmavEnv", "IDS", "Reward", "make_env", "register"]
+__all__ = ["FwmavEnv", "IDS", "Reward", "load_policy", "make_env", "register"]
