@@ -20,6 +20,14 @@ noise, holding the same command; the ratio is what stepping from Python costs. C
 CPU time of this process (one core), best of ``--repeat``; resets are outside the timed
 steps and timed on their own.
 
+Then the batched vector environment (:class:`fwmav.envs.FwmavVectorEnv`, from
+``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``) at ``--envs``
+environments, at rest as in cases 1 and 3, against gymnasium's ``SyncVectorEnv`` of as many
+single environments: wall-clock steps per second (the batch runs on numba's threads, one per
+core), best of ``--repeat``, the resets outside the timed steps; and against what the
+compiled driver of case 1 or 3 does on every core (its samples per second on one core times
+the threads).
+
 Beside them, in the same run, a peer where it is installed (``pip install rotorpy``):
 RotorPy's ``Environment.run`` at 1 kHz, its Crazyflie (``quad_params``) hovering under its
 ``SE3Control``, ``--seconds`` of flight, steps per second of CPU time. The caveats: another
@@ -29,12 +37,13 @@ each step, from Python), against fwmav's 12 g flapping-wing robot averaged as a 
 with actuator lag, noise and delay (Dormand–Prince, compiled). Both are one core's steps of
 a closed loop at 1 kHz; neither is the other's model. Usage::
 
-    python benchmarks/bench_envs.py [--seconds 2] [--repeat 5]
+    python benchmarks/bench_envs.py [--seconds 2] [--repeat 5] [--envs 64]
 """
 import argparse
 import time
 
 import gymnasium
+import numba
 import numpy as np
 
 from fwmav.closed_loop import dynamics
@@ -128,6 +137,35 @@ def with_policy(seconds, repeat):
     return per_step, per_reset, per_sample, steps
 
 
+def batched(plant, n_envs, steps, repeat):
+    """Wall-clock steps per second of the vector environment and of a SyncVectorEnv of
+    ``n_envs`` single environments, at rest, ``steps`` steps from a reset; best of
+    ``repeat``. Their last observations must be equal."""
+    kwargs = dict(plant=plant, overrides={**(AT_REST if plant == "rigid" else {}), **NOT_LOST},
+                  randomize=ORIGIN)
+    vector = gymnasium.make_vec("fwmav/Hover-v0", num_envs=n_envs,
+                                vectorization_mode="vector_entry_point", **kwargs)
+    sync = gymnasium.vector.SyncVectorEnv(
+        [lambda: FwmavEnv("hover", **kwargs)] * n_envs)
+    rates, last = [], []
+    for env in (vector, sync):
+        zero = np.zeros(env.action_space.shape)
+        env.reset(seed=0)
+        env.step(zero)                                  # compiled before it is timed
+        best = np.inf
+        for _ in range(repeat):
+            env.reset(seed=0)
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                obs, _, terminated, truncated, _ = env.step(zero)
+            best = min(best, time.perf_counter() - t0)
+            assert not (terminated | truncated).any(), "an episode ended in the timed steps"
+        rates.append(n_envs * steps / best)
+        last.append(obs)
+    assert np.array_equal(*last), "the vector environment and the single ones differ"
+    return rates
+
+
 def rotorpy_steps(seconds, repeat):
     """RotorPy's Environment.run: (best CPU s per step, steps), or None without rotorpy."""
     try:
@@ -154,6 +192,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated s per episode")
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--envs", type=int, default=64, help="environments of the vector env")
     args = ap.parse_args()
     rows = []
     step, wrapped, reset, sample, n = at_rest("rigid", args.seconds, args.repeat)
@@ -172,6 +211,17 @@ def main():
     for name, n, step, sample, reset in rows:
         print(f"{name:34}{n:7d}{1 / step:13.0f}{1 / sample:18.0f}{step / sample:8.2f}"
               f"{reset * 1e3:10.2f}")
+    threads = numba.get_num_threads()
+    print(f"\nvector environment, {args.envs} environments at rest, wall clock, best of "
+          f"{args.repeat}; {threads} threads")
+    print(f"{'plant':16}{'steps':>7}{'vector steps/s':>16}{'Sync steps/s':>14}{'ratio':>8}"
+          f"{'driver x threads':>18}{'vector / that':>15}")
+    drivers = {"rigid": rows[0][3], "flapping": rows[3][3]}
+    for plant, steps in (("rigid", int(round(args.seconds * 1000))), ("flapping", 10)):
+        vector, sync = batched(plant, args.envs, steps, args.repeat if plant == "rigid" else 1)
+        ideal = threads / drivers[plant]
+        print(f"{plant:16}{steps:7d}{vector:16.0f}{sync:14.0f}{vector / sync:8.2f}"
+              f"{ideal:18.0f}{vector / ideal:15.2f}")
     peer = rotorpy_steps(args.seconds, max(1, args.repeat // 2))
     if peer is None:
         print("RotorPy: not installed (pip install rotorpy), not timed")

@@ -83,6 +83,17 @@ def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noi
     Returns ``(status, t, |e_q|², |e_p|², mean of the clipped action squared)``; an action
     with a non-finite entry runs nothing and returns :data:`INVALID_ACTION`.
     """
+    return step_one(k, action, hover, scale, command, period, n_samples, x0, p, noise, delay,
+                    controls[0], senses[0], plants[0], rhs_helds[0], guard, controller_end,
+                    rtol, atol, max_steps, b, obs, err)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def step_one(k, action, hover, scale, command, period, n_samples, x0, p, noise, delay,
+             control, sense, plant, rhs_held, guard, controller_end, rtol, atol, max_steps,
+             b, obs, err):
+    """:func:`step_episode` on the loop's compiled functions themselves (what a batch of
+    episodes calls for each, :mod:`fwmav.envs.vector`)."""
     for i in range(action.size):
         if not np.isfinite(action[i]):
             return INVALID_ACTION, np.nan, np.nan, np.nan, np.nan
@@ -95,8 +106,8 @@ def step_episode(k, action, hover, scale, command, period, n_samples, x0, p, noi
             effort += a * a
     effort /= action.size
     status, t = drive(k, command, period, n_samples, n_samples, x0, p, noise, delay,
-                      controls[0], senses[0], plants[0], rhs_helds[0], guard, controller_end,
-                      rtol, atol, max_steps, b)
+                      control, sense, plant, rhs_held, guard, controller_end, rtol, atol,
+                      max_steps, b)
     if status != SUCCESS:
         return status, t, np.nan, np.nan, effort
     eq, ep = _observe(t, p, b.y, b.x, obs, err)
