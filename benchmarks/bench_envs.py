@@ -28,14 +28,17 @@ core), best of ``--repeat``, the resets outside the timed steps; and against wha
 compiled driver of case 1 or 3 does on every core (its samples per second on one core times
 the threads).
 
-Beside them, in the same run, a peer where it is installed (``pip install rotorpy``):
+Beside them, in the same run, the peers where they are installed (``pip install rotorpy``):
 RotorPy's ``Environment.run`` at 1 kHz, its Crazyflie (``quad_params``) hovering under its
 ``SE3Control``, ``--seconds`` of flight, steps per second of CPU time. The caveats: another
 vehicle (a 32 g quadrotor, its four rotors' thrust and drag, rotor speeds as states, a
 first-order motor model) and another integrator (``scipy.integrate.solve_ivp`` RK45 over
 each step, from Python), against fwmav's 12 g flapping-wing robot averaged as a rigid body
 with actuator lag, noise and delay (Dormand–Prince, compiled). Both are one core's steps of
-a closed loop at 1 kHz; neither is the other's model. Usage::
+a closed loop at 1 kHz; neither is the other's model. And, where PyTorch is installed too,
+RotorPy's batched ``QuadrotorEnv`` (stable-baselines3's ``VecEnv``, RK4 on torch tensors) at
+``--envs`` Crazyflies and 1 kHz, holding their hover rotor speeds: wall-clock steps per
+second, beside fwmav's vector environment. Usage::
 
     python benchmarks/bench_envs.py [--seconds 2] [--repeat 5] [--envs 64]
 """
@@ -188,6 +191,40 @@ def rotorpy_steps(seconds, repeat):
     return best / steps, steps
 
 
+def rotorpy_batched(n_envs, steps, repeat):
+    """RotorPy's batched ``QuadrotorEnv`` (PyTorch): wall-clock steps per second of
+    ``n_envs`` Crazyflies at 1 kHz holding their hover rotor speeds, or None without rotorpy,
+    torch, torchdiffeq or roma."""
+    try:
+        import roma  # noqa: F401         (what RotorPy's batched vehicle needs beside torch)
+        import torch
+        import torchdiffeq  # noqa: F401
+        from rotorpy.learning.quadrotor_environments import DEFAULT_RESET_OPTIONS, QuadrotorEnv
+        from rotorpy.vehicles.crazyflie_params import quad_params
+    except ImportError:
+        return None
+    hover = np.sqrt(quad_params["mass"] * 9.81 / (4 * quad_params["k_eta"]))
+    low, high = quad_params["rotor_speed_min"], quad_params["rotor_speed_max"]
+    zeros = torch.zeros(n_envs, 3).double()
+    start = {"x": zeros, "v": zeros.clone(), "w": zeros.clone(), "wind": zeros.clone(),
+             "q": torch.tensor([0.0, 0.0, 0.0, 1.0]).repeat(n_envs, 1).double(),
+             "rotor_speeds": torch.full((n_envs, 4), hover).double()}
+    env = QuadrotorEnv(n_envs, initial_states=start, control_mode="cmd_motor_speeds",
+                       quad_params=dict(quad_params), sim_rate=1000,
+                       max_time=steps / 1000 + 1.0,
+                       reset_options={**DEFAULT_RESET_OPTIONS, "initial_states": "deterministic"})
+    action = np.full((n_envs, 4), 2.0 * (hover - low) / (high - low) - 1.0)
+    best = np.inf
+    for _ in range(repeat):
+        env.reset()
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            _, _, done, _ = env.step(action)
+        best = min(best, time.perf_counter() - t0)
+        assert not np.any(done), "a Crazyflie's episode ended in the timed steps"
+    return n_envs * steps / best, torch.get_num_threads()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated s per episode")
@@ -219,6 +256,8 @@ def main():
     drivers = {"rigid": rows[0][3], "flapping": rows[3][3]}
     for plant, steps in (("rigid", int(round(args.seconds * 1000))), ("flapping", 10)):
         vector, sync = batched(plant, args.envs, steps, args.repeat if plant == "rigid" else 1)
+        if plant == "rigid":
+            vector_rigid = vector
         ideal = threads / drivers[plant]
         print(f"{plant:16}{steps:7d}{vector:16.0f}{sync:14.0f}{vector / sync:8.2f}"
               f"{ideal:18.0f}{vector / ideal:15.2f}")
@@ -229,6 +268,15 @@ def main():
         per, n = peer
         print(f"{'RotorPy Environment.run, Crazyflie':34}{n:7d}{1 / per:13.0f}"
               f"   (fwmav's rigid raw env steps {per / rows[0][2]:.0f}x as many)")
+    steps = int(round(args.seconds * 1000))
+    peer = rotorpy_batched(args.envs, steps, max(1, args.repeat // 2))
+    if peer is None:
+        print("RotorPy QuadrotorEnv: needs rotorpy, torch, torchdiffeq and roma, not timed")
+    else:
+        rate, torch_threads = peer
+        print(f"RotorPy QuadrotorEnv, {args.envs} Crazyflies, {steps} steps, wall clock, "
+              f"{torch_threads} torch threads: {rate:.0f} steps/s (fwmav's vector "
+              f"environment, rigid: {vector_rigid / rate:.1f}x as many)")
 
 
 if __name__ == "__main__":

@@ -1,15 +1,18 @@
-"""Train a policy for fwmav/Hover-v0 with stable-baselines3 (PPO), export it as a weight file
-that flies without PyTorch (fwmav.envs.load_policy), and compare it with the paper's
-model-based controller flown through the same environment.
+"""Train a policy for fwmav/Hover-v0 (or Track-v0) with stable-baselines3 (PPO) on fwmav's batched vector
+environment, export it as a weight file that flies without PyTorch (fwmav.envs.load_policy),
+and compare it with the paper's model-based controller flown through the same environment.
 
 Not a dependency of fwmav and not run by its tests: ``pip install stable-baselines3`` (it
 brings PyTorch) beside ``pip install 'fwmav[gym]'``. Usage::
 
-    python examples/envs/train_sb3.py --plant rigid --steps 3000000 --envs 2
-    python examples/envs/train_sb3.py --plant flapping --steps 300000
+    python examples/envs/train_sb3.py --plant rigid --steps 30000000 --envs 64
+    python examples/envs/train_sb3.py --plant flapping --steps 2000000 --envs 16
 
 What the agent learns on, and what it is judged on:
 
+- the environments are one :class:`fwmav.envs.FwmavVectorEnv` (``--envs`` of them stepped in
+  one compiled call, same-step autoreset), seen by SB3 through :class:`Batched`, which
+  computes for all of them at once what the network sees and the training reward;
 - the reward it is trained on is half the environment's tracking factor and half the same
   with sharper error scales (``--position-scale``, ``--attitude-scale``: the shipped 5 cm and
   0.2 rad are flat near the reference, where the errors are millimetres), with the
@@ -17,7 +20,10 @@ What the agent learns on, and what it is judged on:
   (``--rate-weight``, which keeps a policy on noisy measurements from chattering; a factor,
   not a penalty, so that every reward is positive and ending an episode early never pays);
 - the network sees the last ``--stack`` observations (a filter window over the sensors'
-  noise), each normalised by the running statistics of ``VecNormalize``;
+  noise) and the measured attitude and position errors filtered with the time constant
+  ``--filter-time`` (a memory of the slowly varying error, which the disturbance observers
+  give the baseline), each normalised by the running statistics of ``VecNormalize``; the
+  weight file keeps both (:class:`fwmav.envs.policy.Policy`);
 - it is judged on the environment as shipped: rms position and attitude errors over the
   last 80 % of each 5 s episode (``info["error"]``, the true errors), on unseen seeds
   (100–119), and the return of the shipped reward, beside the baseline's.
@@ -36,59 +42,126 @@ import gymnasium
 import numpy as np
 
 import fwmav.envs  # noqa: F401  (registers fwmav/Hover-v0 and fwmav/Track-v0)
+from fwmav.envs import FwmavVectorEnv
 from fwmav.envs.baseline import ModelBasedPolicy
 from fwmav.envs.policy import Policy, load_policy, save_policy
 
 EVALUATION_SEEDS = range(100, 120)
 
 
-class Shaped(gymnasium.Wrapper):
-    """The training reward: half the environment's own tracking factor, half the same with
-    sharper scales (which tells millimetres apart where the shipped one is flat), times the
-    environment's action factor and a factor ``1 − w mean(Δa²)/4`` for the change of
-    action since the last step (in [1 − w, 1], so that the reward stays positive). The shipped
-    reward's return of each episode is put in ``info["shipped_return"]`` at its end."""
+#: The (measured, reference) entries of an observation whose difference is filtered: the
+#: attitude, then the position (fwmav.envs.episode.OBSERVATION_NAMES).
+PAIRS = [[0, 12], [1, 13], [2, 14], [6, 21], [7, 22], [8, 23]]
 
-    def __init__(self, env, position_scale, attitude_scale, rate_weight):
-        super().__init__(env)
-        spec = env.unwrapped.reward_spec
-        self.coarse = spec.position_scale, spec.attitude_scale
-        self.fine = position_scale, attitude_scale
-        self.rate_weight, self.weight = rate_weight, spec.action_weight
 
-    def reset(self, **kwargs):
-        self.last, self.shipped = None, 0.0
-        return self.env.reset(**kwargs)
+def batched_vec_env():
+    """The class :class:`Batched`, defined once stable-baselines3 is imported."""
+    from gymnasium import spaces
+    from stable_baselines3.common.vec_env import VecEnv
 
-    def step(self, action):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        self.shipped += reward
-        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
-        if reward != 0.0:                  # 0: the loop stopped, or far beyond the scales
-            e = info["error"]
-            p2, q2 = np.sum(e[3:6] ** 2), np.sum(e[0:3] ** 2)
+    class Batched(VecEnv):
+        """A FwmavVectorEnv as SB3's VecEnv: the stacked observations and filtered errors
+        (as :class:`fwmav.envs.policy.Policy` computes them) and the training reward
+        (the module docstring), for every environment at once. The shipped reward's return
+        of each episode is put in its last ``info["shipped_return"]``."""
+
+        def __init__(self, n, args):
+            self.env = FwmavVectorEnv(n, args.task, args.plant, duration=args.duration,
+                                      autoreset_mode="SameStep")
+            self.stack, self.pairs = args.stack, np.array(PAIRS)
+            period = 1.0 / self.env.envs[0].scenario.sample_rate
+            self.decay = float(np.exp(-period / args.filter_time))
+            spec = self.env.reward_spec
+            self.scales = ((spec.position_scale, spec.attitude_scale),
+                           (args.position_scale, args.attitude_scale))
+            self.rate_weight, self.weight = args.rate_weight, spec.action_weight
+            size = self.stack * self.env.single_observation_space.shape[0] + len(PAIRS)
+            space = spaces.Box(-np.inf, np.inf, (size,), np.float64)
+            super().__init__(n, space, self.env.single_action_space)
+            self._actions = None
+
+        # the features of Policy: stacked observations, then the filtered errors
+        def _start(self, rows, obs):
+            self.seen[rows] = obs[:, None, :]
+            self.filtered[rows] = (1.0 - self.decay) * (obs[:, self.pairs[:, 0]]
+                                                        - obs[:, self.pairs[:, 1]])
+            self.last[rows], self.shipped[rows], self.started[rows] = 0.0, 0.0, False
+
+        def _features(self, seen, filtered):
+            return np.concatenate((seen.reshape(len(seen), -1), filtered), axis=1)
+
+        def reset(self):
+            seeds = self._seeds if any(s is not None for s in self._seeds) else None
+            obs, _ = self.env.reset(seed=seeds)
+            self._reset_seeds()
+            n = self.num_envs
+            self.seen = np.zeros((n, self.stack, obs.shape[1]))
+            self.filtered = np.zeros((n, len(PAIRS)))
+            self.last = np.zeros((n, self.action_space.shape[0]))
+            self.shipped, self.started = np.zeros(n), np.zeros(n, dtype=bool)
+            self._start(np.arange(n), obs)
+            self.raw = obs
+            return self._features(self.seen, self.filtered)
+
+        def step_async(self, actions):
+            self._actions = np.asarray(actions, dtype=float)
+
+        def step_wait(self):
+            a = np.clip(self._actions, -1.0, 1.0)
+            obs, reward, terminated, truncated, infos = self.env.step(self._actions)
+            done = terminated | truncated
+            final = done.copy()
+            last_obs, error = obs.copy(), infos["error"].copy()
+            if done.any():
+                rows = np.flatnonzero(done)
+                last_obs[rows] = np.stack(infos["final_obs"][rows])
+                error[rows] = infos["final_info"]["error"][rows]
+            self.shipped += reward
+            p2, q2 = np.sum(error[:, 3:6] ** 2, axis=1), np.sum(error[:, 0:3] ** 2, axis=1)
             tracking = sum(0.5 * np.exp(-0.5 * (p2 / lp ** 2 + q2 / lq ** 2))
-                           for lp, lq in (self.coarse, self.fine))
-            reward = tracking * (1.0 - self.weight * np.mean(a ** 2))
-            if self.last is not None:      # a factor, never a penalty below 0: a negative
-                # reward would teach the agent to end its episodes early
-                reward *= 1.0 - self.rate_weight * np.mean((a - self.last) ** 2) / 4.0
-        self.last = a
-        if terminated or truncated:
-            info["shipped_return"] = self.shipped
-        return obs, float(reward), terminated, truncated, info
+                           for lp, lq in self.scales)
+            shaped = tracking * (1.0 - self.weight * np.mean(a ** 2, axis=1))
+            rate = 1.0 - self.rate_weight * np.mean((a - self.last) ** 2, axis=1) / 4.0
+            shaped = np.where(self.started, shaped * rate, shaped)
+            shaped = np.where(reward != 0.0, shaped, 0.0)   # 0: the loop stopped, or far away
+            self.last, self.started[:] = a, True
+            # the episode's features go on to its last observation
+            self.seen = np.concatenate((self.seen[:, 1:], last_obs[:, None, :]), axis=1)
+            self.filtered = (self.decay * self.filtered + (1.0 - self.decay)
+                             * (last_obs[:, self.pairs[:, 0]] - last_obs[:, self.pairs[:, 1]]))
+            features = self._features(self.seen, self.filtered)
+            infos_out = [{} for _ in range(self.num_envs)]
+            for i in np.flatnonzero(final):
+                infos_out[i] = {"terminal_observation": features[i].copy(),
+                                "TimeLimit.truncated": bool(truncated[i] and not terminated[i]),
+                                "shipped_return": float(self.shipped[i])}
+            if final.any():
+                rows = np.flatnonzero(final)
+                self._start(rows, obs[rows])
+                features[rows] = self._features(self.seen[rows], self.filtered[rows])
+            self.raw = obs
+            return features, shaped.astype(np.float32), done, infos_out
+
+        def close(self):
+            self.env.close()
+
+        def get_attr(self, attr_name, indices=None):
+            envs = self.env.envs
+            return [getattr(envs[i], attr_name) for i in self._get_indices(indices)]
+
+        def set_attr(self, attr_name, value, indices=None):
+            raise NotImplementedError(attr_name)
+
+        def env_method(self, method_name, *args, indices=None, **kwargs):
+            raise NotImplementedError(method_name)
+
+        def env_is_wrapped(self, wrapper_class, indices=None):
+            return [False] * len(self._get_indices(indices))
+
+    return Batched
 
 
-def make_training_env(args):
-    from gymnasium.wrappers import FlattenObservation, FrameStackObservation
-    env = gymnasium.make("fwmav/Hover-v0", plant=args.plant, duration=args.duration)
-    env = Shaped(env, args.position_scale, args.attitude_scale, args.rate_weight)
-    if args.stack > 1:
-        env = FlattenObservation(FrameStackObservation(env, args.stack))
-    return env
-
-
-def export(model, venv, stack, meta):
+def export(model, venv, stack, decay, meta):
     """The SB3 policy as a :class:`fwmav.envs.policy.Policy` (tanh MLP, then the action)."""
     import torch
     linear = [m for m in model.policy.mlp_extractor.policy_net if isinstance(m, torch.nn.Linear)]
@@ -96,20 +169,21 @@ def export(model, venv, stack, meta):
     layers = [(m.weight.detach().numpy().astype(float), m.bias.detach().numpy().astype(float))
               for m in linear]
     return Policy(layers, venv.obs_rms.mean, venv.obs_rms.var, venv.clip_obs, venv.epsilon,
-                  stack, "tanh", meta)
+                  stack, "tanh", meta, PAIRS, decay)
 
 
-def check_export(model, venv, policy, env, stack):
-    """The exported network acts as the trained one on an episode's observations."""
-    obs, _ = env.reset(seed=12345)
+def check_export(model, venv, policy, args):
+    """The exported network acts as the trained one on an episode's raw observations."""
+    env = batched_vec_env()(1, args)
+    env.seed(12345)
+    features = env.reset()
     policy.reset()
-    raw = env.unwrapped._episode.obs.copy()
     for _ in range(50):
-        mine = policy(raw)
-        theirs, _ = model.predict(venv.normalize_obs(obs[None, :]), deterministic=True)
+        mine = policy(env.raw[0])
+        theirs, _ = model.predict(venv.normalize_obs(features), deterministic=True)
         np.testing.assert_allclose(mine, np.clip(theirs[0], -1, 1), atol=1e-5)
-        obs, *_ = env.step(theirs[0])
-        raw = env.unwrapped._episode.obs.copy()
+        features, _, done, _ = env.step(theirs)
+        assert not done[0]
 
 
 def errors(env, act, seed):
@@ -128,9 +202,20 @@ def errors(env, act, seed):
             float(np.sqrt(np.mean(np.sum(e[:, 0:3] ** 2, axis=1)))))
 
 
-def evaluate(plant, act, seeds=EVALUATION_SEEDS, duration=None):
-    env = gymnasium.make("fwmav/Hover-v0", plant=plant,       # as shipped: 5 s episodes
-                         **({} if duration is None else {"duration": duration}))
+#: The domain randomisation of the evaluation over 100 episodes: the controller's model of the
+#: vehicle (what the baseline is told; the agent is told nothing) and the gusts' seeds, beside
+#: the sensor noise that each episode draws anyway.
+RANDOMISED = {"model_error.inertia_scale": {"uniform": [0.8, 1.2], "size": 3},
+              "model_error.mass_scale": {"uniform": [0.9, 1.1]},
+              "disturbance.attitude.gust.seed": {"integers": [0, 2 ** 31 - 1]},
+              "disturbance.position.gust.seed": {"integers": [0, 2 ** 31 - 1]}}
+RANDOMISED_SEEDS = range(1000, 1100)
+
+
+def evaluate(plant, act, seeds=EVALUATION_SEEDS, duration=None, randomize=None, task="hover"):
+    env = gymnasium.make(f"fwmav/{task.title()}-v0", plant=plant,   # as shipped: 5 s episodes
+                         **({} if duration is None else {"duration": duration}),
+                         **({} if randomize is None else {"randomize": randomize}))
     policy = act(env) if callable(act) and not hasattr(act, "layers") else act
     rows = [errors(env, policy, s) for s in seeds]
     full = env.unwrapped.n_steps
@@ -139,6 +224,17 @@ def evaluate(plant, act, seeds=EVALUATION_SEEDS, duration=None):
             "full_length": int(sum(r[1] == full for r in rows)), "episodes": len(rows),
             "position_rms_m": float(np.sqrt(np.mean([r[2] ** 2 for r in rows]))),
             "attitude_rms_rad": float(np.sqrt(np.mean([r[3] ** 2 for r in rows])))}
+
+
+def evaluation(plant, policy, task="hover"):
+    """The policy and the baseline on the environment as shipped (seeds 100-119) and under
+    :data:`RANDOMISED` (seeds 1000-1099)."""
+    return {"policy": evaluate(plant, policy, task=task),
+            "baseline": evaluate(plant, ModelBasedPolicy, task=task),
+            "policy_randomised": evaluate(plant, policy, RANDOMISED_SEEDS, randomize=RANDOMISED,
+                                          task=task),
+            "baseline_randomised": evaluate(plant, ModelBasedPolicy, RANDOMISED_SEEDS,
+                                            randomize=RANDOMISED, task=task)}
 
 
 def curve_figure(curve, baseline, path, title):
@@ -165,30 +261,42 @@ def curve_figure(curve, baseline, path, title):
 def main():
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--task", choices=("hover", "track"), default="hover")
     ap.add_argument("--plant", choices=("rigid", "flapping"), default="rigid")
-    ap.add_argument("--steps", type=int, default=3_000_000, help="environment steps")
-    ap.add_argument("--envs", type=int, default=2, help="environments in parallel")
+    ap.add_argument("--steps", type=int, default=30_000_000, help="environment steps")
+    ap.add_argument("--envs", type=int, default=64, help="environments in the batch")
     ap.add_argument("--duration", type=float, default=2.0, help="s per training episode")
-    ap.add_argument("--stack", type=int, default=8, help="observations the network sees")
+    ap.add_argument("--stack", type=int, default=4, help="observations the network sees")
+    ap.add_argument("--filter-time", type=float, default=0.5,
+                    help="s, time constant of the filtered errors")
     ap.add_argument("--position-scale", type=float, default=0.002, help="m")
     ap.add_argument("--attitude-scale", type=float, default=0.01, help="rad")
     ap.add_argument("--rate-weight", type=float, default=0.5)
+    ap.add_argument("--n-steps", type=int, default=256, help="PPO steps per environment "
+                                                              "and rollout")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=Path("out/sb3"))
+    ap.add_argument("--evaluate", type=Path, metavar="POLICY",
+                    help="only evaluate this policy file (and the baseline)")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.evaluate is not None:
+        result = evaluation(args.plant, load_policy(args.evaluate), args.task)
+        (args.out / "evaluation.json").write_text(json.dumps(result, indent=2))
+        print(json.dumps(result, indent=2))
+        return
 
-    venv = make_vec_env(lambda: make_training_env(args), n_envs=args.envs, seed=args.seed,
-                        vec_env_cls=SubprocVecEnv if args.envs > 1 else None)
-    venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
-    hyper = dict(n_steps=4096, batch_size=512, gamma=0.998, gae_lambda=0.95,
-                 learning_rate=3e-4, ent_coef=0.0, clip_range=0.2, n_epochs=10)
+    batch = batched_vec_env()(args.envs, args)
+    batch.seed(args.seed)
+    venv = VecNormalize(batch, norm_obs=True, norm_reward=False)
+    hyper = dict(n_steps=args.n_steps, batch_size=args.n_steps * args.envs // 4, gamma=0.998,
+                 gae_lambda=0.95, learning_rate=3e-4, ent_coef=0.0, clip_range=0.2,
+                 n_epochs=5, policy_kwargs={"net_arch": [128, 128], "log_std_init": -1.0})
     import torch
-    torch.set_num_threads(1)             # the environments take the other core
+    torch.set_num_threads(2)             # the batch and the network take turns on the cores
     model = PPO("MlpPolicy", venv, verbose=0, seed=args.seed, **hyper)
     start, curve = time.perf_counter(), []
 
@@ -212,19 +320,22 @@ def main():
 
     venv.training = False
     meta = {"algorithm": "PPO (stable-baselines3)", "steps": args.steps, "seed": args.seed,
-            "environment": f"fwmav/Hover-v0, plant={args.plant}, {args.duration} s episodes",
+            "environment": f"fwmav/{args.task.title()}-v0, plant={args.plant}, "
+                           f"{args.duration} s episodes, "
+                           f"{args.envs} in a FwmavVectorEnv",
             "hyperparameters": hyper, "position_scale": args.position_scale,
             "attitude_scale": args.attitude_scale, "rate_weight": args.rate_weight,
-            "stack": args.stack, "seconds": round(time.perf_counter() - start)}
-    policy = export(model, venv, args.stack, meta)
-    check_export(model, venv, policy, make_training_env(args), args.stack)
-    path = save_policy(args.out / f"hover-{args.plant}.npz", policy)
-    result = {"policy": evaluate(args.plant, load_policy(path)),
-              "baseline": evaluate(args.plant, ModelBasedPolicy), "meta": meta}
-    short = evaluate(args.plant, ModelBasedPolicy, duration=args.duration)
+            "stack": args.stack, "filter_time": args.filter_time,
+            "seconds": round(time.perf_counter() - start)}
+    policy = export(model, venv, args.stack, batch.decay, meta)
+    check_export(model, venv, policy, args)
+    path = save_policy(args.out / f"{args.task}-{args.plant}.npz", policy)
+    result = {**evaluation(args.plant, load_policy(path), args.task), "meta": meta}
+    short = evaluate(args.plant, ModelBasedPolicy, duration=args.duration, task=args.task)
     result["baseline_training_episodes"] = short
     curve_figure(curve, short["return_mean"], args.out / "curve.png",
-                 f"PPO on fwmav/Hover-v0 ({args.plant}), {args.duration:g} s episodes")
+                 f"PPO on fwmav/{args.task.title()}-v0 ({args.plant}), {args.duration:g} s "
+                 f"episodes")
     (args.out / "evaluation.json").write_text(json.dumps(result, indent=2))
     print(json.dumps(result, indent=2))
 

@@ -32,6 +32,30 @@ def test_the_network_sees_the_last_observations_oldest_first_padded_by_the_first
     np.testing.assert_allclose(policy(c), by_hand(policy, np.concatenate([c, c])))
 
 
+def test_filtered_errors_follow_their_recursion_from_zero_after_each_reset(tmp_path):
+    rng = np.random.default_rng(2)
+    layers = [(rng.normal(size=(4, 3 + 2)), rng.normal(size=4)),
+              (rng.normal(size=(1, 4)), rng.normal(size=1))]
+    policy = Policy(layers, np.zeros(5), np.ones(5), obs_clip=50.0, history=1,
+                    filter_pairs=[[0, 2], [1, 2]], filter_decay=0.75)
+    back = load_policy(save_policy(tmp_path / "f.npz", policy))
+    (w0, b0), (w1, b1) = policy.layers
+    for p in (policy, back):
+        f = np.zeros(2)
+        for _ in range(2):
+            p.reset()
+            f[:] = 0.0
+            for obs in np.random.default_rng(3).normal(size=(6, 3)):
+                f = 0.75 * f + 0.25 * np.array([obs[0] - obs[2], obs[1] - obs[2]])
+                x = np.concatenate((obs, f)) / np.sqrt(1.0 + 1e-8)
+                expected = np.clip(w1 @ np.tanh(w0 @ x + b0) + b1, -1.0, 1.0)
+                np.testing.assert_allclose(p(obs), expected, rtol=1e-12)
+    with pytest.raises(ConfigError, match="index the 3 numbers"):
+        Policy(layers, np.zeros(5), np.ones(5), filter_pairs=[[0, 3], [1, 2]])
+    with pytest.raises(ConfigError, match="filter_decay"):
+        Policy(layers, np.zeros(5), np.ones(5), filter_pairs=[[0, 1], [1, 2]], filter_decay=1.0)
+
+
 def test_a_saved_policy_loads_as_the_same_function(tmp_path):
     policy = small()
     back = load_policy(save_policy(tmp_path / "p.npz", policy))
@@ -56,21 +80,35 @@ def test_bad_policy_files_are_one_clear_error(tmp_path):
 SHIPPED = Path(__file__).resolve().parents[2] / "examples" / "envs" / "policies"
 
 
-def test_the_shipped_rigid_hover_policy_flies_every_unseen_episode_full_length():
-    # examples/envs/train_sb3.py, 2.5 million steps (docs/envs.md, "Training"): measured
-    # 4919 +- 162 over seeds 100-119, every episode full length, rms errors 4.0 mm and
-    # 15.1 mrad over the last 80 % (the baseline's 1.0 mm and 8.4 mrad: not yet as good).
+def _errors(env, policy, seed):
+    """Length and rms position (m) and attitude (rad) errors over the last 80 % of an
+    episode, from the true errors in ``info["error"]``."""
+    obs, _ = env.reset(seed=seed)
+    policy.reset()
+    seen, done = [], False
+    while not done:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        seen.append(info["error"].copy())
+        done = terminated or truncated
+    e = np.array(seen)[len(seen) // 5:]
+    return (len(seen), np.sqrt(np.mean(np.sum(e[:, 3:6] ** 2, axis=1))),
+            np.sqrt(np.mean(np.sum(e[:, 0:3] ** 2, axis=1))))
+
+
+def test_the_shipped_rigid_hover_policy_holds_every_unseen_episode_closer_than_the_baseline():
+    # examples/envs/train_sb3.py, 30 million steps (docs/envs.md, "Training"): measured rms
+    # errors 0.32 mm and 1.66 mrad over seeds 100-119, the baseline's 1.00 mm and 8.42 mrad
     gymnasium = pytest.importorskip("gymnasium")
     import fwmav.envs  # noqa: F401
     from fwmav.envs import load_policy
-    from fwmav.envs.baseline import run_episode
+    from fwmav.envs.baseline import ModelBasedPolicy
     policy = load_policy(SHIPPED / "hover-rigid.npz")
-    assert policy.meta["algorithm"].startswith("PPO") and policy.history == 8
+    assert policy.meta["algorithm"].startswith("PPO") and policy.pairs.shape == (6, 2)
     env = gymnasium.make("fwmav/Hover-v0")
-    returns, lengths = [], []
-    for seed in range(100, 120):
-        total, steps, info = run_episode(env, policy, seed=seed)
-        returns.append(total)
-        lengths.append(steps)
-    assert lengths == [env.unwrapped.n_steps] * 20
-    assert np.mean(returns) > 4850
+    baseline = ModelBasedPolicy(env.unwrapped)
+    flown = np.array([_errors(env, policy, seed) for seed in range(100, 120)])
+    reference = np.array([_errors(env, baseline, seed) for seed in range(100, 120)])
+    assert flown[:, 0].tolist() == [env.unwrapped.n_steps] * 20
+    rms = np.sqrt(np.mean(flown[:, 1:] ** 2, axis=0))
+    rms_baseline = np.sqrt(np.mean(reference[:, 1:] ** 2, axis=0))
+    assert np.all(rms <= rms_baseline), (rms, rms_baseline)

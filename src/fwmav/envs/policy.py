@@ -7,6 +7,11 @@ A policy file (``.npz``) holds a multilayer perceptron and what it needs around 
 - ``history``: how many observations the network sees, oldest first (1: the last one only;
   the first observation of an episode stands in for those before it, as gymnasium's
   ``FrameStackObservation`` pads);
+- optionally ``filter_pairs`` (k × 2 indices into the observation) and ``filter_decay`` λ:
+  after the observations the network sees k filtered errors, each
+  ``f ← λ f + (1 − λ)(o[m] − o[r])`` at every call for its pair ``(m, r)`` (a measured
+  signal and its reference), from ``f = 0`` at ``reset``: a memory of the slowly varying
+  error that a few observations cannot hold;
 - ``weight_0, bias_0, …, weight_{n−1}, bias_{n−1}``: the layers, ``tanh`` between them
   (``activation`` names another: ``relu``), none after the last;
 - ``meta``: a JSON text of how it was trained (algorithm, steps, seed, environment), kept
@@ -31,11 +36,15 @@ class Policy:
     """A deterministic MLP policy on normalised, stacked observations."""
 
     def __init__(self, layers, obs_mean, obs_var, obs_clip=10.0, obs_epsilon=1e-8, history=1,
-                 activation="tanh", meta=None):
+                 activation="tanh", meta=None, filter_pairs=(), filter_decay=0.0):
         self.layers = [(np.asarray(w, float), np.asarray(b, float)) for w, b in layers]
         self.mean, self.var = np.asarray(obs_mean, float), np.asarray(obs_var, float)
         self.clip, self.epsilon = float(obs_clip), float(obs_epsilon)
         self.history = int(history)
+        self.pairs = np.asarray(filter_pairs, dtype=np.int64).reshape(-1, 2)
+        self.decay = float(filter_decay)
+        if not 0.0 <= self.decay < 1.0:
+            raise ConfigError(f"policy: filter_decay must be in [0, 1), got {filter_decay!r}")
         if activation not in _ACTIVATIONS:
             raise ConfigError(f"policy activation {activation!r}: give one of "
                               f"{', '.join(_ACTIVATIONS)}")
@@ -49,14 +58,21 @@ class Policy:
             if b.shape != (w.shape[0],) or (w_next is not None and
                                             w_next.shape[1] != w.shape[0]):
                 raise ConfigError("policy: its layers do not fit one another")
-        if size % self.history:
-            raise ConfigError(f"policy: {size} inputs are not {self.history} observations")
-        self.observation_size = size // self.history
+        stacked = size - len(self.pairs)
+        if stacked <= 0 or stacked % self.history:
+            raise ConfigError(f"policy: {size} inputs are not {self.history} observations and "
+                              f"{len(self.pairs)} filtered errors")
+        self.observation_size = stacked // self.history
+        if self.pairs.size and not (0 <= self.pairs.min()
+                                    and self.pairs.max() < self.observation_size):
+            raise ConfigError(f"policy: filter_pairs must index the {self.observation_size} "
+                              f"numbers of an observation")
         self.reset()
 
     def reset(self):
         """Forget the observations of the last episode."""
         self._seen = None
+        self._filtered = np.zeros(len(self.pairs))
 
     def __call__(self, obs):
         obs = np.asarray(obs, dtype=float).reshape(-1)
@@ -67,7 +83,11 @@ class Policy:
             self._seen = np.tile(obs, (self.history, 1))
         else:
             self._seen = np.vstack((self._seen[1:], obs))
-        x = (self._seen.reshape(-1) - self.mean) / np.sqrt(self.var + self.epsilon)
+        if self.pairs.size:
+            self._filtered = (self.decay * self._filtered
+                              + (1.0 - self.decay) * (obs[self.pairs[:, 0]] - obs[self.pairs[:, 1]]))
+        x = np.concatenate((self._seen.reshape(-1), self._filtered))
+        x = (x - self.mean) / np.sqrt(self.var + self.epsilon)
         x = np.clip(x, -self.clip, self.clip)
         act = _ACTIVATIONS[self.activation]
         for k, (w, b) in enumerate(self.layers):
@@ -82,6 +102,8 @@ def save_policy(path, policy: Policy) -> Path:
     arrays = {"obs_mean": policy.mean, "obs_var": policy.var, "obs_clip": policy.clip,
               "obs_epsilon": policy.epsilon, "history": policy.history,
               "activation": policy.activation, "meta": json.dumps(policy.meta)}
+    if policy.pairs.size:
+        arrays["filter_pairs"], arrays["filter_decay"] = policy.pairs, policy.decay
     for k, (w, b) in enumerate(policy.layers):
         arrays[f"weight_{k}"], arrays[f"bias_{k}"] = w, b
     path = Path(path)
@@ -104,6 +126,7 @@ def load_policy(path) -> Policy:
         return Policy(layers, arrays["obs_mean"], arrays["obs_var"],
                       float(arrays["obs_clip"]), float(arrays["obs_epsilon"]),
                       int(arrays["history"]), str(arrays["activation"]),
-                      json.loads(str(arrays["meta"])))
+                      json.loads(str(arrays["meta"])), arrays.get("filter_pairs", ()),
+                      float(arrays.get("filter_decay", 0.0)))
     except (KeyError, ValueError, IndexError) as exc:
         raise ConfigError(f"{path}: not a policy file of fwmav (missing or bad {exc})") from None

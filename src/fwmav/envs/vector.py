@@ -323,7 +323,3 @@ class FwmavVectorEnv(VectorEnv):
         for env in self.envs:
             env.close()
 
-
-def make_vector_env(num_envs=1, task="hover", plant="rigid", **kwargs):
-    """A :class:`FwmavVectorEnv` (the registered ids' ``vector_entry_point``)."""
-    return FwmavVectorEnv(num_envs, task, plant, **kwargs)
