@@ -196,6 +196,7 @@ class FwmavVectorEnv(VectorEnv):
         if options:
             raise ConfigError(f"reset takes no options (got {sorted(map(str, options))}): "
                               f"an episode's fields are drawn by the environment's randomize")
+
         def whole(value):
             return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
 
