@@ -110,7 +110,6 @@ def batched_vec_env():
             a = np.clip(self._actions, -1.0, 1.0)
             obs, reward, terminated, truncated, infos = self.env.step(self._actions)
             done = terminated | truncated
-            final = done.copy()
             last_obs, error = obs.copy(), infos["error"].copy()
             if done.any():
                 rows = np.flatnonzero(done)
@@ -131,12 +130,12 @@ def batched_vec_env():
                              * (last_obs[:, self.pairs[:, 0]] - last_obs[:, self.pairs[:, 1]]))
             features = self._features(self.seen, self.filtered)
             infos_out = [{} for _ in range(self.num_envs)]
-            for i in np.flatnonzero(final):
+            for i in np.flatnonzero(done):
                 infos_out[i] = {"terminal_observation": features[i].copy(),
                                 "TimeLimit.truncated": bool(truncated[i] and not terminated[i]),
                                 "shipped_return": float(self.shipped[i])}
-            if final.any():
-                rows = np.flatnonzero(final)
+            if done.any():
+                rows = np.flatnonzero(done)
                 self._start(rows, obs[rows])
                 features[rows] = self._features(self.seen[rows], self.filtered[rows])
             self.raw = obs

@@ -45,12 +45,12 @@ def reproduce(which="paper", vehicle=None, *, params=None, duration=None, rtol=N
     process; returns ``{scenario name: SimulationResult}``. The figures are
     :func:`fwmav.analysis.figures.scenario_figures` and ``comparison_figure`` of these."""
     from .scenarios.model import SCENARIO_SETS
-    from .vehicle.model import load_vehicle
+    from .vehicle.model import Vehicle, load_vehicle
     if which not in SCENARIO_SETS:
         raise ConfigError(f"which: give one of {', '.join(SCENARIO_SETS)}, got {which!r}")
     scenarios = [_scenario(name, params) for name in SCENARIO_SETS[which]]
-    vehicle = load_vehicle(vehicle or scenarios[0].vehicle) if not hasattr(
-        vehicle, "inertia") else vehicle
+    if not isinstance(vehicle, Vehicle):        # one vehicle for all four, as the command
+        vehicle = load_vehicle(vehicle or scenarios[0].vehicle)
     return {s.name: simulate(s, vehicle, rtol=rtol, duration=duration) for s in scenarios}
 
 

@@ -39,6 +39,7 @@ when the loop stops (the pitch nears ±90°, a state exceeds 1e6, the integrator
 """
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -104,15 +105,32 @@ class Reward:
             raise ConfigError(f"Reward.action_weight must be in [0, 1], got "
                               f"{self.action_weight!r}")
 
+    @cached_property
+    def spec(self):
+        """The numbers :func:`reward_of` and :func:`beyond_limits` take: ``(ℓ_p², ℓ_q², c,
+        position_limit², attitude_limit²)``."""
+        return (self.position_scale ** 2, self.attitude_scale ** 2, self.action_weight,
+                self.position_limit ** 2, self.attitude_limit ** 2)
+
     def of(self, eq2, ep2, effort):
         """The reward for ``|e_q|²``, ``|e_p|²`` and the mean squared action."""
-        return (math.exp(-0.5 * (ep2 / self.position_scale ** 2
-                                 + eq2 / self.attitude_scale ** 2))
-                * (1.0 - self.action_weight * effort))
+        return reward_of(eq2, ep2, effort, self.spec)
 
     def outside(self, eq2, ep2):
         """True once an error is beyond its limit (or not finite)."""
-        return not (ep2 <= self.position_limit ** 2 and eq2 <= self.attitude_limit ** 2)
+        return beyond_limits(eq2, ep2, self.spec)
+
+
+def reward_of(eq2, ep2, effort, spec):
+    """The reward of a step (the module docstring) for ``|e_q|²``, ``|e_p|²``, the mean
+    squared action and :attr:`Reward.spec`: plain arithmetic, which the batched environment
+    compiles (:mod:`fwmav.envs.vector`) and a single one runs as Python."""
+    return math.exp(-0.5 * (ep2 / spec[0] + eq2 / spec[1])) * (1.0 - spec[2] * effort)
+
+
+def beyond_limits(eq2, ep2, spec):
+    """True once an error is beyond its limit of :attr:`Reward.spec` (or not finite)."""
+    return not (ep2 <= spec[3] and eq2 <= spec[4])
 
 
 @dataclass(frozen=True)

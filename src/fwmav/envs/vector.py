@@ -18,8 +18,6 @@ would, the arrays ``t``, ``state`` and ``error`` of every environment; ``outcome
 ``message``) of those whose episode ended, and ``parameters`` of those just reset, each with
 its mask (``_outcome``, …).
 """
-import math
-
 import gymnasium
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
@@ -36,6 +34,11 @@ from ..interrupt import compiled_code
 from ..status import Outcome
 from .env import FwmavEnv
 from .episode import MAX_STEPS, step_one
+from .tasks import beyond_limits, reward_of
+
+# the single environment's reward and termination, compiled for the batch
+_reward_of = njit(cache=True, error_model="numpy", inline="always")(reward_of)
+_beyond_limits = njit(cache=True, error_model="numpy", inline="always")(beyond_limits)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
@@ -45,10 +48,11 @@ def step_batch(active, ks, actions, hover, scale, commands, periods, n_samples, 
                rewards, terminated, truncated, obs, states, errs):
     """One step of each ``active`` environment ``i``: :func:`step_one` at its step
     ``ks[i]`` (then advanced) under ``actions[i]``, its loop's functions, parameters and
-    buffers from the typed lists; its status, time, reward (:meth:`fwmav.envs.Reward.of`
-    with ``spec = (ℓ_p², ℓ_q², c, position_limit², attitude_limit²)``), termination,
-    truncation (after ``n_samples`` steps), observation, true plant state and errors into
-    row ``i`` of the outputs. The rows of the others are left as they are."""
+    buffers from the typed lists; its status, time, reward and termination (the single
+    environment's :func:`fwmav.envs.tasks.reward_of` and ``beyond_limits``, compiled, on
+    ``spec`` = :attr:`fwmav.envs.Reward.spec`), truncation (after ``n_samples`` steps),
+    observation, true plant state and errors into row ``i`` of the outputs. The rows of
+    the others are left as they are."""
     for m in prange(active.size):
         i = np.int64(m)          # a typed list's index (prange's is unsigned)
         if not active[i]:
@@ -61,9 +65,8 @@ def step_batch(active, ks, actions, hover, scale, commands, periods, n_samples, 
         ks[i] += 1
         status[i], times[i] = s, t
         if s == SUCCESS:
-            rewards[i] = (math.exp(-0.5 * (ep2 / spec[0] + eq2 / spec[1]))
-                          * (1.0 - spec[2] * effort))
-            terminated[i] = not (ep2 <= spec[3] and eq2 <= spec[4])
+            rewards[i] = _reward_of(eq2, ep2, effort, spec)
+            terminated[i] = _beyond_limits(eq2, ep2, spec)
         else:
             rewards[i], terminated[i] = 0.0, True
         truncated[i] = not terminated[i] and ks[i] >= n_samples
@@ -138,9 +141,7 @@ class FwmavVectorEnv(VectorEnv):
         self.action_space = batch_space(first.action_space, self.num_envs)
         self.observation_names, self.action_names = first.observation_names, first.action_names
         self.n_steps, self.reward_spec = first.n_steps, first.reward_spec
-        r = first.reward_spec
-        self._spec = np.array([r.position_scale ** 2, r.attitude_scale ** 2, r.action_weight,
-                               r.position_limit ** 2, r.attitude_limit ** 2])
+        self._spec = np.array(first.reward_spec.spec)
         n = self.num_envs
         self._hover, self._scale = first.actions.hover, first.actions.scale
         self._actions = np.zeros((n, len(first.action_names)))
@@ -160,7 +161,7 @@ class FwmavVectorEnv(VectorEnv):
 
     # ---- episodes ------------------------------------------------------------------------
 
-    def _begin(self, i, obs, info):
+    def _begin(self, i, obs):
         """Environment ``i`` has just been reset: its episode into the batch."""
         ep = self.envs[i]._episode
         control, sense, plant, rhs_held, _ = ep.functions
@@ -187,7 +188,7 @@ class FwmavVectorEnv(VectorEnv):
 
     def _reset_one(self, i, seed=None):
         obs, info = self.envs[i].reset(seed=seed)
-        self._begin(i, obs, info)
+        self._begin(i, obs)
         return info
 
     def reset(self, *, seed=None, options=None):
