@@ -42,6 +42,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_startup import FLOOR, wall  # noqa: E402
 from reference_numpy import R_BI, T, Tdot  # noqa: E402
 
+from fwmav.closed_loop.control import SIGNALS  # noqa: E402
+from fwmav.closed_loop.dynamics import work_size  # noqa: E402
 from fwmav.closed_loop.layout import P_HOLD, P_PLANT, P_WORK, PLANT_SIZE  # noqa: E402
 from fwmav.components.base import views  # noqa: E402
 from fwmav.engine.explicit import WORK_ROWS, dopri5_interval_work  # noqa: E402
@@ -86,7 +88,8 @@ def fwmav_solve(run, p, horizon, rtol):
     atol = run.atol * rtol
     stats = np.zeros(4, dtype=np.int64)
     status, t, _ = dopri5_interval_work(run.loop.held_rhs(), x, 0.0, horizon, p, rtol, atol,
-                                        0.0, 10_000_000, stats, np.empty((WORK_ROWS, x.size)))
+                                        0.0, 10_000_000, stats, np.empty((WORK_ROWS, x.size)),
+                                        np.empty(SIGNALS + work_size(p)))
     assert status == 0 and t == horizon, (status, t)
     return x[:PLANT_SIZE]
 

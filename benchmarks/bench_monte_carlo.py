@@ -27,7 +27,7 @@ import numpy as np
 
 from fwmav.scenarios.model import load_scenario
 from fwmav.simulation import simulate
-from fwmav.sweep.runner import _vehicle, execute
+from fwmav.sweep.runner import execute, run_vehicle
 from fwmav.sweep.spec import spec_from_dict
 from fwmav.sweep.store import ResultStore
 
@@ -65,7 +65,7 @@ def main():
     subset = runs[:args.loop_runs]
     t0 = time.perf_counter()
     for run in subset:
-        simulate(load_scenario(run.scenario, run.scenario_overrides()), _vehicle(run),
+        simulate(load_scenario(run.scenario, run.scenario_overrides()), run_vehicle(run),
                  rtol=run.rtol, duration=run.duration)
     t_loop = (time.perf_counter() - t0) * len(runs) / len(subset)
 

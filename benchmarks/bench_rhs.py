@@ -26,6 +26,7 @@ from numba import njit
 
 from fwmav.closed_loop import dynamics
 from fwmav.closed_loop.control import SIGNALS
+from fwmav.closed_loop.dynamics import work_size
 from fwmav.closed_loop.layout import (DQ, DQT, P_GRAVITY, P_HOLD, P_INERTIA, P_MASS, P_REFERENCE,
                                       PLANT_SIZE, Q, QT)
 from fwmav.controllers.pd import pd_attitude
@@ -46,6 +47,15 @@ def _loop_rhs(f, x, p, n):
     s = 0.0
     for i in range(n):
         s += f(i * DT, x, p)[0]
+    return s
+
+
+@njit
+def _loop_held(f, x, p, scratch, n):
+    s, dx = 0.0, np.empty(x.size)
+    for i in range(n):
+        f(i * DT, x, p, dx, scratch)
+        s += dx[0]
     return s
 
 
@@ -168,7 +178,8 @@ def main():
     p_held = real.p.copy()
     u0, _ = real.loop.control_values(0.0, x, x, p_held, np.zeros(x.size))
     p_held[P_HOLD:P_HOLD + 6] = u0
-    us = per_call(_loop_rhs, (real.loop.held_rhs(), x, p_held), n, rep)
+    us = per_call(_loop_held, (real.loop.held_rhs(), x, p_held,
+                               np.empty(SIGNALS + work_size(p_held))), n, rep)
     print(f"  rhs_held {'':12s} realistic-model-based        {us:8.3f}")
 
     if args.components:

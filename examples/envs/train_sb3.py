@@ -6,7 +6,9 @@ Not a dependency of fwmav and not run by its tests: ``pip install stable-baselin
 brings PyTorch) beside ``pip install 'fwmav[gym]'``. Usage::
 
     python examples/envs/train_sb3.py --plant rigid --steps 30000000 --envs 64
-    python examples/envs/train_sb3.py --plant flapping --steps 2000000 --envs 16
+    python examples/envs/train_sb3.py --plant flapping --steps 3000000 --duration 5 \
+        --position-scale 0.003 --attitude-scale 0.03 --gamma 0.99 --log-std -2.5 \
+        --imitate 5 --imitate-steps 600 --critic-rollouts 8
 
 What the agent learns on, and what it is judged on:
 
@@ -24,6 +26,9 @@ What the agent learns on, and what it is judged on:
   ``--filter-time`` (a memory of the slowly varying error, which the disturbance observers
   give the baseline), each normalised by the running statistics of ``VecNormalize``; the
   weight file keeps both (:class:`fwmav.envs.policy.Policy`);
+- with ``--imitate ROUNDS`` it starts from the paper's model-based controller: the network
+  first imitates it (DAgger), then the critic alone learns the values of that network, then
+  PPO goes on as from scratch (``imitation.py``);
 - it is judged on the environment as shipped: rms position and attitude errors over the
   last 80 % of each 5 s episode (``info["error"]``, the true errors), on unseen seeds
   (100–119), and the return of the shipped reward, beside the baseline's.
@@ -86,6 +91,7 @@ def batched_vec_env():
             self.filtered[rows] = (1.0 - self.decay) * (obs[:, self.pairs[:, 0]]
                                                         - obs[:, self.pairs[:, 1]])
             self.last[rows], self.shipped[rows], self.started[rows] = 0.0, 0.0, False
+            self.fresh[rows] = True             # for the experts of imitation.py
 
         def _features(self, seen, filtered):
             return np.concatenate((seen.reshape(len(seen), -1), filtered), axis=1)
@@ -99,6 +105,7 @@ def batched_vec_env():
             self.filtered = np.zeros((n, len(PAIRS)))
             self.last = np.zeros((n, self.action_space.shape[0]))
             self.shipped, self.started = np.zeros(n), np.zeros(n, dtype=bool)
+            self.fresh = np.ones(n, dtype=bool)
             self._start(np.arange(n), obs)
             self.raw = obs
             return self._features(self.seen, self.filtered)
@@ -276,6 +283,20 @@ def main():
     ap.add_argument("--rate-weight", type=float, default=0.5)
     ap.add_argument("--n-steps", type=int, default=256, help="PPO steps per environment "
                                                               "and rollout")
+    ap.add_argument("--gamma", type=float, default=0.998, help="PPO's discount per step")
+    ap.add_argument("--learning-rate", type=float, default=3e-4)
+    ap.add_argument("--log-std", type=float, default=-1.0,
+                    help="initial log standard deviation of the actions")
+    ap.add_argument("--imitate", type=int, default=0, metavar="ROUNDS",
+                    help="start with ROUNDS of imitation of the model-based controller "
+                         "(imitation.py)")
+    ap.add_argument("--imitate-steps", type=int, default=1000, help="batch steps per round")
+    ap.add_argument("--imitate-every", type=int, default=1, help="keep one step's label "
+                                                                   "in this many")
+    ap.add_argument("--imitate-noise", type=float, default=0.1, help="action noise (std)")
+    ap.add_argument("--imitate-epochs", type=int, default=20)
+    ap.add_argument("--critic-rollouts", type=int, default=10,
+                    help="after imitation, rollouts that train the critic alone")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=Path("out/sb3"))
     ap.add_argument("--evaluate", type=Path, metavar="POLICY",
@@ -291,19 +312,34 @@ def main():
     batch = batched_vec_env()(args.envs, args)
     batch.seed(args.seed)
     venv = VecNormalize(batch, norm_obs=True, norm_reward=False)
-    hyper = dict(n_steps=args.n_steps, batch_size=args.n_steps * args.envs // 4, gamma=0.998,
-                 gae_lambda=0.95, learning_rate=3e-4, ent_coef=0.0, clip_range=0.2,
-                 n_epochs=5, policy_kwargs={"net_arch": [128, 128], "log_std_init": -1.0})
+    hyper = dict(n_steps=args.n_steps, batch_size=args.n_steps * args.envs // 4, gamma=args.gamma,
+                 gae_lambda=0.95, learning_rate=args.learning_rate, ent_coef=0.0, clip_range=0.2,
+                 n_epochs=5, policy_kwargs={"net_arch": [128, 128],
+                                             "log_std_init": args.log_std})
     import torch
     torch.set_num_threads(2)             # the batch and the network take turns on the cores
     model = PPO("MlpPolicy", venv, verbose=0, seed=args.seed, **hyper)
     start, curve = time.perf_counter(), []
-
+    imitated, callbacks = {}, []
+    if args.imitate:
+        import imitation
+        losses = imitation.imitate(model, venv, batch, args.imitate, args.imitate_steps,
+                                   args.imitate_noise, args.imitate_epochs,
+                                   np.random.default_rng(args.seed), args.imitate_every)
+        imitated = {"rounds": args.imitate, "steps": args.imitate * args.imitate_steps
+                    * args.envs, "every": args.imitate_every, "noise": args.imitate_noise,
+                    "epochs": args.imitate_epochs,
+                    "action_mse": losses, "critic_rollouts": args.critic_rollouts,
+                    "seconds": round(time.perf_counter() - start)}
+        callbacks.append(imitation.critic_first(args.critic_rollouts))
+        save_policy(args.out / f"{args.task}-{args.plant}-imitated.npz",
+                    export(model, venv, args.stack, batch.decay, {"imitation": imitated}))
+    offset = imitated.get("steps", 0)
     finished = []
 
     class Curve(BaseCallback):
         def _on_rollout_end(self):
-            curve.append((self.num_timesteps, time.perf_counter() - start,
+            curve.append((offset + self.num_timesteps, time.perf_counter() - start,
                           float(np.mean(finished)) if finished else float("nan"), len(finished)))
             print("%9d steps %7.0f s  shipped return %.1f (%d episodes)" % curve[-1],
                   flush=True)
@@ -313,7 +349,7 @@ def main():
             finished.extend(i["shipped_return"] for i in self.locals["infos"]
                             if "shipped_return" in i)
             return True
-    model.learn(total_timesteps=args.steps, callback=Curve())
+    model.learn(total_timesteps=args.steps, callback=[Curve(), *callbacks])
     with open(args.out / "curve.csv", "w", newline="") as f:
         csv.writer(f).writerows([("steps", "seconds", "return", "episodes"), *curve])
 
@@ -325,7 +361,7 @@ def main():
             "hyperparameters": hyper, "position_scale": args.position_scale,
             "attitude_scale": args.attitude_scale, "rate_weight": args.rate_weight,
             "stack": args.stack, "filter_time": args.filter_time,
-            "seconds": round(time.perf_counter() - start)}
+            "imitation": imitated, "seconds": round(time.perf_counter() - start)}
     policy = export(model, venv, args.stack, batch.decay, meta)
     check_export(model, venv, policy, args)
     path = save_policy(args.out / f"{args.task}-{args.plant}.npz", policy)
@@ -334,7 +370,7 @@ def main():
     result["baseline_training_episodes"] = short
     curve_figure(curve, short["return_mean"], args.out / "curve.png",
                  f"PPO on fwmav/{args.task.title()}-v0 ({args.plant}), {args.duration:g} s "
-                 f"episodes")
+                 f"episodes" + (f", after {offset:,} steps of imitation" if offset else ""))
     (args.out / "evaluation.json").write_text(json.dumps(result, indent=2))
     print(json.dumps(result, indent=2))
 

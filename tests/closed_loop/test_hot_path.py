@@ -2,6 +2,8 @@
 import numpy as np
 import pytest
 
+from fwmav.closed_loop.control import SIGNALS
+from fwmav.closed_loop.dynamics import work_size
 from fwmav.closed_loop.layout import DQ, DQT, P_GRAVITY, P_HOLD, P_INERTIA, P_MASS, Q
 from fwmav.scenarios.model import PAPER_SCENARIOS, REALISTIC_SCENARIOS, load_scenario
 from fwmav.simulation import build_run
@@ -35,7 +37,9 @@ def test_held_rhs_is_the_plant_under_the_held_command(name, vehicle):
     p[P_HOLD:P_HOLD + 6] = u_cmd
     dx = np.zeros_like(x)
     u, d = run.loop.vehicle_values(0.25, x, u_cmd, p, dx)
-    np.testing.assert_array_equal(run.loop.held_rhs()(0.25, x, p), dx)
+    held = np.full(x.size, np.nan)           # written whole, whatever was there
+    run.loop.held_rhs()(0.25, x, p, held, np.full(SIGNALS + work_size(p), np.nan))
+    np.testing.assert_array_equal(held, dx)
     # the plant's accelerations are eqs. (5) and (63) with the applied inputs
     inertia = p[P_INERTIA:P_INERTIA + 9].reshape(3, 3)
     q = x[Q:Q + 3]

@@ -11,7 +11,7 @@ import numpy as np
 from numba import cfunc, njit
 from scipy.integrate import solve_ivp
 
-from fwmav.engine.common import GUARD_SIGNATURE, RHS_SIGNATURE, SUCCESS
+from fwmav.engine.common import GUARD_SIGNATURE, RHS_INTO_SIGNATURE, RHS_SIGNATURE, SUCCESS
 
 
 @cfunc(RHS_SIGNATURE, cache=True)
@@ -21,6 +21,13 @@ def rhs_nonstiff(t, x, p):
     out[0] = -x[0] * x[0] + np.cos(t) + (np.sin(t) + 2.0) ** 2
     out[1] = t * x[1]
     return out
+
+
+@cfunc(RHS_INTO_SIGNATURE, cache=True)
+def rhs_nonstiff_into(t, x, p, dx, scratch):
+    """:func:`rhs_nonstiff` writing into ``dx`` (the held plant's form, Dormand–Prince's)."""
+    dx[0] = -x[0] * x[0] + np.cos(t) + (np.sin(t) + 2.0) ** 2
+    dx[1] = t * x[1]
 
 
 def exact_nonstiff(t):
@@ -75,6 +82,11 @@ def rhs_square(t, x, p):
     out = np.empty(1)
     out[0] = x[0] * x[0]          # x = 1 / (1 - t) from x(0) = 1: infinite at t = 1
     return out
+
+
+@cfunc(RHS_INTO_SIGNATURE, cache=True)
+def rhs_square_into(t, x, p, dx, scratch):
+    dx[0] = x[0] * x[0]
 
 
 @cfunc(RHS_SIGNATURE, cache=True)

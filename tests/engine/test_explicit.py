@@ -3,7 +3,9 @@ import numpy as np
 
 from fwmav.engine.common import NON_FINITE, STEP_TOO_SMALL, SUCCESS, TOO_MANY_STEPS
 from fwmav.engine.explicit import ORDER, dopri5_interval
-from problems import exact_nonstiff, rhs_nonstiff, rhs_square
+from problems import exact_nonstiff
+from problems import rhs_nonstiff_into as rhs_nonstiff
+from problems import rhs_square_into as rhs_square
 
 
 def fixed_step_error(n_steps, t1=1.5):
@@ -60,7 +62,7 @@ def test_work_array_variant_is_the_same_integration():
         stats = np.zeros(4, dtype=np.int64)
         args = (rhs_nonstiff, x, 0.0, 2.0, np.zeros(1), 1e-8, np.full(2, 1e-8), 0.0, 100_000, stats)
         if with_work:
-            out = dopri5_interval_work(*args, np.full((WORK_ROWS, 2), np.nan))
+            out = dopri5_interval_work(*args, np.full((WORK_ROWS, 2), np.nan), np.empty(0))
         else:
             out = dopri5_interval(*args)
         runs.append((out, x, stats))

@@ -81,34 +81,51 @@ SHIPPED = Path(__file__).resolve().parents[2] / "examples" / "envs" / "policies"
 
 
 def _errors(env, policy, seed):
-    """Length and rms position (m) and attitude (rad) errors over the last 80 % of an
-    episode, from the true errors in ``info["error"]``."""
+    """Length, return and rms position (m) and attitude (rad) errors over the last 80 % of
+    an episode, from the true errors in ``info["error"]``."""
     obs, _ = env.reset(seed=seed)
     policy.reset()
-    seen, done = [], False
+    seen, done, total = [], False, 0.0
     while not done:
-        obs, _, terminated, truncated, info = env.step(policy(obs))
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
         seen.append(info["error"].copy())
+        total += reward
         done = terminated or truncated
     e = np.array(seen)[len(seen) // 5:]
-    return (len(seen), np.sqrt(np.mean(np.sum(e[:, 3:6] ** 2, axis=1))),
+    return (len(seen), total, np.sqrt(np.mean(np.sum(e[:, 3:6] ** 2, axis=1))),
             np.sqrt(np.mean(np.sum(e[:, 0:3] ** 2, axis=1))))
 
 
-def test_the_shipped_rigid_hover_policy_holds_every_unseen_episode_closer_than_the_baseline():
-    # examples/envs/train_sb3.py, 30 million steps (docs/envs.md, "Training"): measured rms
-    # errors 0.32 mm and 1.66 mrad over seeds 100-119, the baseline's 1.00 mm and 8.42 mrad
+def _fly_shipped(plant):
+    """The shipped Hover policy of ``plant`` and the baseline over the unseen seeds 100-119:
+    (lengths, mean return, rms errors) of each, and the full length."""
     gymnasium = pytest.importorskip("gymnasium")
     import fwmav.envs  # noqa: F401
     from fwmav.envs import load_policy
     from fwmav.envs.baseline import ModelBasedPolicy
-    policy = load_policy(SHIPPED / "hover-rigid.npz")
+    policy = load_policy(SHIPPED / f"hover-{plant}.npz")
     assert policy.meta["algorithm"].startswith("PPO") and policy.pairs.shape == (6, 2)
-    env = gymnasium.make("fwmav/Hover-v0")
-    baseline = ModelBasedPolicy(env.unwrapped)
-    flown = np.array([_errors(env, policy, seed) for seed in range(100, 120)])
-    reference = np.array([_errors(env, baseline, seed) for seed in range(100, 120)])
-    assert flown[:, 0].tolist() == [env.unwrapped.n_steps] * 20
-    rms = np.sqrt(np.mean(flown[:, 1:] ** 2, axis=0))
-    rms_baseline = np.sqrt(np.mean(reference[:, 1:] ** 2, axis=0))
+    env = gymnasium.make("fwmav/Hover-v0", plant=plant)
+    flown = [np.array([_errors(env, p, seed) for seed in range(100, 120)])
+             for p in (policy, ModelBasedPolicy(env.unwrapped))]
+    return [(f[:, 0].tolist(), f[:, 1].mean(), np.sqrt(np.mean(f[:, 2:] ** 2, axis=0)))
+            for f in flown], env.unwrapped.n_steps
+
+
+def test_the_shipped_rigid_hover_policy_holds_every_unseen_episode_closer_than_the_baseline():
+    # examples/envs/train_sb3.py, 30 million steps (docs/envs.md, "Training"): measured rms
+    # errors 0.32 mm and 1.66 mrad over seeds 100-119, the baseline's 1.00 mm and 8.42 mrad;
+    # returns 4984.6 and 4974.6
+    ((lengths, ret, rms), (_, ret_baseline, rms_baseline)), full = _fly_shipped("rigid")
+    assert lengths == [full] * 20
     assert np.all(rms <= rms_baseline), (rms, rms_baseline)
+    assert ret >= ret_baseline, (ret, ret_baseline)
+
+
+def test_the_shipped_flapping_hover_policy_holds_every_unseen_episode_within_twice_the_baseline():
+    # examples/envs/train_sb3.py with --imitate (docs/envs.md, "Training"): measured rms
+    # position 1.64 mm over seeds 100-119, the baseline's 1.63 mm; returns 167.9 and 168.0
+    ((lengths, ret, rms), (_, ret_baseline, rms_baseline)), full = _fly_shipped("flapping")
+    assert lengths == [full] * 20
+    assert rms[0] <= 2.0 * rms_baseline[0], (rms, rms_baseline)
+    assert ret >= 0.98 * ret_baseline, (ret, ret_baseline)

@@ -38,8 +38,10 @@ from .layout import (P_DISTURBANCE, P_EXTERNAL, P_GUSTS, P_HOLD, P_HOLD_EVERY, P
 
 #: The arrays a sampled-data run carries from sample to sample: the state, the measurement
 #: history and measurement, the controllers' rates, scratch, the signals, the step size
-#: (one float), the integrator's counters and the recorded outputs.
-Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats X S next_out")
+#: (one float), the integrator's counters, the recorded outputs and the held plant's own
+#: scratch (its signals and work, :func:`fwmav.closed_loop.templates` ``held_rhs``).
+Buffers = namedtuple("Buffers", "x history y dx scratch sig work step_work h stats X S next_out "
+                                "rhs_work")
 
 
 @njit(cache=True, error_model="numpy")
@@ -57,7 +59,8 @@ def run_sampled(control, sense, plant, rhs_held, guard, x0, p, period, n_samples
         :data:`.dynamics.SENSE_SIGNATURE`).
     plant, rhs_held, guard : cfunc
         The loop's plant under the command in ``sig`` (for the recorded signals), its
-        plant under the command held in ``p[P_HOLD:P_HOLD+6]`` (``f(t, x, p) -> ẋ``) and
+        plant under the command held in ``p[P_HOLD:P_HOLD+6]`` (``f(t, x, p, dx, scratch)``,
+        ``ẋ`` into ``dx``) and
         :data:`.dynamics.guard` (passed in, so that this function is compiled once for
         every loop and cached by numba).
     x0 : ndarray (n,)
@@ -118,7 +121,7 @@ def _buffers(x0, p, n_samples, per_output, delay):
                    np.empty((WORK_ROWS, n)), np.zeros(1), np.zeros(4, dtype=np.int64),
                    np.full((n_out, n), np.nan),
                    np.full((n_out, SIGNALS + int(p[P_PLANT_OUTPUTS + 1])), np.nan),
-                   np.zeros(1, dtype=np.int64))
+                   np.zeros(1, dtype=np.int64), np.empty(SIGNALS + work_size(p)))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -167,12 +170,13 @@ def _integrate(t0, t1, plant, rhs_held, p, rtol, atol, max_steps, b):
                 break
             status, reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, jump, p,
                                                            rtol, atol, b.h[0], max_steps,
-                                                           b.stats, b.step_work)
+                                                           b.stats, b.step_work, b.rhs_work)
             if status != SUCCESS:
                 return status, reached
             start = jump
     status, reached, b.h[0] = dopri5_interval_work(rhs_held, b.x, start, t1, p, rtol, atol,
-                                                   b.h[0], max_steps, b.stats, b.step_work)
+                                                   b.h[0], max_steps, b.stats, b.step_work,
+                                                   b.rhs_work)
     return status, reached
 
 

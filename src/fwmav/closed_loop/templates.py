@@ -36,7 +36,7 @@ from fwmav.closed_loop.dynamics import (CONTROL_SIGNATURE, EVALUATE_SIGNATURE, S
 from fwmav.closed_loop.layout import (P_ACTUATOR, P_ATTITUDE, P_CHECK_OUTPUTS,
                                       P_DISTURBANCE_MODEL, P_EXTERNAL, P_HOLD, P_PLANT,
                                       P_POSITION, P_SENSOR, Q)
-from fwmav.engine.common import RHS_SIGNATURE
+from fwmav.engine.common import RHS_INTO_SIGNATURE, RHS_SIGNATURE
 from fwmav.errors import NonFiniteOutput
 from fwmav.linalg3 import all_finite, finite3, load3, store3, view2
 from fwmav.vehicle.kinematics import euler_trig
@@ -142,16 +142,14 @@ def _sense(t, x, state, noise, p, y):
     p[P_CHECK_OUTPUTS] = 0.0
 
 
-def _rhs_held(t, x, p):
-    dx = np.zeros_like(x)
-    buf = np.empty(SIGNALS + work_size(p))
+def _rhs_held(t, x, p, dx, buf):
+    dx[:] = 0.0
     try:
         vehicle_into(t, x, euler_trig(x[Q:Q + 3]), p[P_HOLD:P_HOLD + 6], p, dx, buf,
                      buf[SIGNALS:])
     except Exception:
         dx[:] = np.nan
         record_fault(p, HELD, t, x, p[P_HOLD:P_HOLD + 6], x[:0])
-    return dx
 
 
 def _plant(t, x, p, dx, sig, work):
@@ -169,8 +167,10 @@ def _plant(t, x, p, dx, sig, work):
 @functools.cache
 def held_rhs():
     """The plant under the command held in ``p[P_HOLD:P_HOLD+6]``, the controllers' states
-    frozen: ``f(t, x, p) -> ẋ`` for the sampled-data runs."""
-    return checked(REFERENCES, cfunc(RHS_SIGNATURE, cache=True, error_model="numpy"),
+    frozen: ``f(t, x, p, dx, scratch)``, ``ẋ`` into ``dx``, for the sampled-data runs
+    (``scratch``: ``SIGNALS + work_size(p)`` floats, :data:`fwmav.closed_loop.sampled.
+    Buffers` ``rhs_work``)."""
+    return checked(REFERENCES, cfunc(RHS_INTO_SIGNATURE, cache=True, error_model="numpy"),
                    _rhs_held)
 
 

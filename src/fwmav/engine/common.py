@@ -33,6 +33,10 @@ MAT = types.float64[:, ::1]
 IVEC = types.int64[::1]
 RHS_SIGNATURE = VEC(types.float64, VEC, VEC)
 RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
+#: ``f(t, x, p, dx, scratch)``: a right-hand side that writes ``ẋ`` into ``dx`` and uses
+#: ``scratch`` as its own, allocating nothing (the held plant of a sampled-data run, whose
+#: evaluations are most of its cost: :func:`fwmav.engine.explicit.dopri5_interval_work`).
+RHS_INTO_SIGNATURE = types.void(types.float64, VEC, VEC, VEC, VEC)
 GUARD_SIGNATURE = types.int64(types.float64, VEC, VEC)
 GUARD_TYPE = types.FunctionType(GUARD_SIGNATURE)
 
@@ -44,7 +48,8 @@ TOO_MANY_STEPS = int(Outcome.TOO_MANY_STEPS)
 SINGULAR = int(Outcome.SINGULAR)
 GUARD_BASE = _status.GUARD_BASE
 
-__all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "GUARD_SIGNATURE",
+__all__ = ["VEC", "MAT", "IVEC", "RHS_SIGNATURE", "RHS_TYPE", "RHS_INTO_SIGNATURE",
+           "GUARD_SIGNATURE",
            "GUARD_TYPE", "SUCCESS", "NON_FINITE", "STEP_TOO_SMALL",
            "TOO_MANY_STEPS", "SINGULAR", "GUARD_BASE", "status_message",
            "all_finite", "check_interval", "start_run", "JAC_REL", "JAC_FLOOR",

@@ -48,13 +48,14 @@ WORK_ROWS = 9
 
 
 @njit(cache=True)
-def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, work):
+def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, work, scratch):
     """Advance ``x`` in place from `t0` to exactly `t1` with adaptive Dormand–Prince steps.
 
     Parameters
     ----------
-    rhs : FunctionType(RHS_SIGNATURE)
-        Right-hand side ``f(t, x, p)``.
+    rhs : FunctionType(RHS_INTO_SIGNATURE)
+        Right-hand side ``f(t, x, p, dx, scratch)``, writing ``ẋ`` into ``dx`` (a stage of
+        ``work``): nothing is allocated per evaluation.
     x : ndarray (n,)
         State at `t0`, overwritten by the state at the returned time.
     t0, t1 : float
@@ -72,6 +73,8 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     work : ndarray (WORK_ROWS, n)
         Scratch (the stages, the trial state and the error estimate), so that a caller
         that advances many intervals allocates it once.
+    scratch : ndarray
+        The right-hand side's own scratch, handed to it.
 
     Returns
     -------
@@ -90,7 +93,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
     err = work[8]
     t = t0
     delta = min(16.0 * EPS * max(abs(t0), abs(t1)), 0.25 * span)   # see the module's docstring
-    copy_into(k[0], rhs(t0 + delta, x, p))
+    rhs(t0 + delta, x, p, k[0], scratch)
     stats[2] += 1
     steps = retries = 0
     reject = False
@@ -111,7 +114,7 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
                     acc += h * _A[s, j] * k[j, i]
                 xs[i] = acc
             ts = t + _C[s] * h
-            copy_into(k[s], rhs(min(ts, t1 - delta) if landing else ts, xs, p))
+            rhs(min(ts, t1 - delta) if landing else ts, xs, p, k[s], scratch)
         stats[2] += 6
         steps += 1
         for i in range(n):
@@ -148,7 +151,8 @@ def dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, wor
 
 
 @njit(cache=True)
-def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats):
-    """:func:`dopri5_interval_work` with a work array of its own (same arguments, less ``work``)."""
+def dopri5_interval(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats, scratch_size=0):
+    """:func:`dopri5_interval_work` with a work array and a scratch of ``scratch_size``
+    of its own (same arguments, less ``work`` and ``scratch``)."""
     return dopri5_interval_work(rhs, x, t0, t1, p, rtol, atol, h, max_steps, stats,
-                                np.empty((WORK_ROWS, x.size)))
+                                np.empty((WORK_ROWS, x.size)), np.empty(scratch_size))

@@ -148,13 +148,13 @@ class Episode:
         self.delay = int(round(sc.sensors.delay * sc.sample_rate))
         self.p, self.noise, self.x0 = p, noise, run.x0
         loop = run.loop
-        from ..engine.common import RHS_SIGNATURE
+        from ..engine.common import RHS_INTO_SIGNATURE
         self.functions = (held(loop.control(), dynamics.CONTROL_SIGNATURE),
                           held(loop.sense(), dynamics.SENSE_SIGNATURE),
                           # the plant itself where the loop asks it for its next jump
                           held(loop.plant() if p[P_PLANT_BREAK + 1] else NOT_RECORDED,
                                dynamics.EVALUATE_SIGNATURE),
-                          held(loop.held_rhs(), RHS_SIGNATURE), dynamics.guard)
+                          held(loop.held_rhs(), RHS_INTO_SIGNATURE), dynamics.guard)
         self.controller_end = run.controller_end
         self.rtol, self.atol = float(rtol), absolute_tolerance(run, rtol)
         self.hover, self.scale = hover, scale

@@ -28,7 +28,7 @@ from numba.typed import List
 from ..closed_loop import dynamics, faults
 from ..closed_loop.layout import PLANT_SIZE
 from ..closed_loop.sampled import _entry
-from ..engine.common import RHS_SIGNATURE, SUCCESS
+from ..engine.common import RHS_INTO_SIGNATURE, SUCCESS
 from ..errors import ConfigError
 from ..interrupt import compiled_code
 from ..status import Outcome
@@ -57,11 +57,11 @@ def step_batch(active, ks, actions, hover, scale, commands, periods, n_samples, 
         i = np.int64(m)          # a typed list's index (prange's is unsigned)
         if not active[i]:
             continue
+        b, observation, error = bs[i], observations[i], errors[i]    # each list read once
         s, t, eq2, ep2, effort = step_one(
             ks[i], actions[i], hover, scale, commands[i], periods[i], n_samples, x0s[i],
             ps[i], noises[i], delays[i], controls[i], senses[i], plants[i], rhs_helds[i],
-            guard, controller_ends[i], rtol, atols[i], max_steps, bs[i], observations[i],
-            errors[i])
+            guard, controller_ends[i], rtol, atols[i], max_steps, b, observation, error)
         ks[i] += 1
         status[i], times[i] = s, t
         if s == SUCCESS:
@@ -71,12 +71,12 @@ def step_batch(active, ks, actions, hover, scale, commands, periods, n_samples, 
             rewards[i], terminated[i] = 0.0, True
         truncated[i] = not terminated[i] and ks[i] >= n_samples
         for j in range(obs.shape[1]):
-            obs[i, j] = observations[i][j]
-        x = bs[i].x
+            obs[i, j] = observation[j]
+        x = b.x
         for j in range(states.shape[1]):
             states[i, j] = x[j]
         for j in range(errs.shape[1]):
-            errs[i, j] = errors[i][j]
+            errs[i, j] = error[j]
 
 
 def _typed(signature):
@@ -171,7 +171,7 @@ class FwmavVectorEnv(VectorEnv):
             self._lists = [List([v]) for v in values[:4]] + [
                 _typed(sig) for sig in (
                     dynamics.CONTROL_SIGNATURE, dynamics.SENSE_SIGNATURE,
-                    dynamics.EVALUATE_SIGNATURE, RHS_SIGNATURE)] + [
+                    dynamics.EVALUATE_SIGNATURE, RHS_INTO_SIGNATURE)] + [
                 List([v]) for v in values[8:]]
             for lst, v in zip(self._lists[4:8], values[4:8]):
                 lst.append(v)
