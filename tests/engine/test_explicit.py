@@ -20,9 +20,10 @@ def fixed_step_error(n_steps, t1=1.5):
 
 
 def test_fixed_steps_converge_with_order_five():
+    assert ORDER == 5                   # the step control's exponent is Dormand-Prince's order
     errors = np.array([fixed_step_error(n) for n in (20, 40, 80, 160)])
     slopes = np.log2(errors[:-1] / errors[1:])
-    np.testing.assert_allclose(slopes, ORDER, atol=0.3)     # 5.27, 5.14, 5.07 measured
+    np.testing.assert_allclose(slopes, 5.0, atol=0.3)       # 5.27, 5.14, 5.07 measured
 
 
 def test_adaptive_error_shrinks_with_the_tolerance_and_meets_it():

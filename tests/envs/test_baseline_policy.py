@@ -81,6 +81,27 @@ def test_randomisation_draws_the_sweep_s_distributions_from_the_env_generator():
     assert again["parameters"]["vehicle.mass"] != drawn["vehicle.mass"]
 
 
+def test_randomised_fields_have_their_distributions_moments_over_many_episodes():
+    # an independent check of the draws: the moments each distribution has by definition,
+    # over 400 resets of one environment (4 standard errors for means, 20 % for spreads)
+    randomize = {"model_error.inertia_scale": {"uniform": [0.8, 1.2], "size": 3},
+                 "vehicle.mass": {"normal": [12e-3, 0.5e-3]},
+                 "sensors.seed": {"integers": [0, 10]}}
+    env = FwmavEnv("hover", duration=0.01, randomize=randomize)
+    n = 400
+    drawn = [env.reset(seed=0 if i == 0 else None)[1]["parameters"] for i in range(n)]
+    inertia = np.array([d["model_error.inertia_scale"] for d in drawn]).ravel()
+    mass = np.array([d["vehicle.mass"] for d in drawn])
+    seeds = np.array([d["sensors.seed"] for d in drawn])
+    attitude = np.array([d["initial.attitude"] for d in drawn]).ravel()   # the task's own
+    for values, mean, var in ((inertia, 1.0, 0.4 ** 2 / 12), (mass, 12e-3, 0.5e-3 ** 2),
+                              (seeds, 4.5, (10 ** 2 - 1) / 12), (attitude, 0.0, 0.1 ** 2 / 12)):
+        assert abs(values.mean() - mean) < 4.0 * np.sqrt(var / values.size)
+        assert values.var() == pytest.approx(var, rel=0.2)
+    assert inertia.min() >= 0.8 and inertia.max() < 1.2 and np.abs(attitude).max() <= 0.05
+    assert set(seeds.tolist()) == set(range(10))          # integers: the upper end excluded
+
+
 def test_a_randomisation_file_is_a_sweep_file_s_parameters(tmp_path):
     path = tmp_path / "dr.toml"
     path.write_text('[parameters."initial.position"]\nvalues = [[0.01, 0.0, 0.0]]\n')

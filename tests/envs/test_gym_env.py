@@ -121,6 +121,36 @@ def test_an_episode_ends_at_its_duration_or_beyond_the_error_limits():
     assert np.abs(info["error"][:3]).max() > 0.01 / np.sqrt(3)
 
 
+def test_the_reward_is_the_documented_formula_of_the_true_errors_and_the_clipped_action():
+    # docs/envs.md: r = exp(-(|e_p|^2 / l_p^2 + |e_q|^2 / l_q^2) / 2) (1 - c mean(a^2)), from
+    # the true state after the step; recomputed here from info["error"] and the action
+    reward = fwmav.envs.Reward(position_scale=0.01, attitude_scale=0.05, action_weight=0.3)
+    env = FwmavEnv("hover", duration=SHORT, reward=reward)
+    env.reset(seed=3)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        action = rng.uniform(-1.5, 1.5, 6)           # some beyond [-1, 1]: clipped
+        _, r, terminated, _, info = env.step(action)
+        e = info["error"]
+        a = np.clip(action, -1.0, 1.0)
+        expected = (np.exp(-0.5 * (np.sum(e[3:6] ** 2) / 0.01 ** 2
+                                   + np.sum(e[0:3] ** 2) / 0.05 ** 2))
+                    * (1.0 - 0.3 * np.mean(a ** 2)))
+        assert r == pytest.approx(expected, rel=1e-12, abs=1e-300)
+        assert not terminated
+
+
+def test_an_episode_ends_beyond_the_position_limit_with_its_last_reward():
+    # Hover starts up to 2 cm from the point (per axis): a 1 mm limit is passed at once
+    env = FwmavEnv("hover", duration=SHORT, reward=fwmav.envs.Reward(position_limit=1e-3))
+    _, info = env.reset(seed=0)
+    assert np.linalg.norm(info["error"][3:6]) > 1e-3
+    _, reward, terminated, truncated, info = env.step(np.zeros(6))
+    assert terminated and not truncated and info["outcome"] == "error_limit"
+    assert np.linalg.norm(info["error"][3:6]) > 1e-3 and np.abs(info["error"][:3]).max() < 1.0
+    assert 0.0 < reward < 1.0                      # the step's reward, not the failed loop's 0
+
+
 def test_bad_arguments_are_refused_with_a_clear_message():
     with pytest.raises(ConfigError, match="unknown task"):
         FwmavEnv("hoover")

@@ -32,11 +32,14 @@ def test_realistic_scenario_is_sampled_noisy_limited_and_runs(results, name):
     assert np.all(np.abs(applied) <= limit)
 
 
-def test_observer_based_controllers_track_attitude_ten_times_better_than_pd(results):
+def test_observer_laws_track_attitude_seven_times_better_than_pd_and_four_on_output_feedback(
+        results):
+    # over [2, 4] s, measured: 8.2 (model-based), 9.2 (NN full state) and 4.9 (NN output
+    # feedback) times; over the whole 20 s runs 11.2, 12.4 and 6.3
     pd = attitude_rms(results["realistic-pd"])
-    for name in ("realistic-model-based", "realistic-nn-full-state",
-                 "realistic-nn-output-feedback"):
-        assert attitude_rms(results[name]) < pd / 4
+    for name in ("realistic-model-based", "realistic-nn-full-state"):
+        assert attitude_rms(results[name]) < pd / 7
+    assert attitude_rms(results["realistic-nn-output-feedback"]) < pd / 4
     assert attitude_rms(results["realistic-model-based"]) < 0.01
 
 

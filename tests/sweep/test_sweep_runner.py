@@ -47,6 +47,28 @@ def test_vector_parameters_become_one_column_per_axis():
     assert np.isfinite(row["rms_error_roll"]) and np.isfinite(row["position_rms_error"])
 
 
+def test_a_sweep_row_s_metrics_are_those_of_simulate_on_its_parameters(tmp_path):
+    from fwmav.analysis.metrics import tracking_metrics
+    from fwmav.scenarios.model import load_scenario
+    from fwmav.simulation import simulate
+    spec = small_spec(3)
+    runs = spec.runs()
+    store = ResultStore(tmp_path, spec.fingerprint(), len(runs))
+    execute(runs, store, jobs=1)
+    table = comparable(store.consolidate())
+    for run, (_, row) in zip(runs, table.iterrows()):
+        result = simulate(load_scenario(run.scenario, run.scenario_overrides()),
+                          duration=run.duration)
+        metrics = {r["axis"]: r for r in tracking_metrics(result)}
+        for axis, r in metrics.items():
+            for what in ("rms_error", "max_error", "rms_input"):
+                assert row[f"{what}_{axis}"] == r[what]
+        assert row["attitude_rms_error"] == pytest.approx(
+            np.sqrt(sum(metrics[a]["rms_error"] ** 2 for a in ("roll", "pitch", "yaw"))),
+            rel=1e-15)
+        assert row["position_max_error"] == max(metrics[a]["max_error"] for a in "xyz")
+
+
 def test_interrupted_sweep_resumes_without_loss_or_duplicates(tmp_path):
     spec = small_spec()
     runs = spec.runs()

@@ -63,7 +63,7 @@ def test_the_passive_rotation_rests_on_its_stops_mid_stroke_and_flips_at_reversa
 def test_doubling_the_steps_changes_the_mean_thrust_by_less_than_1e_4():
     coarse = tethered_dynamic(VEHICLE, HOVER_VOLTAGE, cycles=30, steps=2000)
     fine = tethered_dynamic(VEHICLE, HOVER_VOLTAGE, cycles=30, steps=4000)
-    assert fine.mean[2] == pytest.approx(coarse.mean[2], rel=1e-3)
+    assert fine.mean[2] == pytest.approx(coarse.mean[2], rel=1e-4)      # 7.9e-5 measured
     assert fine.amplitude[0] == pytest.approx(coarse.amplitude[0], rel=1e-5)
 
 
