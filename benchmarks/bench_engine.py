@@ -8,9 +8,11 @@ For every scenario, in one run on one machine:
 3. fwmav is timed at the loosest rtol of a ladder whose error against the truth is no larger than the
    reference's (equal accuracy), and at the same rtol as the reference.
 
-Prints one line per scenario with both times and their ratio. Usage::
+Each side is timed ``--repeat`` times, the two interleaved (reference, fwmav, reference, ...), and
+the best of each is kept, so that a machine busy for a while slows both alike. Prints one line
+per scenario with both times and their ratio. Usage::
 
-    python benchmarks/bench_engine.py [--horizon 20] [--scenarios paper-pd paper-model-based ...]
+    python benchmarks/bench_engine.py [--horizon 20] [--repeat 3] [--scenarios paper-pd ...]
 """
 import argparse
 import sys
@@ -44,6 +46,12 @@ def deviation(a, b, t, t_from=5.0):
     return d[:, :3].max(), d[:, 3:].max()
 
 
+def timed(call):
+    t0 = time.perf_counter()
+    call()
+    return time.perf_counter() - t0
+
+
 def errors(result):
     return np.column_stack([result[n] for n in ERRORS])
 
@@ -53,6 +61,7 @@ def main():
     ap.add_argument("--horizon", type=float, default=20.0)
     ap.add_argument("--scenarios", nargs="*", default=list(PAPER_SCENARIOS))
     ap.add_argument("--vehicle", default="hummingbird-robot")
+    ap.add_argument("--repeat", type=int, default=3, help="timings per side, best kept")
     args = ap.parse_args()
     vehicle = load_vehicle(args.vehicle)
     simulate(args.scenarios[0], vehicle, duration=0.05)   # load the compiled core once
@@ -76,13 +85,15 @@ def main():
             if err[0] <= ref_err[0] and err[1] <= ref_err[1]:
                 chosen = (rtol, elapsed, err)
                 break
-        t0 = time.perf_counter()
-        simulate(sc, vehicle, rtol=1e-6)
-        t_same = time.perf_counter() - t0
         if chosen is None:
             print(f"{name:26s} {t_ref:8.2f} no fwmav tolerance in {LADDER} matched the reference")
             continue
         rtol, elapsed, err = chosen
+        t_same = timed(lambda: simulate(sc, vehicle, rtol=1e-6))
+        for _ in range(args.repeat - 1):             # interleaved: reference, fwmav, ...
+            t_ref = min(t_ref, timed(lambda: Reference(sc, vehicle).solve(rtol=1e-6)))
+            elapsed = min(elapsed, timed(lambda: simulate(sc, vehicle, rtol=rtol)))
+            t_same = min(t_same, timed(lambda: simulate(sc, vehicle, rtol=1e-6)))
         print(f"{name:26s} {t_ref:8.2f} {ref_err[0]:8.1e}/{ref_err[1]:8.1e} {rtol:10.0e} "
               f"{elapsed:8.2f} {err[0]:8.1e}/{err[1]:8.1e} {t_ref / elapsed:7.1f} {t_same:11.2f}",
               flush=True)

@@ -11,12 +11,18 @@ motion (M2) (one compiled call inside the composed loop's right-hand side).
 
 In one run, on one machine:
 
-1. a tight fwmav solve (rtol 1e-10) is the truth;
-2. the reference (``solve_ivp(method="RK45")``, rtol 1e-6, atol 1e-9, what most users would
-   write for a non-stiff flapping body) is timed and its error against the truth measured (the
-   largest of the angle and position errors at the end, rad and m);
-3. fwmav (its adaptive Dormand–Prince, the integrator of its sampled-data runs) is timed at the
-   loosest rtol of a ladder whose error is no larger than the reference's (equal accuracy).
+1. the reference integrates its blade elements at the fewest span stations whose wrench is that
+   of twice as many to 1e-7 (relative, over a wingbeat of a moving body): its own equal
+   accuracy, not an over-resolved one;
+2. the truth is an independent tight solve: the reference's plant at twice those stations,
+   ``solve_ivp(method="DOP853")`` at rtol 1e-10 (nothing of fwmav's integrator or plant code);
+3. the reference (``solve_ivp(method="RK45")``, rtol 1e-6, atol 1e-9, what most users would
+   write for a non-stiff flapping body) is timed and its error against the truth measured over
+   the whole trajectory (the largest angle and position errors at the end of every wingbeat,
+   rad and m);
+4. fwmav (its adaptive Dormand–Prince, the integrator of its sampled-data runs) is timed at the
+   loosest rtol of a ladder whose error is no larger than the reference's (equal accuracy),
+   the two sides timed in turn, best of ``--repeat``.
 
 Prints both times and the ratio. Then, unless ``--no-processes``, it times whole processes with
 numba's cache warm: ``fwmav simulate SCENARIO --duration 10 --no-figures`` for each flapping scenario (10 s of
@@ -83,23 +89,47 @@ def setup():
     return vehicle, table, run, p, plant
 
 
-def fwmav_solve(run, p, horizon, rtol):
+def fwmav_solve(run, p, times, rtol):
+    """The plant states (len(times), 12) at ``times`` (from 0), one integration through them."""
     x = run.x0.copy()
     atol = run.atol * rtol
     stats = np.zeros(4, dtype=np.int64)
-    status, t, _ = dopri5_interval_work(run.loop.held_rhs(), x, 0.0, horizon, p, rtol, atol,
-                                        0.0, 10_000_000, stats, np.empty((WORK_ROWS, x.size)),
-                                        np.empty(SIGNALS + work_size(p)))
-    assert status == 0 and t == horizon, (status, t)
-    return x[:PLANT_SIZE]
+    work, scratch = np.empty((WORK_ROWS, x.size)), np.empty(SIGNALS + work_size(p))
+    out, start, h = [], 0.0, 0.0
+    for end in times:
+        status, t, h = dopri5_interval_work(run.loop.held_rhs(), x, start, end, p, rtol, atol,
+                                            h, 10_000_000, stats, work, scratch)
+        assert status == 0 and t == end, (status, t)
+        out.append(x[:PLANT_SIZE].copy())
+        start = end
+    return np.array(out)
+
+
+def stations_for(ref_plant, tolerance=1e-7):
+    """The fewest span stations whose body accelerations over a wingbeat of a moving body are
+    those of twice as many to ``tolerance`` (relative to their largest), and that error."""
+    t = np.linspace(0.0, 1.0 / ref_plant.f, 41)[:-1]
+    nu, omega = np.array([0.3, -0.2, 0.1]), np.array([1.0, -2.0, 0.5])
+
+    def motion(n):
+        angular, linear = free_body_motion(t, ref_plant.cycle, nu, omega, [0.0, 0.0, 9.81],
+                                           ref_plant.table, lambda r: chord(
+                                               r, ref_plant.table.wing.length), n)
+        return np.hstack([angular, linear])
+    for n in (2, 3, 4, 5, 6, 8, 12, 16, 24, 32):
+        a, b = motion(n), motion(2 * n)
+        err = np.abs(a - b).max() / np.abs(b).max()
+        if err <= tolerance:
+            return n, err
+    return 32, err
 
 
 class ReferencePlant:
     """The same plant as plain NumPy: kinematics of the held command, span-station wrench,
     Newton and Euler for the torso and each part."""
 
-    def __init__(self, vehicle, table, plant, u):
-        self.g = vehicle.gravity
+    def __init__(self, vehicle, table, plant, u, stations=32):
+        self.g, self.stations = vehicle.gravity, stations
         self.table, self.f = table, plant["rotation"][3]
         self.cycle = np.empty(plant["cycle"].size)
         _wingbeat(0.0, u, np.asarray(plant["rotation"]), np.asarray(plant["hover"]),
@@ -113,7 +143,7 @@ class ReferencePlant:
         cycle[C_START] = np.floor(t * self.f) / self.f
         angular, linear = free_body_motion(
             np.array([t]), cycle, r_ib.T @ v, omega, r_ib.T @ [0.0, 0.0, self.g], self.table,
-            lambda r: chord(r, self.table.wing.length))
+            lambda r: chord(r, self.table.wing.length), self.stations)
         dx = np.empty(12)
         dx[0:3], dx[6:9] = dq, v
         dx[3:6] = np.linalg.solve(tq, angular[0] - Tdot(q, dq) @ dq)       # ω = T q̇ (1)
@@ -122,7 +152,8 @@ class ReferencePlant:
 
 
 def error(x, truth):
-    return max(np.abs(x[0:3] - truth[0:3]).max(), np.abs(x[6:9] - truth[6:9]).max())
+    """The largest angle (rad) or position (m) error of states ``x`` (k, 12) against ``truth``."""
+    return max(np.abs(x[:, 0:3] - truth[:, 0:3]).max(), np.abs(x[:, 6:9] - truth[:, 6:9]).max())
 
 
 def whole_processes(repeat):
@@ -156,26 +187,38 @@ def main(argv=None):
     ap.add_argument("--no-processes", action="store_true", help="skip the whole processes")
     args = ap.parse_args(argv)
     vehicle, table, run, p, plant = setup()
-    horizon = args.horizon
-    truth = fwmav_solve(run, p, horizon, 1e-10)
-    ref = ReferencePlant(vehicle, table, plant, p[P_HOLD:P_HOLD + 6].copy())
-    best_ref, ref_err, evals = np.inf, None, 0
-    for _ in range(args.repeat):
-        t0 = time.perf_counter()
-        sol = solve_ivp(ref.rhs, (0.0, horizon), run.x0[:PLANT_SIZE], method="RK45",
-                        rtol=1e-6, atol=1e-9)
-        best_ref = min(best_ref, time.perf_counter() - t0)
-        ref_err, evals = error(sol.y[:, -1], truth), sol.nfev
+    horizon, u = args.horizon, p[P_HOLD:P_HOLD + 6].copy()
+    stations, wrench_error = stations_for(ReferencePlant(vehicle, table, plant, u))
+    ref = ReferencePlant(vehicle, table, plant, u, stations)
+    beats = np.arange(1, int(round(horizon * ref.f)) + 1) / ref.f
+    times = beats[beats < horizon - 1e-12].tolist() + [horizon]
+    tight = ReferencePlant(vehicle, table, plant, u, 2 * stations)
+    t0 = time.perf_counter()
+    truth = solve_ivp(tight.rhs, (0.0, horizon), run.x0[:PLANT_SIZE], method="DOP853",
+                      rtol=1e-10, atol=1e-13, t_eval=times).y.T
+    t_truth = time.perf_counter() - t0
+
+    def reference():
+        return solve_ivp(ref.rhs, (0.0, horizon), run.x0[:PLANT_SIZE], method="RK45",
+                         rtol=1e-6, atol=1e-9, t_eval=times)
+    sol = reference()
+    ref_err, evals = error(sol.y.T, truth), sol.nfev
     for rtol in LADDER:
-        if error(fwmav_solve(run, p, horizon, rtol), truth) <= ref_err:
+        if error(fwmav_solve(run, p, times, rtol), truth) <= ref_err:
             break
-    best = np.inf
-    for _ in range(args.repeat):
+    best_ref = best = np.inf
+    for _ in range(args.repeat):                    # the two sides in turn
         t0 = time.perf_counter()
-        x = fwmav_solve(run, p, horizon, rtol)
+        reference()
+        best_ref = min(best_ref, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        x = fwmav_solve(run, p, times, rtol)
         best = min(best, time.perf_counter() - t0)
     print(f"free flapping flight, {horizon:g} s ({horizon * ref.f:.0f} wingbeats), hover "
-          f"kinematics, best of {args.repeat}:")
+          f"kinematics, best of {args.repeat}, errors at every wingbeat's end against the "
+          f"reference's plant at {2 * stations} stations, DOP853 rtol 1e-10 ({t_truth:.0f} s):")
+    print(f"  reference at {stations} span stations (its wrench that of {2 * stations} to "
+          f"{wrench_error:.1e})")
     print(f"  NumPy + SciPy RK45 (rtol 1e-6)  {best_ref:8.3f} s   error {ref_err:.2e}   "
           f"({evals} wrench evaluations)")
     print(f"  fwmav (rtol {rtol:g})            {best:8.3f} s   error {error(x, truth):.2e}")

@@ -16,9 +16,12 @@ Usage::
     python benchmarks/check_docs.py --cheap          # the claims cheap enough for the tests
 """
 import argparse
+import functools
 import math
 import re
+import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,6 +47,7 @@ class Claim:
 def printed_numbers(cell):
     """The numbers of a table cell, each with its unit of last digit: ``[(value, unit)]``."""
     out = []
+    cell = re.sub(r"(\d)j\b", r"\1", cell)         # the imaginary part of a pole
     for text in NUMBER.findall(cell.replace("\u2212", "-").replace("\u202f", "").replace(
             "\u00a0", "")):
         mantissa, _, exponent = text.partition("e")
@@ -199,6 +203,41 @@ def motor_hover_errors():
             "flapping (flapping-hover)": rms_and_max("flapping-hover")}
 
 
+@functools.cache
+def printed_table(*argv):
+    """The last markdown table a script of the project prints (``python ARGV``, run in a
+    scratch directory): ``{first cell: [cells]}``, a cell with numbers as their values, one
+    without as its text."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run([sys.executable, *(str(ROOT / a) if a.endswith(".py") else a
+                                                for a in argv)],
+                             cwd=tmp, capture_output=True, text=True, check=True).stdout
+    blocks, block = [], []
+    for line in out.splitlines() + [""]:
+        if line.startswith("|"):
+            block.append(line)
+        elif block:
+            blocks, block = blocks + [block], []
+    _, rows = tables("<!-- measured: last -->\n" + "\n".join(blocks[-1]))["last"]
+    return {cells[0]: [[v for v, _ in printed_numbers(c)] or c for c in cells[1:]]
+            for cells in rows}
+
+
+def compare_controllers():
+    """docs/new-controller.md: the paper's four laws and the LQR on the hummingbird robot
+    (examples/custom_controller/compare.py)."""
+    return printed_table("examples/custom_controller/compare.py", "--no-figures")
+
+
+def linearised_loops():
+    """docs/new-controller.md: each loop linearised at hover, its prediction of the error and
+    the runs (examples/custom_controller/linearised.py; the last column, the runs with the
+    reference, is compare.py's largest attitude error)."""
+    loops = printed_table("examples/custom_controller/linearised.py")
+    runs = compare_controllers()
+    return {name: cells[:-1] + [runs[name][2]] for name, cells in loops.items()}
+
+
 def baseline_returns():
     """docs/envs.md: the returns, steps and outcomes over seeds 0-4 of the model-based policy
     and of the hover action on every environment (examples/envs/baseline_returns.py)."""
@@ -244,6 +283,11 @@ CLAIMS = [
           "averaged)", flapping_laws_errors, keys=2),
     Claim("motor-hover-errors", "docs/flapping-results.md", "fwmav simulate "
           "flapping-motor-hover", motor_hover_errors, cheap=True),
+    Claim("new-controller-results", "docs/new-controller.md",
+          "python examples/custom_controller/compare.py", compare_controllers, cheap=True),
+    Claim("linearised-loops", "docs/new-controller.md",
+          "python examples/custom_controller/linearised.py (and compare.py)", linearised_loops,
+          cheap=True),
     Claim("baseline-returns", "docs/envs.md", "python examples/envs/baseline_returns.py",
           baseline_returns, keys=3),
     Claim("hover-rigid-evaluation", "docs/envs.md",

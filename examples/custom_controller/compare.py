@@ -68,7 +68,8 @@ def toml(value):
 
 def simulate_all(runs, vehicle):
     for _, scenario, params, name in runs_list(vehicle):
-        cmd = ["fwmav", "simulate", scenario, "--vehicle", vehicle, "--out", str(runs / name)]
+        cmd = [sys.executable, "-m", "fwmav.cli", "simulate", scenario, "--vehicle", vehicle,
+               "--out", str(runs / name)]
         for key, value in params.items():
             cmd += ["--param", f"{key}={toml(value)}"]
         print("$", shlex.join(cmd), flush=True)

@@ -3,6 +3,7 @@ that names it (compiled or plain Python), and a law that does not compile is exp
 import csv
 import textwrap
 
+import numpy as np
 import pytest
 
 from fwmav import simulate
@@ -110,6 +111,51 @@ def _law(name, update):
 Undefined = _law("Undefined", undefined)
 WrongTypes = _law("WrongTypes", wrong_types)
 '''
+
+
+DIVERGING = '''
+import numpy as np
+from pydantic import Field
+
+from fwmav.components import AttitudeController, Param, State, compiled
+from fwmav.linalg3 import load3, mv, neg, rows, sub
+from fwmav.schema import SPDMatrix, Table
+
+
+class Gains(Table):
+    Kp: SPDMatrix = Field(description="N m/rad")
+    Kd: SPDMatrix = Field(description="N m s/rad")
+
+
+@compiled
+def pd_with_a_runaway_state(t, y, trig, ref, memory, memory_rate, Kp, Kd):
+    qd, dqd, _ = ref
+    for i in range(3):              # x <- x + T * 1e6 x: a thousandfold a sample at 1 kHz
+        memory_rate[i] = 1e6 * memory[i] + 1.0
+    torque = sub(neg(mv(rows(Kp), sub(load3(y, 0), qd))), mv(rows(Kd), sub(load3(y, 3), dqd)))
+    return torque, (np.nan, np.nan, np.nan)           # the torque never reads the state
+
+
+class Runaway(AttitudeController):
+    name = "runaway"
+    Table = Gains
+    states = {"memory": State(3, "a state nothing reads")}
+    parameters = {"Kp": Param((3, 3), "p", "N m/rad"), "Kd": Param((3, 3), "d", "N m s/rad")}
+    update = pd_with_a_runaway_state
+'''
+
+
+def test_a_controller_state_that_becomes_infinite_ends_the_run_as_controller_diverged(
+        tmp_path):
+    # the plant stays finite and in its limits; only the controller's own state runs away
+    path = tmp_path / "runaway.py"
+    path.write_text(textwrap.dedent(DIVERGING))
+    r = simulate(load_scenario("realistic-pd", {"attitude.controller": f"{path}:Runaway"}),
+                 duration=0.5)
+    assert r.status == Outcome.CONTROLLER_DIVERGED and not r.succeeded
+    # 1001 ** k passes 1.8e308 after some 103 samples
+    assert 0.09 < r.t_stop < 0.12 and "diverged" in r.message
+    assert np.all(np.isfinite(r["e_roll"][r.t < r.t_stop - 0.01]))
 
 
 @pytest.fixture(scope="module")
