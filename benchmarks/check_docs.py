@@ -92,9 +92,12 @@ def drifted_cell(cell, value):
 
 def compare(rows, measured, keys=1):
     """``[(row, printed cells, measured cells, drifted)]`` of ``rows`` against ``measured``;
-    a row that was not measured drifts, and so does a measured row the table lacks."""
-    out, seen = [], set()
+    a row that was not measured drifts, and so does a measured row the table lacks. An empty
+    key cell repeats the one above it (a table's way of grouping rows)."""
+    out, seen, above = [], set(), [""] * keys
     for cells in rows:
+        cells = [c or a for c, a in zip(cells[:keys], above)] + cells[keys:]
+        above = cells[:keys]
         key = cells[0] if keys == 1 else tuple(cells[:keys])
         seen.add(key)
         values = measured.get(key)
@@ -238,6 +241,45 @@ def linearised_loops():
     return {name: cells[:-1] + [runs[name][2]] for name, cells in loops.items()}
 
 
+def faster_controller_errors():
+    """docs/flapping-results.md, "A controller faster than the wingbeat": rms errors over
+    [5, 20] s at N = 1 and 4 samples a wingbeat (and two ε of the output-feedback law)."""
+    from fwmav.analysis.metrics import tracking_metrics
+    from fwmav.scenarios.model import load_scenario
+    from fwmav.simulation import simulate
+    from fwmav.status import Outcome
+    f = 34.0
+    rows = [("flapping-model-based", n, plant, {}) for n in "14" for plant in ("wings",
+                                                                              "averaged")]
+    rows += [("flapping-nn-full-state", "1", "wings", {}),
+             ("flapping-nn-full-state", "4", "wings", {}),
+             ("flapping-nn-full-state", "4", "averaged", {}),
+             ("flapping-nn-output-feedback", "1", "wings", {}),
+             ("flapping-nn-output-feedback", "4", "wings", {}),
+             ("flapping-nn-output-feedback", "4, ε = 0.01 s", "wings",
+              {"attitude.high_gain_observer.epsilon": 0.01}),
+             ("flapping-nn-output-feedback", "4, ε = 0.006 s", "wings",
+              {"attitude.high_gain_observer.epsilon": 0.006}),
+             ("flapping-nn-output-feedback", "4, ε = 0.006 s", "averaged",
+              {"attitude.high_gain_observer.epsilon": 0.006})]
+    out = {}
+    for name, n, plant, extra in rows:
+        overrides = {**extra, **({"control.sample_rate": 4 * f} if n.startswith("4") else {}),
+                     **(AVERAGED if plant == "averaged" else {})}
+        result = simulate(load_scenario(name, overrides))
+        key = (f"`{name}`", n, plant)
+        if not result.succeeded:                  # the row says how and when
+            outcome = Outcome(result.status)
+            verb = ("lost" if outcome in (Outcome.POSITION_ERROR_LIMIT,
+                                          Outcome.ATTITUDE_ERROR_LIMIT) else "diverges")
+            out[key] = [f"{verb} at {result.t_stop:.2g} s ({outcome.label.replace('_', ' ')})"
+                        ] + [""] * 5
+            continue
+        metrics = {r["axis"]: r["rms_error"] for r in tracking_metrics(result)}
+        out[key] = [[metrics[a]] for a in ("x", "y", "z", "roll", "pitch", "yaw")]
+    return out
+
+
 def baseline_returns():
     """docs/envs.md: the returns, steps and outcomes over seeds 0-4 of the model-based policy
     and of the hover action on every environment (examples/envs/baseline_returns.py)."""
@@ -288,6 +330,9 @@ CLAIMS = [
     Claim("linearised-loops", "docs/new-controller.md",
           "python examples/custom_controller/linearised.py (and compare.py)", linearised_loops,
           cheap=True),
+    Claim("faster-controller-errors", "docs/flapping-results.md", "fwmav simulate SCENARIO "
+          "--param control.sample_rate=136 (and the plant averaged, attitude.high_gain_observer.epsilon)",
+          faster_controller_errors, keys=3),
     Claim("baseline-returns", "docs/envs.md", "python examples/envs/baseline_returns.py",
           baseline_returns, keys=3),
     Claim("hover-rigid-evaluation", "docs/envs.md",

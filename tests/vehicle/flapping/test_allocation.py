@@ -56,3 +56,39 @@ def test_the_table_names_every_input_and_output():
     for word in ("amplitude", "differential", "bias", "split_cycle", "thrust", "roll", "pitch",
                  "yaw"):
         assert word in text
+
+
+def test_every_entry_of_the_allocation_is_the_reference_wingbeat_at_the_commanded_kinematics():
+    # an independent check: the NumPy reference's blade elements (fwmav.vehicle.flapping.
+    # reference, quadrature over the span of a known chord) averaged over the wingbeat of each
+    # commanded kinematics, differentiated centrally, against the allocation identified from
+    # the compiled tethered means of the same wing
+    from dataclasses import replace
+
+    from fwmav.vehicle.flapping.reference import reference_wrench
+    from flapping_cases import chord, polynomial_wing
+
+    table = polynomial_wing()
+    alloc = identify(replace(VEHICLE, flapping=table))
+    f, n = table.wingbeat_frequency, 2000
+    zero = np.zeros(3)
+
+    def selected_mean(du):
+        cycle = cycle_from_commands(0.0, f, alloc.hover_amplitude + du[0], alloc.pitch_amplitude,
+                                    alloc.sharpness, differential=du[1], bias=du[2],
+                                    split_cycle=du[3], phase=alloc.phase)
+        w = reference_wrench((np.arange(n) + 0.5) / (n * f), cycle, zero, zero, table, chord,
+                             stations=16).mean(axis=0)
+        return np.array([-w[2], w[3], w[4], w[5]])
+
+    assert selected_mean(np.zeros(4))[0] == pytest.approx(VEHICLE.mass * VEHICLE.gravity,
+                                                          rel=1e-6)
+    h = 1e-3
+    numeric = np.column_stack([(selected_mean(h * e) - selected_mean(-h * e)) / (2 * h)
+                               for e in np.eye(4)])
+    b = alloc.sensitivity
+    scale = np.abs(np.diag(b))                          # each column against its own entry
+    # measured: every entry within 1.6e-7 of the largest, the diagonal within 1.2e-6
+    np.testing.assert_allclose(numeric, b, rtol=0, atol=1e-6 * scale.max())
+    np.testing.assert_allclose(np.diag(numeric), np.diag(b), rtol=1e-5)
+    assert numeric[2, 0] == pytest.approx(b[2, 0], rel=1e-6)        # the thrust's lever

@@ -91,3 +91,32 @@ def test_the_body_s_periodic_motion_integrates_a_sinusoidal_wrench():
     np.testing.assert_allclose(motion[:, 1], -2e-3 * np.sin(2 * w * t) / (3e-6 * 4 * w * w),
                                atol=1e-12)
     assert np.abs(motion[:, [0, 2, 3, 5, 7, 8, 10, 11]]).max() < 1e-15
+
+
+def test_every_entry_is_the_slope_of_fwmav_tethered_drive_motor_over_the_same_steps(
+        allocation, tmp_path):
+    # the command a user runs, from rest (20 wingbeats settled, the next one's mean), against
+    # the identification's warm-started periodic wingbeats: central differences over the
+    # identification's steps (0.1 V, 0.1 V, 0.1 V, 0.01). Over smaller steps the slopes
+    # scatter (roll: 5.31e-4 at 0.05 V, 5.81e-4 at 0.02 V, against 5.46e-4): the mean wrench
+    # is not smooth at that scale (docs/flapping-model.md, "Allocation in volts")
+    import csv
+
+    from fwmav.cli import main
+    from fwmav.vehicle.flapping.motor_allocation import STEPS
+
+    v = allocation.hover_voltage
+
+    def mean(name, option, value):
+        out = tmp_path / name
+        commands = {"--voltage": v, option: value + (v if option == "--voltage" else 0.0)}
+        main(["tethered", "flapping-hummingbird", "--drive", "motor", "--cycles", "1",
+              "--out", str(out), *[a for k, x in commands.items() for a in (k, repr(x))]])
+        w = np.array(list(csv.reader(open(out / "wrench.csv")))[-1][1:], dtype=float)
+        return np.array([-w[2], w[3], w[4], w[5]])
+
+    options = ("--voltage", "--voltage-differential", "--voltage-bias", "--split-cycle")
+    slopes = np.column_stack([(mean(f"up{j}", o, h) - mean(f"down{j}", o, -h)) / (2 * h)
+                              for j, (o, h) in enumerate(zip(options, STEPS))])
+    b = allocation.sensitivity
+    np.testing.assert_allclose(slopes, b, rtol=1e-8, atol=1e-9 * np.abs(np.diag(b)).max())
