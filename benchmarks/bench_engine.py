@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from quoted import beside  # noqa: E402
 from reference_numpy import Reference  # noqa: E402
 
 from fwmav.scenarios.model import PAPER_SCENARIOS, load_scenario  # noqa: E402
@@ -94,9 +95,10 @@ def main():
             t_ref = min(t_ref, timed(lambda: Reference(sc, vehicle).solve(rtol=1e-6)))
             elapsed = min(elapsed, timed(lambda: simulate(sc, vehicle, rtol=rtol)))
             t_same = min(t_same, timed(lambda: simulate(sc, vehicle, rtol=1e-6)))
-        print(f"{name:26s} {t_ref:8.2f} {ref_err[0]:8.1e}/{ref_err[1]:8.1e} {rtol:10.0e} "
-              f"{elapsed:8.2f} {err[0]:8.1e}/{err[1]:8.1e} {t_ref / elapsed:7.1f} {t_same:11.2f}",
-              flush=True)
+        print(beside(f"{name:26s} {t_ref:8.2f} {ref_err[0]:8.1e}/{ref_err[1]:8.1e} "
+                     f"{rtol:10.0e} {elapsed:8.2f} {err[0]:8.1e}/{err[1]:8.1e} "
+                     f"{t_ref / elapsed:7.1f} {t_same:11.2f}", "README.md", f"`{name}`",
+                     "ratio"), flush=True)
 
 
 if __name__ == "__main__":

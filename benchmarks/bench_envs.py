@@ -48,6 +48,7 @@ import time
 import gymnasium
 import numba
 import numpy as np
+from quoted import quote
 
 from fwmav.closed_loop import dynamics
 from fwmav.closed_loop.layout import P_EXTERNAL
@@ -259,8 +260,11 @@ def main():
         if plant == "rigid":
             vector_rigid = vector
         ideal = threads / drivers[plant]
+        row = f"{plant}, at rest"
         print(f"{plant:16}{steps:7d}{vector:16.0f}{sync:14.0f}{vector / sync:8.2f}"
-              f"{ideal:18.0f}{vector / ideal:15.2f}")
+              f"{ideal:18.0f}{vector / ideal:15.2f}   (docs/envs.md quotes "
+              f"{quote('docs/envs.md', row, 'ratio')} and "
+              f"{quote('docs/envs.md', row, 'vector / that')})")
     peer = rotorpy_steps(args.seconds, max(1, args.repeat // 2))
     if peer is None:
         print("RotorPy: not installed (pip install rotorpy), not timed")

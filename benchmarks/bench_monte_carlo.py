@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from quoted import beside
+
 from fwmav.scenarios.model import load_scenario
 from fwmav.simulation import simulate
 from fwmav.sweep.runner import execute, run_vehicle
@@ -72,9 +74,12 @@ def main():
     print(f"{args.runs} runs of {args.scenario} "
           f"({args.duration or load_scenario(args.scenario).duration:g} s each), "
           f"{failed} failed")
-    print(f"sweep, {args.jobs} processes:   {t_sweep:8.1f} s")
-    print(f"plain loop of simulate():  {t_loop:8.1f} s "
-          f"(measured on {len(subset)} runs, scaled)   ratio {t_loop / t_sweep:5.2f}")
+    print(beside(f"sweep, {args.jobs} processes:   {t_sweep:8.1f} s", "README.md",
+                 "`fwmav sweep`, 2 processes", "wall time"))
+    print(beside(f"plain loop of simulate():  {t_loop:8.1f} s "
+                 f"(measured on {len(subset)} runs, scaled)   ratio {t_loop / t_sweep:5.2f}",
+                 "README.md", "Python loop of `fwmav.simulate` (100 runs, scaled)",
+                 "sweep is faster by"))
     if args.cli_runs:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
