@@ -80,7 +80,10 @@ def tables(text):
 
 def drifted_cell(cell, value):
     """Whether the measured ``value`` of a cell differs from the printed ``cell``: a text
-    that is not the same, or a number that rounds otherwise at its printed digits."""
+    that is not the same, or a number that rounds otherwise at its printed digits; None: a
+    cell that is no measurement (a value quoted from elsewhere)."""
+    if value is None:
+        return False
     if isinstance(value, str):
         return value != cell
     printed = printed_numbers(cell)
@@ -113,8 +116,8 @@ def compare(rows, measured, keys=1):
 def _shown(values):
     if values is None:
         return "not in the table"
-    return " | ".join(v if isinstance(v, str) else " ".join(f"{x:.6g}" for x in v)
-                      for v in values)
+    return " | ".join("(quoted)" if v is None else v if isinstance(v, str)
+                      else " ".join(f"{x:.6g}" for x in v) for v in values)
 
 
 def check(claims, files=None, log=print, root=ROOT):
@@ -280,6 +283,33 @@ def faster_controller_errors():
     return out
 
 
+def motor_sensitivities():
+    """docs/flapping-results.md: the allocation in volts of flapping-hummingbird (18 V limit)
+    per Flappy's commands, beside Flappy's own (``motor_allocation.FLAPPY``)."""
+    from fwmav.vehicle.flapping.motor_allocation import FLAPPY, FLAPPY_SCALE, identify_motor
+    from fwmav.vehicle.model import load_vehicle
+    alloc = identify_motor(load_vehicle("flapping-hummingbird"), 18.0)
+    ours = [b * k for b, k in zip(alloc.sensitivity.diagonal(), FLAPPY_SCALE)]
+    rows = ("thrust / voltage amplitude", "roll / Flappy's differential δ (+δ left, −δ right)",
+            "pitch / bias", "yaw / split cycle")
+    return {"hover": [[alloc.hover_voltage], None],            # Flappy's, from its paper
+            **{row: [[value], [flappy]] for row, value, flappy in zip(rows, ours, FLAPPY)}}
+
+
+def motor_trajectory_errors():
+    """docs/flapping-results.md: ``flapping-motor-model-based`` beside ``flapping-model-based``,
+    rms errors over [10, 20] s."""
+    from fwmav.analysis.metrics import tracking_metrics
+    from fwmav.simulation import simulate
+    out = {}
+    for row, name in (("motor-driven wings", "flapping-motor-model-based"),
+                      ("prescribed wings (`flapping-model-based`)", "flapping-model-based")):
+        metrics = {r["axis"]: r["rms_error"] for r in tracking_metrics(simulate(name), 10.0,
+                                                                        20.0)}
+        out[row] = [[metrics[a]] for a in ("x", "y", "z", "roll", "pitch", "yaw")]
+    return out
+
+
 def baseline_returns():
     """docs/envs.md: the returns, steps and outcomes over seeds 0-4 of the model-based policy
     and of the hover action on every environment (examples/envs/baseline_returns.py)."""
@@ -333,6 +363,11 @@ CLAIMS = [
     Claim("faster-controller-errors", "docs/flapping-results.md", "fwmav simulate SCENARIO "
           "--param control.sample_rate=136 (and the plant averaged, attitude.high_gain_observer.epsilon)",
           faster_controller_errors, keys=3),
+    Claim("motor-sensitivities", "docs/flapping-results.md", "fwmav.vehicle.flapping."
+          "motor_allocation.identify_motor (fwmav simulate flapping-motor-hover prints it)",
+          motor_sensitivities, cheap=True),
+    Claim("motor-trajectory-errors", "docs/flapping-results.md", "fwmav simulate "
+          "flapping-motor-model-based and flapping-model-based", motor_trajectory_errors),
     Claim("baseline-returns", "docs/envs.md", "python examples/envs/baseline_returns.py",
           baseline_returns, keys=3),
     Claim("hover-rigid-evaluation", "docs/envs.md",

@@ -25,6 +25,7 @@ def test_a_number_drifts_beyond_half_a_unit_of_its_last_printed_digit():
     assert check_docs.drifted_cell("0.0044", [0.00445001])
     assert check_docs.drifted_cell("0.84 / 0.84", [0.84])            # a number missing
     assert check_docs.drifted_cell("ok 5", "ok 4") and not check_docs.drifted_cell("ok 5", "ok 5")
+    assert not check_docs.drifted_cell("9.3 V", None)     # a value quoted, not measured
 
 
 def test_marked_tables_are_read_without_their_header():
