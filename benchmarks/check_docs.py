@@ -155,6 +155,25 @@ def check(claims, files=None, log=print, root=ROOT):
 
 # ---- the claims ------------------------------------------------------------------------
 
+def paper_results():
+    """README.md, "What it shows": the paper's four scenarios on the hummingbird robot, roll's
+    rms and largest error and x's rms error over [5, 20] s, as ``fwmav reproduce`` writes them
+    in metrics.csv, and each scenario's rtol."""
+    from fwmav.analysis.metrics import tracking_metrics
+    from fwmav.scenarios.model import PAPER_SCENARIOS, load_scenario
+    from fwmav.simulation import simulate
+    equations = {"paper-pd": "(81)", "paper-model-based": "(18)", "paper-nn-full-state": "(24)",
+                 "paper-nn-output-feedback": "(46)"}
+    out = {}
+    for name in PAPER_SCENARIOS:
+        scenario = load_scenario(name)
+        rows = {r["axis"]: r for r in tracking_metrics(simulate(scenario))}
+        out[f"`{name}` {equations[name]}"] = [[rows["roll"]["rms_error"]],
+                                              [rows["roll"]["max_error"]],
+                                              [rows["x"]["rms_error"]], [scenario.rtol]]
+    return out
+
+
 def realistic_errors():
     """docs/realistic-results.md: each realistic run's attitude rms per axis and max (rad)
     and position rms per axis (mm) over [5, 20] s, as ``fwmav reproduce --set realistic``
@@ -345,6 +364,7 @@ def policy_evaluation(plant):
 
 
 CLAIMS = [
+    Claim("paper-results", "README.md", "fwmav reproduce", paper_results, cheap=True),
     Claim("realistic-errors", "docs/realistic-results.md", "fwmav reproduce --set realistic",
           realistic_errors, cheap=True),
     Claim("flapping-hover-errors", "docs/flapping-results.md", "fwmav simulate flapping-hover "
