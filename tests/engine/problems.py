@@ -84,6 +84,15 @@ def rhs_square(t, x, p):
     return out
 
 
+@cfunc(RHS_SIGNATURE, cache=True)
+def rhs_edge(t, x, p):
+    """sqrt(1 - x): finite (0) at x = 1, not a number just beyond, where a forward
+    difference of the Jacobian looks."""
+    out = np.empty(1)
+    out[0] = np.sqrt(1.0 - x[0])
+    return out
+
+
 @cfunc(RHS_INTO_SIGNATURE, cache=True)
 def rhs_square_into(t, x, p, dx, scratch):
     dx[0] = x[0] * x[0]

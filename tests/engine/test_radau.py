@@ -12,7 +12,7 @@ from fwmav.engine.radau_core import ORDER
 from fwmav.engine.radau_dense import radau_step
 from problems import (
     exact_nonstiff, guard_above_two, guard_none, interval_runner, linear_stiff_problem,
-    rhs_growth, rhs_linear, rhs_nonstiff,
+    rhs_edge, rhs_growth, rhs_linear, rhs_nonstiff,
     rhs_prothero_robinson, rhs_robertson, rhs_vdp,
     robertson_reference, vdp_reference)
 
@@ -214,3 +214,15 @@ def test_repeated_short_intervals_match_one_integrate_call():
     assert (np.abs(X_loop - X_one) / scale).max() < 10.0
     # h_next carries the step over: no restart of the step size per interval
     assert stats_loop[0] <= 1.2 * stats_one[0], (stats_loop, stats_one)
+
+
+def test_a_jacobian_that_is_not_a_number_ends_the_run_as_singular():
+    # sqrt(1 - x) from x = 1: the right-hand side is 0 there, but the forward difference of
+    # the Jacobian steps past 1, so no step's Newton matrix can be factorised
+    from fwmav.engine.common import SINGULAR
+    X, status, t_stop, stats = integrate(rhs_edge, guard_none, np.array([1.0]),
+                                         np.linspace(0.0, 1.0, 3), np.zeros(1), 1e-6,
+                                         np.full(1, 1e-6), 0.0, 0.0, 1000)
+    assert status == SINGULAR and t_stop == 0.0
+    assert stats[0] == 0 and stats[1] > 0          # no step accepted, the retries rejected
+    assert "singular" in status_message(status)
