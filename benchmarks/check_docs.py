@@ -155,22 +155,46 @@ def check(claims, files=None, log=print, root=ROOT):
 
 # ---- the claims ------------------------------------------------------------------------
 
+@functools.cache
+def _run(name, overrides=()):
+    """``fwmav.simulate`` of the shipped scenario ``name`` with ``overrides`` (a tuple of
+    items), once per check: several tables quote the same run."""
+    from fwmav.scenarios.model import load_scenario
+    from fwmav.simulation import simulate
+    return simulate(load_scenario(name, dict(overrides)))
+
+
+def metrics(name, overrides=None, window=(None, None)):
+    """``{axis: metrics row}`` of the run (:func:`fwmav.analysis.metrics.tracking_metrics`,
+    over the command line's window unless given)."""
+    from fwmav.analysis.metrics import tracking_metrics
+    result = _run(name, tuple(sorted((overrides or {}).items())))
+    return {r["axis"]: r for r in tracking_metrics(result, *window)}
+
+
+def _example(module):
+    """A module of examples/envs (imported as its scripts import one another)."""
+    import importlib
+    path = str(ROOT / "examples" / "envs")
+    if path not in sys.path:
+        sys.path.insert(0, path)
+    return importlib.import_module(module)
+
+
 def paper_results():
     """README.md, "What it shows": the paper's four scenarios on the hummingbird robot, roll's
     rms and largest error and x's rms error over [5, 20] s, as ``fwmav reproduce`` writes them
     in metrics.csv, and each scenario's rtol."""
-    from fwmav.analysis.metrics import tracking_metrics
     from fwmav.scenarios.model import PAPER_SCENARIOS, load_scenario
-    from fwmav.simulation import simulate
     equations = {"paper-pd": "(81)", "paper-model-based": "(18)", "paper-nn-full-state": "(24)",
                  "paper-nn-output-feedback": "(46)"}
     out = {}
     for name in PAPER_SCENARIOS:
-        scenario = load_scenario(name)
-        rows = {r["axis"]: r for r in tracking_metrics(simulate(scenario))}
+        rows = metrics(name)
         out[f"`{name}` {equations[name]}"] = [[rows["roll"]["rms_error"]],
                                               [rows["roll"]["max_error"]],
-                                              [rows["x"]["rms_error"]], [scenario.rtol]]
+                                              [rows["x"]["rms_error"]],
+                                              [load_scenario(name).rtol]]
     return out
 
 
@@ -178,12 +202,10 @@ def realistic_errors():
     """docs/realistic-results.md: each realistic run's attitude rms per axis and max (rad)
     and position rms per axis (mm) over [5, 20] s, as ``fwmav reproduce --set realistic``
     writes them in metrics.csv."""
-    from fwmav.analysis.metrics import tracking_metrics
     from fwmav.scenarios.model import REALISTIC_SCENARIOS
-    from fwmav.simulation import simulate
     out = {}
     for name in REALISTIC_SCENARIOS:
-        rows = {r["axis"]: r for r in tracking_metrics(simulate(name))}
+        rows = metrics(name)
         out[name] = [[rows[a]["rms_error"] for a in ("roll", "pitch", "yaw")],
                      [max(rows[a]["max_error"] for a in ("roll", "pitch", "yaw"))],
                      [1e3 * rows[a]["rms_error"] for a in ("x", "y", "z")]]
@@ -192,10 +214,7 @@ def realistic_errors():
 
 def rms_and_max(name, overrides=None, axes=("x", "y", "z", "roll", "yaw")):
     """``[[rms, max], ...]`` of a run's errors per axis over the command line's window."""
-    from fwmav.analysis.metrics import tracking_metrics
-    from fwmav.scenarios.model import load_scenario
-    from fwmav.simulation import simulate
-    rows = {r["axis"]: r for r in tracking_metrics(simulate(load_scenario(name, overrides)))}
+    rows = metrics(name, overrides)
     return [[rows[a]["rms_error"], rows[a]["max_error"]] for a in axes]
 
 
@@ -266,9 +285,6 @@ def linearised_loops():
 def faster_controller_errors():
     """docs/flapping-results.md, "A controller faster than the wingbeat": rms errors over
     [5, 20] s at N = 1 and 4 samples a wingbeat (and two ε of the output-feedback law)."""
-    from fwmav.analysis.metrics import tracking_metrics
-    from fwmav.scenarios.model import load_scenario
-    from fwmav.simulation import simulate
     from fwmav.status import Outcome
     f = 34.0
     rows = [("flapping-model-based", n, plant, {}) for n in "14" for plant in ("wings",
@@ -288,7 +304,7 @@ def faster_controller_errors():
     for name, n, plant, extra in rows:
         overrides = {**extra, **({"control.sample_rate": 4 * f} if n.startswith("4") else {}),
                      **(AVERAGED if plant == "averaged" else {})}
-        result = simulate(load_scenario(name, overrides))
+        result = _run(name, tuple(sorted(overrides.items())))
         key = (f"`{name}`", n, plant)
         if not result.succeeded:                  # the row says how and when
             outcome = Outcome(result.status)
@@ -297,8 +313,8 @@ def faster_controller_errors():
             out[key] = [f"{verb} at {result.t_stop:.2g} s ({outcome.label.replace('_', ' ')})"
                         ] + [""] * 5
             continue
-        metrics = {r["axis"]: r["rms_error"] for r in tracking_metrics(result)}
-        out[key] = [[metrics[a]] for a in ("x", "y", "z", "roll", "pitch", "yaw")]
+        rows = metrics(name, overrides)
+        out[key] = [[rows[a]["rms_error"]] for a in ("x", "y", "z", "roll", "pitch", "yaw")]
     return out
 
 
@@ -318,35 +334,29 @@ def motor_sensitivities():
 def motor_trajectory_errors():
     """docs/flapping-results.md: ``flapping-motor-model-based`` beside ``flapping-model-based``,
     rms errors over [10, 20] s."""
-    from fwmav.analysis.metrics import tracking_metrics
-    from fwmav.simulation import simulate
     out = {}
     for row, name in (("motor-driven wings", "flapping-motor-model-based"),
                       ("prescribed wings (`flapping-model-based`)", "flapping-model-based")):
-        metrics = {r["axis"]: r["rms_error"] for r in tracking_metrics(simulate(name), 10.0,
-                                                                        20.0)}
-        out[row] = [[metrics[a]] for a in ("x", "y", "z", "roll", "pitch", "yaw")]
+        rows = metrics(name, window=(10.0, 20.0))
+        out[row] = [[rows[a]["rms_error"]] for a in ("x", "y", "z", "roll", "pitch", "yaw")]
     return out
 
 
 def baseline_returns():
     """docs/envs.md: the returns, steps and outcomes over seeds 0-4 of the model-based policy
     and of the hover action on every environment (examples/envs/baseline_returns.py)."""
-    sys.path.insert(0, str(ROOT / "examples" / "envs"))
-    from baseline_returns import measure
     return {(f"`{env_id}`", plant, policy): [[mean, std], [steps], ended]
-            for (env_id, plant, policy), (mean, std, steps, ended) in measure().items()}
+            for (env_id, plant, policy), (mean, std, steps, ended)
+            in _example("baseline_returns").measure().items()}
 
 
 def policy_evaluation(plant):
     """docs/envs.md: the shipped Hover policy of ``plant`` and the baseline over seeds 100-119
     and randomised over 1000-1099 (``train_sb3.py --evaluate``, which needs no PyTorch)."""
     def measure():
-        sys.path.insert(0, str(ROOT / "examples" / "envs"))
-        from train_sb3 import evaluation
         from fwmav.envs import load_policy
         policy = ROOT / "examples" / "envs" / "policies" / f"hover-{plant}.npz"
-        result = evaluation(plant, load_policy(policy))
+        result = _example("train_sb3").evaluation(plant, load_policy(policy))
         name = {"rigid": "PPO, `hover-rigid.npz`",
                 "flapping": "PPO after imitation, `hover-flapping.npz`"}[plant]
         out = {}
@@ -381,7 +391,8 @@ CLAIMS = [
           "python examples/custom_controller/linearised.py (and compare.py)", linearised_loops,
           cheap=True),
     Claim("faster-controller-errors", "docs/flapping-results.md", "fwmav simulate SCENARIO "
-          "--param control.sample_rate=136 (and the plant averaged, attitude.high_gain_observer.epsilon)",
+          "--param control.sample_rate=136 (and the plant averaged, "
+          "attitude.high_gain_observer.epsilon)",
           faster_controller_errors, keys=3),
     Claim("motor-sensitivities", "docs/flapping-results.md", "fwmav.vehicle.flapping."
           "motor_allocation.identify_motor (fwmav simulate flapping-motor-hover prints it)",

@@ -55,7 +55,8 @@ def test_the_realistic_results_table_holds_and_a_number_edited_by_hand_is_found(
     _, rows = check_docs.tables(text)["realistic-errors"]
     assert [r[0] for r in rows] == list(realistic)
     assert not any(drifted for *_, drifted in check_docs.compare(rows, realistic))
-    edited = text.replace("| realistic-model-based | 0.0044 /", "| realistic-model-based | 0.0045 /")
+    row = "| realistic-model-based | "
+    edited = text.replace(row + "0.0044 /", row + "0.0045 /")
     assert edited != text
     _, rows = check_docs.tables(edited)["realistic-errors"]
     drifted = [key for key, *_, d in check_docs.compare(rows, realistic) if d]

@@ -72,9 +72,7 @@ def imitate(model, venv, batch, rounds, steps, noise, epochs, rng, every=1, log=
 def fit(model, x, y, epochs, rng, batch_size=2048, learning_rate=1e-3):
     """Least squares of the actor on ``(x, y)``; returns its final mean squared error."""
     import torch
-    params = (list(model.policy.mlp_extractor.policy_net.parameters())
-              + list(model.policy.action_net.parameters()))
-    optimiser = torch.optim.Adam(params, lr=learning_rate)
+    optimiser = torch.optim.Adam(actor_parameters(model, log_std=False), lr=learning_rate)
     xt = torch.as_tensor(x, dtype=torch.float32)
     yt = torch.as_tensor(y, dtype=torch.float32)
     for _ in range(epochs):
@@ -89,10 +87,11 @@ def fit(model, x, y, epochs, rng, batch_size=2048, learning_rate=1e-3):
         return float(torch.mean((actor(model, xt) - yt) ** 2))
 
 
-def actor_parameters(model):
+def actor_parameters(model, log_std=True):
+    """The parameters of the exported network (and the actions' log standard deviation)."""
     policy = model.policy
     return (list(policy.mlp_extractor.policy_net.parameters())
-            + list(policy.action_net.parameters()) + [policy.log_std])
+            + list(policy.action_net.parameters()) + ([policy.log_std] if log_std else []))
 
 
 def critic_first(rollouts):

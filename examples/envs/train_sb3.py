@@ -1,6 +1,8 @@
-"""Train a policy for fwmav/Hover-v0 (or Track-v0) with stable-baselines3 (PPO) on fwmav's batched vector
-environment, export it as a weight file that flies without PyTorch (fwmav.envs.load_policy),
-and compare it with the paper's model-based controller flown through the same environment.
+"""Train a policy for fwmav/Hover-v0 (or Track-v0) with stable-baselines3 (PPO).
+
+It trains on fwmav's batched vector environment, exports the policy as a weight file that
+flies without PyTorch (fwmav.envs.load_policy), and compares it with the paper's model-based
+controller flown through the same environment.
 
 Not a dependency of fwmav and not run by its tests: ``pip install stable-baselines3`` (it
 brings PyTorch) beside ``pip install 'fwmav[gym]'``. Usage::
